@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(vantage VERSION 0.1.0 LANGUAGES CXX)
+
+option(VANTAGE_BUILD_SERVER "Build the gRPC planner service" ON)
+option(VANTAGE_BUILD_CLIENT "Build the sample clients" ON)
+option(VANTAGE_BUILD_TESTS "Build the tests" ON)
+option(VANTAGE_BUILD_BENCH "Build the benchmarks" ON)
+option(VANTAGE_WERROR "Treat warnings as errors" OFF)
+set(VANTAGE_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(VantageCompilerOptions)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(octomap 1.9 REQUIRED)
+find_package(dynamicEDT3D 1.9 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(core)
+
+if(VANTAGE_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+if(VANTAGE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,39 @@
+// Geometric types shared by core: points, poses and axis-aligned boxes.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+
+#include "vantage/status.h"
+
+namespace vantage {
+
+using Vec3 = Eigen::Vector3d;
+// A rigid transform; a sensor pose is the sensor-to-world transform.
+using Pose = Eigen::Isometry3d;
+
+struct Box {
+  Vec3 min = Vec3::Zero();
+  Vec3 max = Vec3::Zero();
+
+  Vec3 Center() const { return 0.5 * (min + max); }
+  Vec3 Size() const { return max - min; }
+  bool Contains(const Vec3& p) const {
+    return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
+  }
+  // Clips the ray origin + t * direction to the box; false when it misses. t_min/t_max in/out.
+  bool ClipRay(const Vec3& origin, const Vec3& direction, double* t_min, double* t_max) const;
+};
+
+// OK when every coordinate is finite and min <= max on each axis; the message names `field`.
+Status ValidateBox(const Box& box, const std::string& field);
+// OK when every component is finite.
+Status ValidateFinite(const Vec3& v, const std::string& field);
+
+Pose MakePose(const Vec3& position, const Eigen::Quaterniond& orientation);
+
+// A camera pose at `eye` whose optical axis (z) points at `target`, with image-up (-y) as close
+// to world +z as possible (world +y when looking straight up or down). eye != target.
+Pose LookAt(const Vec3& eye, const Vec3& target);
+
+}  // namespace vantage

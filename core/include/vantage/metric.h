@@ -1,0 +1,66 @@
+// Evaluation metrics score one candidate view from its trace over a read-only model snapshot.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "vantage/sensor.h"
+#include "vantage/visibility.h"
+#include "vantage/workspace_grid.h"
+
+namespace vantage {
+
+// Per-view de-duplication of voxels without a hash set: a cell counts as marked when it holds
+// the current epoch. One per worker thread, sized to the grid.
+class VoxelMarks {
+ public:
+  explicit VoxelMarks(std::uint32_t size = 0) : marks_(size, 0) {}
+  std::uint32_t size() const { return static_cast<std::uint32_t>(marks_.size()); }
+  void Resize(std::uint32_t size) {
+    marks_.assign(size, 0);
+    epoch_ = 0;
+  }
+  // Starts a new set: nothing is marked.
+  void Reset() {
+    if (++epoch_ == 0) {  // wrapped: clear for real
+      std::fill(marks_.begin(), marks_.end(), 0);
+      epoch_ = 1;
+    }
+  }
+  // Marks `index`; true if it was not marked yet.
+  bool Mark(std::uint32_t index) {
+    if (marks_[index] == epoch_) return false;
+    marks_[index] = epoch_;
+    return true;
+  }
+
+ private:
+  std::vector<std::uint32_t> marks_;
+  std::uint32_t epoch_ = 0;
+};
+
+struct EvaluationContext {
+  const WorkspaceGrid& grid;
+  const Sensor& sensor;
+  const OccupancyBand& band;
+};
+
+class Metric {
+ public:
+  virtual ~Metric() = default;
+  // Once per plan request, before any Score: per-model work (a distance transform) goes here.
+  virtual Status Prepare(const EvaluationContext& context, const StopCheck& stop) {
+    (void)context, (void)stop;
+    return Status::Ok();
+  }
+  // The view's score (finite, 0 when it sees nothing). Called concurrently from several
+  // threads; `marks` belongs to the calling thread.
+  virtual double Score(const ViewTrace& trace, const EvaluationContext& context,
+                       VoxelMarks& marks) const = 0;
+};
+
+// H(p) = -p ln p - (1-p) ln(1-p), 0 at p = 0 and p = 1.
+double Entropy(double probability);
+
+}  // namespace vantage

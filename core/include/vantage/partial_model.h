@@ -1,0 +1,184 @@
+// The partial model: a probabilistic occupancy octree (OctoMap) of the workspace, with the voxel
+// classes of the VPL paper. OctoMap is wrapped, never exposed: callers work in keys and
+// coordinates and never see node pointers.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+// clang-format off
+// OcTreeKey.h uses uint16_t, size_t and std::vector without including their headers.
+#include <octomap/OcTreeKey.h>
+// clang-format on
+
+#include "vantage/geometry.h"
+#include "vantage/status.h"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace vantage {
+
+// A voxel's address at the finest depth of the tree.
+using VoxelKey = octomap::OcTreeKey;
+
+enum class VoxelClass : std::uint8_t { kFree = 0, kUnknown = 1, kOccupied = 2 };
+const char* VoxelClassName(VoxelClass voxel_class);
+
+// The probability interval of the unknown class; below it is free, above it occupied.
+struct OccupancyBand {
+  double unknown_min = 0.45;
+  double unknown_max = 0.55;
+
+  VoxelClass Classify(double probability) const {
+    if (probability < unknown_min) return VoxelClass::kFree;
+    if (probability > unknown_max) return VoxelClass::kOccupied;
+    return VoxelClass::kUnknown;
+  }
+  bool IsUnknown(double probability) const {
+    return probability >= unknown_min && probability <= unknown_max;
+  }
+};
+
+struct PartialModelConfig {
+  double resolution = 0.01;  // metres, edge of the finest voxel
+  // Where the object lies: the voxels whose centres are inside. Unmeasured ones count as unknown
+  // (p = 0.5); metrics and visibility ignore everything outside.
+  Box workspace{Vec3(-0.3, -0.3, -0.3), Vec3(0.3, 0.3, 0.3)};
+  double prob_hit = 0.7;      // sensor model, probability update of an end point
+  double prob_miss = 0.4;     // sensor model, probability update of a traversed voxel
+  double clamp_min = 0.1192;  // occupancy clamping (OctoMap's defaults)
+  double clamp_max = 0.971;
+  OccupancyBand band;
+};
+
+// OK or an invalid_argument naming the field ("model.resolution must be > 0, got 0").
+Status ValidateModelConfig(const PartialModelConfig& config);
+
+// Inclusive key range of the workspace box.
+struct KeyBox {
+  VoxelKey min;
+  VoxelKey max;
+  bool Contains(const VoxelKey& key) const {
+    for (int axis = 0; axis < 3; ++axis) {
+      if (key[axis] < min[axis] || key[axis] > max[axis]) return false;
+    }
+    return true;
+  }
+  std::uint64_t VoxelCount() const {
+    std::uint64_t count = 1;
+    for (int axis = 0; axis < 3; ++axis) count *= std::uint64_t(max[axis] - min[axis] + 1);
+    return count;
+  }
+};
+
+struct IntegrationStats {
+  std::size_t points = 0;               // end points given
+  std::size_t points_beyond_range = 0;  // end points that only cleared free space
+};
+
+struct ModelStats {
+  // Voxels of the workspace box at the finest resolution, by class.
+  std::uint64_t occupied = 0;
+  std::uint64_t free = 0;
+  std::uint64_t unknown = 0;
+  std::uint64_t visible_unknown = 0;
+  std::uint64_t frontier_unknown = 0;
+  std::uint64_t workspace_voxels = 0;
+  // The octree as a whole.
+  std::size_t tree_nodes = 0;
+  std::size_t tree_leaves = 0;
+  std::size_t memory_bytes = 0;
+  std::uint64_t scans = 0;
+};
+
+enum class ModelFormat {
+  kBinary,  // .bt: maximum-likelihood free/occupied, compact
+  kFull,    // .ot: full log-odds per voxel
+};
+// ".bt" / ".ot" (or "bt" / "ot") to a format; invalid_argument otherwise.
+StatusOr<ModelFormat> ModelFormatFromName(const std::string& name);
+
+class PartialModel {
+ public:
+  static StatusOr<PartialModel> Create(const PartialModelConfig& config);
+  // Reads a .bt or .ot stream; the file's resolution replaces config.resolution.
+  static StatusOr<PartialModel> Load(std::istream& in, ModelFormat format,
+                                     PartialModelConfig config);
+
+  PartialModel(const PartialModel& other);
+  PartialModel& operator=(const PartialModel& other);
+  PartialModel(PartialModel&&) noexcept;
+  PartialModel& operator=(PartialModel&&) noexcept;
+  ~PartialModel();
+
+  const PartialModelConfig& config() const { return config_; }
+  double resolution() const { return config_.resolution; }
+  const KeyBox& workspace_keys() const { return workspace_keys_; }
+  std::uint64_t scans_integrated() const { return scans_; }
+  // True once any voxel has been measured (by a scan, a load or SetProbability).
+  bool HasMeasurements() const;
+
+  // Integrates one scan: end points in the world frame seen from `sensor_origin`. Points beyond
+  // max_range (<= 0: unlimited) clear free space up to max_range only; occupied wins over free
+  // within one scan (OctoMap's semantics). Invalid input leaves the model unchanged.
+  StatusOr<IntegrationStats> Integrate(const std::vector<Vec3>& points_world,
+                                       const Vec3& sensor_origin, double max_range);
+
+  // Sets one voxel's occupancy directly: prior knowledge (a known table top), or a hand-built
+  // scene. probability in (0, 1), clamped like a measurement.
+  Status SetProbability(const VoxelKey& key, double probability);
+
+  // Coordinates <-> keys. KeyOf is empty outside the tree's addressable range.
+  std::optional<VoxelKey> KeyOf(const Vec3& point) const;
+  Vec3 CenterOf(const VoxelKey& key) const;
+  bool InWorkspace(const VoxelKey& key) const { return workspace_keys_.Contains(key); }
+
+  bool IsMeasured(const VoxelKey& key) const;
+  // Occupancy probability; 0.5 for a voxel never measured.
+  double Probability(const VoxelKey& key) const;
+  float LogOdds(const VoxelKey& key) const;
+  VoxelClass Classify(const VoxelKey& key) const;
+  // Unknown with at least one free face-neighbour.
+  bool IsVisibleUnknown(const VoxelKey& key) const;
+  // Visible unknown with at least one occupied face-neighbour.
+  bool IsFrontierUnknown(const VoxelKey& key) const;
+  // Unit normal of an occupied or visible-unknown voxel, pointing toward its free
+  // face-neighbours; empty for other voxels or when the free neighbours cancel out.
+  std::optional<Vec3> Normal(const VoxelKey& key) const;
+
+  // Keys of voxels in the workspace box, in x-fastest order.
+  std::vector<VoxelKey> VoxelsOfClass(VoxelClass voxel_class) const;
+  std::vector<VoxelKey> VisibleUnknownVoxels() const;
+  std::vector<VoxelKey> FrontierUnknownVoxels() const;
+
+  // The keys a segment passes through, in order from `from` to `to`, both end voxels included
+  // (OctoMap's ray key computation). False if the segment leaves the addressable range.
+  bool RayKeys(const Vec3& from, const Vec3& to, std::vector<VoxelKey>* keys) const;
+
+  // fn(extent, log_odds) for every measured leaf overlapping `box`, its key extent clipped to
+  // the box (a pruned leaf covers several voxels). No order is promised.
+  void ForEachLeaf(const KeyBox& box, const std::function<void(const KeyBox&, float)>& fn) const;
+
+  ModelStats Stats() const;
+
+  Status Save(std::ostream& out, ModelFormat format) const;
+
+ private:
+  PartialModel(PartialModelConfig config, std::unique_ptr<octomap::OcTree> tree);
+  void ApplyConfigToTree();
+
+  PartialModelConfig config_;
+  std::unique_ptr<octomap::OcTree> tree_;
+  KeyBox workspace_keys_;
+  std::uint64_t scans_ = 0;
+};
+
+}  // namespace vantage

@@ -1,0 +1,90 @@
+// The planner: synthesis -> feasibility filter -> evaluation of every candidate (in parallel) ->
+// ranking -> top k.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/parameters.h"
+#include "vantage/partial_model.h"
+#include "vantage/robot.h"
+#include "vantage/sensor.h"
+#include "vantage/thread_pool.h"
+#include "vantage/view.h"
+#include "vantage/visibility.h"
+
+namespace vantage {
+
+struct PlanRequest {
+  std::string synthesis = "view_sphere";
+  ParamMap synthesis_params;
+  std::string metric = "fig";
+  ParamMap metric_params;
+  int top_k = 10;  // in [1, 10000]
+  EngineKind engine = EngineKind::kReference;
+  // Utility = score - motion_cost_weight * MotionCost(current_state, candidate state).
+  std::optional<RobotState> current_state;
+  double motion_cost_weight = 0.0;  // >= 0; needs current_state when > 0
+  // Registration constraint: a view whose rays hit known occupied voxels less often than this
+  // fraction scores 0 and is flagged. 0 disables it.
+  double min_overlap = 0.0;  // in [0, 1]
+};
+
+struct ScoredView {
+  View view;
+  double score = 0;    // the metric's value (0 if rejected by min_overlap)
+  double utility = 0;  // what the ranking uses
+  double motion_cost = 0;
+  bool overlap_rejected = false;
+  std::uint32_t candidate_index = 0;  // position among the synthesised candidates
+  ViewStats stats;
+};
+
+struct PlanTimings {
+  double snapshot_ms = 0;
+  double synthesis_ms = 0;
+  double evaluation_ms = 0;
+  double total_ms = 0;
+};
+
+struct PlanResult {
+  std::vector<ScoredView> views;  // best first: utility desc, then candidate index asc
+  std::uint32_t candidates = 0;   // synthesised
+  std::uint32_t feasible = 0;     // after the feasibility filter
+  std::uint64_t voxel_visits = 0;
+  PlanTimings timings;
+};
+
+class Planner {
+ public:
+  // pool may be shared with other planners; it must outlive the planner.
+  explicit Planner(ThreadPool& pool) : pool_(pool) {}
+
+  // failed_precondition before any scan; invalid_argument for bad names, parameters or request
+  // fields (named); cancelled / deadline_exceeded when `stop` says so.
+  StatusOr<PlanResult> Plan(const PartialModel& model, const Sensor& sensor, const Robot& robot,
+                            const PlanRequest& request, const StopCheck& stop = {}) const;
+
+  // Scores client-supplied views (sensor poses) with a metric, in the given order. Infeasible
+  // views are scored too; `feasible` says which passed the filter.
+  struct Evaluation {
+    std::vector<ScoredView> views;
+    std::vector<bool> feasible;
+    std::uint64_t voxel_visits = 0;
+  };
+  StatusOr<Evaluation> Evaluate(const PartialModel& model, const Sensor& sensor, const Robot& robot,
+                                const std::vector<Pose>& sensor_poses, const std::string& metric,
+                                const ParamMap& metric_params, EngineKind engine,
+                                const StopCheck& stop = {}) const;
+
+ private:
+  ThreadPool& pool_;
+};
+
+// The feasibility filter: the robot can reach the pose within its limits, and the view origin is
+// not inside occupied space, nor inside unknown space within the workspace.
+bool IsFeasibleView(const PartialModel& model, const Robot& robot, const View& view);
+
+}  // namespace vantage

@@ -1,0 +1,32 @@
+// Occlusion aware (Delmerico 2018): entropy of every traversed voxel weighted by its visibility.
+#include "vantage/registry.h"
+
+namespace vantage {
+namespace {
+
+class OcclusionAwareImpl final : public Metric {
+ public:
+  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks&) const override {
+    double sum = 0;
+    for (const TracedRay& ray : trace.rays) {
+      double visibility = 1.0;  // product of (1 - p) over the voxels before
+      for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
+        const TracedVoxel& voxel = trace.voxels[i];
+        sum += visibility * Entropy(voxel.probability);
+        visibility *= 1.0 - voxel.probability;
+      }
+    }
+    return sum;
+  }
+};
+
+}  // namespace
+
+MetricInfo OcclusionAwareMetric() {
+  return {"occlusion_aware",
+          "Delmerico 2018: sum of visibility-weighted entropy over rays",
+          {},
+          [](const ParamValues&) { return std::make_unique<OcclusionAwareImpl>(); }};
+}
+
+}  // namespace vantage

@@ -1,0 +1,84 @@
+// Proximity count (Delmerico 2018): unknown voxels near known surface, weighted by visibility and
+// by how close they are: P_vis(x) * max(0, d_max - d_occ(x)).
+#include <dynamicEDT3D/dynamicEDT3D.h>
+
+#include <cmath>
+
+#include "vantage/registry.h"
+
+namespace vantage {
+namespace {
+
+class ProximityCountImpl final : public Metric {
+ public:
+  explicit ProximityCountImpl(double max_distance) : max_distance_(max_distance) {}
+
+  // d_occ for every grid cell at once, by a distance transform of the snapshot's occupied cells.
+  Status Prepare(const EvaluationContext& context, const StopCheck& stop) override {
+    const WorkspaceGrid& grid = context.grid;
+    const double resolution = grid.model().resolution();
+    const int max_cells = int(std::ceil(max_distance_ / resolution)) + 1;
+    const int nx = grid.dim(0), ny = grid.dim(1), nz = grid.dim(2);
+    // DynamicEDT3D takes ownership of the map and frees it with delete[].
+    bool*** occupied = new bool**[nx];
+    for (int x = 0; x < nx; ++x) {
+      occupied[x] = new bool*[ny];
+      for (int y = 0; y < ny; ++y) {
+        occupied[x][y] = new bool[nz];
+        for (int z = 0; z < nz; ++z) {
+          const auto index =
+              static_cast<std::uint32_t>(x + y * grid.Stride(1) + z * grid.Stride(2));
+          occupied[x][y][z] = grid.Class(index) == VoxelClass::kOccupied;
+        }
+      }
+    }
+    DynamicEDT3D transform(max_cells * max_cells);
+    transform.initializeMap(nx, ny, nz, occupied);
+    VANTAGE_RETURN_IF_ERROR(PollStop(stop));
+    transform.update(/*updateRealDist=*/true);
+    distance_.assign(grid.size(), float(max_distance_));
+    for (int z = 0; z < nz; ++z) {
+      for (int y = 0; y < ny; ++y) {
+        for (int x = 0; x < nx; ++x) {
+          const auto index =
+              static_cast<std::uint32_t>(x + y * grid.Stride(1) + z * grid.Stride(2));
+          distance_[index] = float(transform.getDistance(x, y, z) * resolution);
+        }
+      }
+    }
+    return Status::Ok();
+  }
+
+  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks&) const override {
+    double sum = 0;
+    for (const TracedRay& ray : trace.rays) {
+      double visibility = 1.0;
+      for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
+        const TracedVoxel& voxel = trace.voxels[i];
+        if (voxel.voxel_class == VoxelClass::kUnknown) {
+          sum += visibility * std::max(0.0, max_distance_ - double(distance_[voxel.index]));
+        }
+        visibility *= 1.0 - voxel.probability;
+      }
+    }
+    return sum;
+  }
+
+ private:
+  double max_distance_;
+  std::vector<float> distance_;
+};
+
+}  // namespace
+
+MetricInfo ProximityCountMetric() {
+  return {"proximity_count",
+          "Delmerico 2018: visibility-weighted closeness of unknown voxels to occupied ones",
+          {ParamSpec::Double("max_distance", 0.05, 0.001, 1.0,
+                             "d_max (m): unknown voxels farther from occupied ones count 0")},
+          [](const ParamValues& values) {
+            return std::make_unique<ProximityCountImpl>(values.Double("max_distance"));
+          }};
+}
+
+}  // namespace vantage

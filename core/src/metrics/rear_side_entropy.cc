@@ -1,0 +1,40 @@
+// Rear side entropy (Delmerico 2018): on rays that end on an occupied voxel, the
+// visibility-weighted entropy of the run of unknown voxels directly in front of it.
+#include "vantage/registry.h"
+
+namespace vantage {
+namespace {
+
+class RearSideEntropyImpl final : public Metric {
+ public:
+  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks&) const override {
+    double sum = 0;
+    for (const TracedRay& ray : trace.rays) {
+      if (!ray.hit_occupied) continue;
+      double visibility = 1.0;
+      double run = 0;  // restarts at every known voxel
+      for (std::uint32_t i = ray.begin; i + 1 < ray.end; ++i) {
+        const TracedVoxel& voxel = trace.voxels[i];
+        if (voxel.voxel_class == VoxelClass::kUnknown) {
+          run += visibility * Entropy(voxel.probability);
+        } else {
+          run = 0;
+        }
+        visibility *= 1.0 - voxel.probability;
+      }
+      sum += run;
+    }
+    return sum;
+  }
+};
+
+}  // namespace
+
+MetricInfo RearSideEntropyMetric() {
+  return {"rear_side_entropy",
+          "Delmerico 2018: visibility-weighted entropy of the unknown run in front of a hit",
+          {},
+          [](const ParamValues&) { return std::make_unique<RearSideEntropyImpl>(); }};
+}
+
+}  // namespace vantage

@@ -1,0 +1,32 @@
+// Unobserved voxel (Delmerico 2018): unknown voxels on the rays, weighted by their visibility.
+#include "vantage/registry.h"
+
+namespace vantage {
+namespace {
+
+class UnobservedVoxelImpl final : public Metric {
+ public:
+  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks&) const override {
+    double sum = 0;
+    for (const TracedRay& ray : trace.rays) {
+      double visibility = 1.0;
+      for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
+        const TracedVoxel& voxel = trace.voxels[i];
+        if (voxel.voxel_class == VoxelClass::kUnknown) sum += visibility;
+        visibility *= 1.0 - voxel.probability;
+      }
+    }
+    return sum;
+  }
+};
+
+}  // namespace
+
+MetricInfo UnobservedVoxelMetric() {
+  return {"unobserved_voxel",
+          "Delmerico 2018: visibility-weighted count of unknown voxels",
+          {},
+          [](const ParamValues&) { return std::make_unique<UnobservedVoxelImpl>(); }};
+}
+
+}  // namespace vantage

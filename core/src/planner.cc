@@ -1,0 +1,211 @@
+#include "vantage/planner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+#include "vantage/metric.h"
+#include "vantage/registry.h"
+#include "vantage/workspace_grid.h"
+
+namespace vantage {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Distinct voxels per class, and ray counts, of one trace.
+ViewStats ComputeStats(const ViewTrace& trace, VoxelMarks& marks) {
+  ViewStats stats;
+  stats.rays = trace.rays.size();
+  stats.voxel_visits = trace.voxels.size();
+  for (const TracedRay& ray : trace.rays) stats.rays_hit_occupied += ray.hit_occupied ? 1 : 0;
+  marks.Reset();
+  for (const TracedVoxel& voxel : trace.voxels) {
+    if (!marks.Mark(voxel.index)) continue;
+    switch (voxel.voxel_class) {
+      case VoxelClass::kOccupied:
+        ++stats.occupied;
+        break;
+      case VoxelClass::kFree:
+        ++stats.free;
+        break;
+      case VoxelClass::kUnknown:
+        ++stats.unknown;
+        break;
+    }
+  }
+  return stats;
+}
+
+// Traces and scores every view on the pool. The views' slots are filled in place; the first stop
+// status seen ends the loop early.
+Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sensor,
+                  const VisibilityEngine& engine, const Metric& metric, double min_overlap,
+                  const StopCheck& stop, std::vector<ScoredView>* views) {
+  const EvaluationContext context{grid, sensor, grid.model().config().band};
+  struct Scratch {
+    ViewTrace trace;
+    VoxelMarks metric_marks;
+    VoxelMarks stats_marks;
+  };
+  std::vector<Scratch> scratch(pool.slots());
+  std::atomic<bool> stopped{false};
+  std::mutex stop_mutex;
+  Status stop_status;
+  pool.ParallelFor(views->size(), [&](std::size_t i, std::size_t slot) {
+    if (stopped.load(std::memory_order_relaxed)) return;
+    if (Status status = PollStop(stop); !status.ok()) {
+      std::lock_guard<std::mutex> lock(stop_mutex);
+      if (!stopped.exchange(true)) stop_status = status;
+      return;
+    }
+    Scratch& mine = scratch[slot];
+    if (mine.metric_marks.size() != grid.size()) {  // first item on this slot
+      mine.metric_marks.Resize(grid.size());
+      mine.stats_marks.Resize(grid.size());
+    }
+    ScoredView& scored = (*views)[i];
+    engine.Trace(scored.view.sensor_pose, &mine.trace);
+    scored.stats = ComputeStats(mine.trace, mine.stats_marks);
+    const double overlap = scored.stats.rays == 0
+                               ? 0.0
+                               : double(scored.stats.rays_hit_occupied) / double(scored.stats.rays);
+    if (min_overlap > 0 && overlap < min_overlap) {
+      scored.overlap_rejected = true;
+      scored.score = 0;
+    } else {
+      mine.metric_marks.Reset();
+      scored.score = metric.Score(mine.trace, context, mine.metric_marks);
+    }
+    if (!std::isfinite(scored.score)) {
+      throw std::logic_error("metric returned a non-finite score");
+    }
+  });
+  return stop_status;
+}
+
+}  // namespace
+
+bool IsFeasibleView(const PartialModel& model, const Robot& robot, const View& view) {
+  if (!robot.IsFeasible(view.state)) return false;
+  const std::optional<VoxelKey> key = model.KeyOf(view.sensor_pose.translation());
+  if (!key) return false;
+  const VoxelClass origin_class = model.Classify(*key);
+  if (origin_class == VoxelClass::kOccupied) return false;
+  return !(origin_class == VoxelClass::kUnknown && model.InWorkspace(*key));
+}
+
+StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sensor,
+                                   const Robot& robot, const PlanRequest& request,
+                                   const StopCheck& stop) const {
+  const Clock::time_point start = Clock::now();
+  if (request.top_k < 1 || request.top_k > 10000) {
+    return Status::InvalidArgument("top_k must be in [1, 10000], got " +
+                                   std::to_string(request.top_k));
+  }
+  if (!(request.motion_cost_weight >= 0) || !std::isfinite(request.motion_cost_weight)) {
+    return Status::InvalidArgument("motion_cost_weight must be >= 0 and finite");
+  }
+  if (!(request.min_overlap >= 0 && request.min_overlap <= 1)) {
+    return Status::InvalidArgument("min_overlap must be in [0, 1]");
+  }
+  if (request.current_state) {
+    VANTAGE_RETURN_IF_ERROR(robot.ValidateState(*request.current_state, "current_state"));
+  } else if (request.motion_cost_weight > 0) {
+    return Status::InvalidArgument("motion_cost_weight > 0 needs current_state");
+  }
+  StatusOr<std::unique_ptr<SynthesisMethod>> synthesis =
+      MakeSynthesisMethod(request.synthesis, request.synthesis_params);
+  if (!synthesis.ok()) return synthesis.status();
+  StatusOr<std::unique_ptr<Metric>> metric = MakeMetric(request.metric, request.metric_params);
+  if (!metric.ok()) return metric.status();
+  if (!model.HasMeasurements()) {
+    return Status::FailedPrecondition("no scan integrated yet: integrate a scan before planning");
+  }
+
+  PlanResult result;
+  Clock::time_point phase = Clock::now();
+  const WorkspaceGrid grid(model);
+  StatusOr<std::unique_ptr<VisibilityEngine>> engine = MakeEngine(request.engine, grid, sensor);
+  if (!engine.ok()) return engine.status();
+  VANTAGE_RETURN_IF_ERROR(
+      (*metric)->Prepare(EvaluationContext{grid, sensor, model.config().band}, stop));
+  result.timings.snapshot_ms = MillisecondsSince(phase);
+
+  phase = Clock::now();
+  const SynthesisContext synthesis_context{model, grid, sensor, robot,
+                                           model.config().workspace.Center()};
+  StatusOr<std::vector<Pose>> poses = (*synthesis)->Generate(synthesis_context, stop);
+  if (!poses.ok()) return poses.status();
+  result.candidates = static_cast<std::uint32_t>(poses->size());
+  std::vector<ScoredView> scored;
+  for (std::size_t i = 0; i < poses->size(); ++i) {
+    std::optional<RobotState> state = robot.StateForSensorPose((*poses)[i]);
+    if (!state) continue;
+    ScoredView candidate;
+    candidate.view = View{(*poses)[i], std::move(*state)};
+    candidate.candidate_index = static_cast<std::uint32_t>(i);
+    if (IsFeasibleView(model, robot, candidate.view)) scored.push_back(std::move(candidate));
+  }
+  result.feasible = static_cast<std::uint32_t>(scored.size());
+  result.timings.synthesis_ms = MillisecondsSince(phase);
+  VANTAGE_RETURN_IF_ERROR(PollStop(stop));
+
+  phase = Clock::now();
+  VANTAGE_RETURN_IF_ERROR(
+      ScoreViews(pool_, grid, sensor, **engine, **metric, request.min_overlap, stop, &scored));
+  for (ScoredView& view : scored) {
+    if (request.current_state) {
+      view.motion_cost = robot.MotionCost(*request.current_state, view.view.state);
+    }
+    view.utility = view.score - request.motion_cost_weight * view.motion_cost;
+    result.voxel_visits += view.stats.voxel_visits;
+  }
+  std::sort(scored.begin(), scored.end(), [](const ScoredView& a, const ScoredView& b) {
+    if (a.utility != b.utility) return a.utility > b.utility;
+    return a.candidate_index < b.candidate_index;
+  });
+  if (scored.size() > std::size_t(request.top_k)) scored.resize(std::size_t(request.top_k));
+  result.views = std::move(scored);
+  result.timings.evaluation_ms = MillisecondsSince(phase);
+  result.timings.total_ms = MillisecondsSince(start);
+  return result;
+}
+
+StatusOr<Planner::Evaluation> Planner::Evaluate(
+    const PartialModel& model, const Sensor& sensor, const Robot& robot,
+    const std::vector<Pose>& sensor_poses, const std::string& metric_name,
+    const ParamMap& metric_params, EngineKind engine_kind, const StopCheck& stop) const {
+  StatusOr<std::unique_ptr<Metric>> metric = MakeMetric(metric_name, metric_params);
+  if (!metric.ok()) return metric.status();
+  const WorkspaceGrid grid(model);
+  StatusOr<std::unique_ptr<VisibilityEngine>> engine = MakeEngine(engine_kind, grid, sensor);
+  if (!engine.ok()) return engine.status();
+  VANTAGE_RETURN_IF_ERROR(
+      (*metric)->Prepare(EvaluationContext{grid, sensor, model.config().band}, stop));
+  Evaluation evaluation;
+  for (std::size_t i = 0; i < sensor_poses.size(); ++i) {
+    ScoredView view;
+    view.view.sensor_pose = sensor_poses[i];
+    view.view.state = robot.StateForSensorPose(sensor_poses[i]).value_or(RobotState{});
+    view.candidate_index = static_cast<std::uint32_t>(i);
+    evaluation.feasible.push_back(!view.view.state.empty() &&
+                                  IsFeasibleView(model, robot, view.view));
+    evaluation.views.push_back(std::move(view));
+  }
+  VANTAGE_RETURN_IF_ERROR(
+      ScoreViews(pool_, grid, sensor, **engine, **metric, 0.0, stop, &evaluation.views));
+  for (ScoredView& view : evaluation.views) {
+    view.utility = view.score;
+    evaluation.voxel_visits += view.stats.voxel_visits;
+  }
+  return evaluation;
+}
+
+}  // namespace vantage

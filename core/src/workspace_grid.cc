@@ -1,0 +1,121 @@
+#include "vantage/workspace_grid.h"
+
+#include <octomap/octomap_utils.h>
+
+#include "neighbourhood.h"
+
+namespace vantage {
+
+WorkspaceGrid::WorkspaceGrid(const PartialModel& model) : model_(&model) {
+  const KeyBox& box = model.workspace_keys();
+  const OccupancyBand& band = model.config().band;
+  // One ring of padding on each side; the workspace is validated to stay clear of the key edges.
+  KeyBox padded = box;
+  for (int axis = 0; axis < 3; ++axis) {
+    padded.min[axis] = static_cast<octomap::key_type>(box.min[axis] - 1);
+    padded.max[axis] = static_cast<octomap::key_type>(box.max[axis] + 1);
+    origin_key_[axis] = padded.min[axis];
+    dims_[axis] = padded.max[axis] - padded.min[axis] + 1;
+  }
+  strides_[0] = 1;
+  strides_[1] = dims_[0];
+  strides_[2] = std::int64_t(dims_[0]) * dims_[1];
+  const std::size_t cells = std::size_t(strides_[2]) * dims_[2];
+  log_odds_.assign(cells, 0.0f);
+  class_.assign(cells, band.Classify(0.5));
+  model.ForEachLeaf(padded, [&](const KeyBox& extent, float log_odds) {
+    const VoxelClass voxel_class = band.Classify(octomap::probability(log_odds));
+    for (int z = extent.min[2]; z <= extent.max[2]; ++z) {
+      for (int y = extent.min[1]; y <= extent.max[1]; ++y) {
+        VoxelKey key(extent.min[0], static_cast<octomap::key_type>(y),
+                     static_cast<octomap::key_type>(z));
+        std::uint32_t index = Index(key);
+        for (int x = extent.min[0]; x <= extent.max[0]; ++x, ++index) {
+          log_odds_[index] = log_odds;
+          class_[index] = voxel_class;
+        }
+      }
+    }
+  });
+}
+
+bool WorkspaceGrid::ContainsKey(const VoxelKey& key) const {
+  for (int axis = 0; axis < 3; ++axis) {
+    const int offset = int(key[axis]) - int(origin_key_[axis]);
+    if (offset < 0 || offset >= dims_[axis]) return false;
+  }
+  return true;
+}
+
+std::uint32_t WorkspaceGrid::Index(const VoxelKey& key) const {
+  return static_cast<std::uint32_t>((key[0] - origin_key_[0]) * strides_[0] +
+                                    (key[1] - origin_key_[1]) * strides_[1] +
+                                    (key[2] - origin_key_[2]) * strides_[2]);
+}
+
+VoxelKey WorkspaceGrid::KeyAt(std::uint32_t index) const {
+  const std::int64_t x = index % dims_[0];
+  const std::int64_t y = (index / strides_[1]) % dims_[1];
+  const std::int64_t z = index / strides_[2];
+  return VoxelKey(static_cast<octomap::key_type>(origin_key_[0] + x),
+                  static_cast<octomap::key_type>(origin_key_[1] + y),
+                  static_cast<octomap::key_type>(origin_key_[2] + z));
+}
+
+bool WorkspaceGrid::InWorkspace(std::uint32_t index) const {
+  const std::int64_t coords[3] = {index % dims_[0], (index / strides_[1]) % dims_[1],
+                                  index / strides_[2]};
+  for (int axis = 0; axis < 3; ++axis) {
+    if (coords[axis] == 0 || coords[axis] == dims_[axis] - 1) return false;
+  }
+  return true;
+}
+
+double WorkspaceGrid::Probability(std::uint32_t index) const {
+  return octomap::probability(log_odds_[index]);
+}
+
+namespace {
+
+// Neighbour classes of an inner cell; the ring guarantees they exist.
+auto GridNeighbourClass(const WorkspaceGrid& grid, std::uint32_t index) {
+  return [&grid, index](int face) {
+    std::int64_t offset = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      offset += internal::kFaceOffsets[face][axis] * grid.Stride(axis);
+    }
+    return grid.Class(static_cast<std::uint32_t>(std::int64_t(index) + offset));
+  };
+}
+
+}  // namespace
+
+bool WorkspaceGrid::IsVisibleUnknown(std::uint32_t index) const {
+  return InWorkspace(index) &&
+         internal::IsVisibleUnknown(class_[index], GridNeighbourClass(*this, index));
+}
+
+bool WorkspaceGrid::IsFrontierUnknown(std::uint32_t index) const {
+  return InWorkspace(index) &&
+         internal::IsFrontierUnknown(class_[index], GridNeighbourClass(*this, index));
+}
+
+std::optional<Vec3> WorkspaceGrid::Normal(std::uint32_t index) const {
+  if (!InWorkspace(index)) return std::nullopt;
+  return internal::FreeSpaceNormal(class_[index], GridNeighbourClass(*this, index));
+}
+
+std::vector<std::uint32_t> WorkspaceGrid::WorkspaceIndices() const {
+  std::vector<std::uint32_t> indices;
+  indices.reserve(std::size_t(dims_[0] - 2) * (dims_[1] - 2) * (dims_[2] - 2));
+  for (int z = 1; z < dims_[2] - 1; ++z) {
+    for (int y = 1; y < dims_[1] - 1; ++y) {
+      for (int x = 1; x < dims_[0] - 1; ++x) {
+        indices.push_back(static_cast<std::uint32_t>(x + y * strides_[1] + z * strides_[2]));
+      }
+    }
+  }
+  return indices;
+}
+
+}  // namespace vantage

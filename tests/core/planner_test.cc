@@ -1,0 +1,217 @@
+#include "vantage/planner.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "scenes.h"
+
+namespace vantage {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A sphere of radius 0.15 m at the origin, scanned once from +x, at 2 cm.
+class PlannerTest : public ::testing::Test {
+ protected:
+  PlannerTest()
+      : model_(test::MakeModel(0.02, Box{Vec3(-0.3, -0.3, -0.3), Vec3(0.3, 0.3, 0.3)})),
+        sensor_(SensorConfig{32, 24, 58, 45, 0.1, 3.0}),
+        pool_(2),
+        planner_(pool_) {
+    const Scan scan = test::ScanSphere(sensor_, first_view_, Vec3::Zero(), 0.15);
+    EXPECT_TRUE(model_.Integrate(scan.points, scan.origin, 3.0).ok());
+    request_.synthesis_params = {{"count", "24"}, {"radius", "1.0"}};
+  }
+
+  PlanResult Plan(const PlanRequest& request) const {
+    return planner_.Plan(model_, sensor_, robot_, request).value();
+  }
+
+  Pose first_view_ = LookAt(Vec3(1, 0, 0), Vec3::Zero());
+  PartialModel model_;
+  Sensor sensor_;
+  FreeFlyer robot_;
+  ThreadPool pool_;
+  Planner planner_;
+  PlanRequest request_;
+};
+
+TEST_F(PlannerTest, RanksByUtilityAndTheBestViewFacesTheUnseenSide) {
+  const PlanResult result = Plan(request_);
+  EXPECT_EQ(result.candidates, 24u);
+  EXPECT_EQ(result.feasible, 24u);
+  ASSERT_EQ(result.views.size(), 10u);
+  for (std::size_t i = 1; i < result.views.size(); ++i) {
+    EXPECT_GE(result.views[i - 1].utility, result.views[i].utility);
+  }
+  const ScoredView& best = result.views.front();
+  EXPECT_GT(best.score, 0);
+  const Vec3 position = best.view.sensor_pose.translation();
+  EXPECT_GT(best.view.sensor_pose.linear().col(2).dot(-position.normalized()), 0.999);
+  EXPECT_LT(position.x(), 0);  // the far side, which the first scan could not see
+  EXPECT_GT(best.stats.unknown, 0u);
+  EXPECT_EQ(best.stats.rays, 32u * 24u);
+  EXPECT_GT(result.voxel_visits, 0u);
+  // The robot state reproduces the pose.
+  EXPECT_TRUE(robot_.SensorPose(best.view.state).isApprox(best.view.sensor_pose, 1e-9));
+}
+
+TEST_F(PlannerTest, ResultsAreIdenticalWhateverTheThreadCount) {
+  for (const char* metric : {"fig", "occlusion_aware", "proximity_count"}) {
+    PlanRequest request = request_;
+    request.metric = metric;
+    request.top_k = 24;
+    ThreadPool one(1), four(4);
+    const PlanResult a = Planner(one).Plan(model_, sensor_, robot_, request).value();
+    const PlanResult b = Planner(four).Plan(model_, sensor_, robot_, request).value();
+    ASSERT_EQ(a.views.size(), b.views.size());
+    for (std::size_t i = 0; i < a.views.size(); ++i) {
+      EXPECT_EQ(a.views[i].candidate_index, b.views[i].candidate_index) << metric;
+      EXPECT_EQ(a.views[i].score, b.views[i].score) << metric;
+    }
+  }
+}
+
+TEST_F(PlannerTest, TiesBreakByCandidateOrder) {
+  PlanRequest request = request_;
+  request.metric = "rsv";
+  request.min_overlap = 1.0;  // every view is rejected: all score 0
+  request.top_k = 24;
+  const PlanResult result = Plan(request);
+  ASSERT_EQ(result.views.size(), 24u);
+  for (std::size_t i = 0; i < result.views.size(); ++i) {
+    EXPECT_EQ(result.views[i].candidate_index, i);
+    EXPECT_TRUE(result.views[i].overlap_rejected);
+    EXPECT_EQ(result.views[i].score, 0);
+  }
+}
+
+TEST_F(PlannerTest, MotionCostFavoursNearbyViews) {
+  PlanRequest request = request_;
+  request.current_state = robot_.StateForSensorPose(first_view_);
+  request.motion_cost_weight = 1e6;
+  const PlanResult result = Plan(request);
+  // The nearest candidate to the current pose wins however little it sees.
+  double nearest = 1e9;
+  const std::vector<Pose> all =
+      MakeSynthesisMethod("view_sphere", request.synthesis_params)
+          .value()
+          ->Generate({model_, WorkspaceGrid(model_), sensor_, robot_, Vec3::Zero()}, {})
+          .value();
+  for (const Pose& pose : all) {
+    nearest = std::min(nearest,
+                       robot_.MotionCost(*request.current_state, *robot_.StateForSensorPose(pose)));
+  }
+  EXPECT_NEAR(result.views.front().motion_cost, nearest, 1e-12);
+  EXPECT_DOUBLE_EQ(result.views.front().utility,
+                   result.views.front().score - 1e6 * result.views.front().motion_cost);
+}
+
+TEST_F(PlannerTest, InfeasibleViewsAreFilteredOut) {
+  FreeFlyerConfig config;
+  config.position_limits = Box{Vec3(0, -3, -3), Vec3(3, 3, 3)};  // x >= 0 only
+  const FreeFlyer robot(config);
+  const PlanResult limited = planner_.Plan(model_, sensor_, robot, request_).value();
+  EXPECT_LT(limited.feasible, limited.candidates);
+  for (const ScoredView& view : limited.views) {
+    EXPECT_GE(view.view.sensor_pose.translation().x(), 0);
+  }
+  // Views inside the unknown interior of the workspace are not feasible either.
+  PlanRequest inside = request_;
+  inside.synthesis_params["radius"] = "0.05";
+  const PlanResult none = Plan(inside);
+  EXPECT_EQ(none.feasible, 0u);
+  EXPECT_TRUE(none.views.empty());
+}
+
+TEST_F(PlannerTest, EvaluateScoresGivenViewsLikePlanDoes) {
+  PlanRequest request = request_;
+  request.top_k = 3;
+  const PlanResult plan = Plan(request);
+  std::vector<Pose> poses;
+  for (const ScoredView& view : plan.views) poses.push_back(view.view.sensor_pose);
+  poses.push_back(LookAt(Vec3(0.01, 0, 0), Vec3(1, 0, 0)));  // inside the unknown interior
+  const Planner::Evaluation evaluation =
+      planner_.Evaluate(model_, sensor_, robot_, poses, "fig", {}, EngineKind::kReference).value();
+  ASSERT_EQ(evaluation.views.size(), 4u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(evaluation.views[i].score, plan.views[i].score);
+    EXPECT_TRUE(evaluation.feasible[i]);
+  }
+  EXPECT_FALSE(evaluation.feasible[3]);
+}
+
+TEST_F(PlannerTest, PlanningBeforeAnyScanIsAFailedPrecondition) {
+  const PartialModel empty =
+      test::MakeModel(0.02, Box{Vec3(-0.3, -0.3, -0.3), Vec3(0.3, 0.3, 0.3)});
+  const Status status = planner_.Plan(empty, sensor_, robot_, request_).status();
+  EXPECT_EQ(status.code(), StatusCode::kFailedPrecondition);
+  EXPECT_THAT(status.message(), HasSubstr("scan"));
+}
+
+TEST_F(PlannerTest, BadRequestsNameTheField) {
+  const auto expect_invalid = [&](const PlanRequest& request, const std::string& text) {
+    const Status status = planner_.Plan(model_, sensor_, robot_, request).status();
+    EXPECT_EQ(status.code(), StatusCode::kInvalidArgument) << text;
+    EXPECT_THAT(status.message(), HasSubstr(text));
+  };
+  PlanRequest request = request_;
+  request.top_k = 0;
+  expect_invalid(request, "top_k");
+  request = request_;
+  request.min_overlap = 1.5;
+  expect_invalid(request, "min_overlap");
+  request = request_;
+  request.motion_cost_weight = -1;
+  expect_invalid(request, "motion_cost_weight");
+  request = request_;
+  request.motion_cost_weight = 1;
+  expect_invalid(request, "needs current_state");
+  request = request_;
+  request.current_state = RobotState{0, 0, 0};
+  expect_invalid(request, "current_state");
+  request = request_;
+  request.metric = "nope";
+  expect_invalid(request, "unknown metric 'nope'");
+  request = request_;
+  request.synthesis_params["count"] = "-3";
+  expect_invalid(request, "'count'");
+  request = request_;
+  request.engine = EngineKind::kFast;
+  expect_invalid(request, "fast");
+}
+
+TEST_F(PlannerTest, StopCheckCancelsOrTimesOut) {
+  Status status =
+      planner_.Plan(model_, sensor_, robot_, request_, [] { return Status::Cancelled("client"); })
+          .status();
+  EXPECT_EQ(status.code(), StatusCode::kCancelled);
+  // Stopping half way through the evaluation.
+  std::atomic<int> polls{0};
+  status =
+      planner_
+          .Plan(model_, sensor_, robot_, request_,
+                [&] { return ++polls > 10 ? Status::DeadlineExceeded("deadline") : Status::Ok(); })
+          .status();
+  EXPECT_EQ(status.code(), StatusCode::kDeadlineExceeded);
+}
+
+TEST(FeasibleView, OriginMustNotBeInOccupiedOrUnknownWorkspace) {
+  PartialModel model = test::MakeModel(0.1, Box{Vec3(-1, -1, -1), Vec3(1, 1, 1)});
+  const FreeFlyer robot;
+  const auto view_at = [&](const Vec3& p) {
+    const Pose pose = LookAt(p, p + Vec3::UnitX());
+    return View{pose, *robot.StateForSensorPose(pose)};
+  };
+  ASSERT_TRUE(model.SetProbability(test::KeyAt(model, Vec3(0.05, 0.05, 0.05)), 0.2).ok());
+  ASSERT_TRUE(model.SetProbability(test::KeyAt(model, Vec3(0.15, 0.05, 0.05)), 0.9).ok());
+  ASSERT_TRUE(model.SetProbability(test::KeyAt(model, Vec3(2.05, 0.05, 0.05)), 0.9).ok());
+  EXPECT_TRUE(IsFeasibleView(model, robot, view_at(Vec3(0.05, 0.05, 0.05))));   // free
+  EXPECT_FALSE(IsFeasibleView(model, robot, view_at(Vec3(0.15, 0.05, 0.05))));  // occupied
+  EXPECT_FALSE(IsFeasibleView(model, robot, view_at(Vec3(0.55, 0.05, 0.05))));  // unknown, inside
+  EXPECT_TRUE(IsFeasibleView(model, robot, view_at(Vec3(1.55, 0.05, 0.05))));   // outside box
+  EXPECT_FALSE(IsFeasibleView(model, robot, view_at(Vec3(2.05, 0.05, 0.05))));  // occupied out
+}
+
+}  // namespace
+}  // namespace vantage
