@@ -1,0 +1,12 @@
+add_executable(vantage_server_tests
+  service_test.cc
+  session_store_test.cc
+  server_process_test.cc
+)
+target_link_libraries(vantage_server_tests PRIVATE vantage::server GTest::gtest GTest::gtest_main)
+target_include_directories(vantage_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/core)
+target_compile_definitions(vantage_server_tests PRIVATE
+  VANTAGE_SERVER_BINARY="$<TARGET_FILE:vantage-server>")
+add_dependencies(vantage_server_tests vantage-server)
+vantage_target_options(vantage_server_tests)
+gtest_discover_tests(vantage_server_tests DISCOVERY_TIMEOUT 60)

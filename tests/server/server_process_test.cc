@@ -1,0 +1,156 @@
+// The real vantage-server binary over loopback TCP: start-up, flags and config file, graceful
+// shutdown on SIGTERM.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#include "service_helpers.h"
+
+namespace vantage::server {
+namespace {
+
+// A child vantage-server whose stdout's first line gives the port.
+class ServerProcess {
+ public:
+  explicit ServerProcess(std::vector<std::string> args) {
+    int out[2], err[2];
+    EXPECT_EQ(pipe(out), 0);
+    EXPECT_EQ(pipe(err), 0);
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(out[1], STDOUT_FILENO);
+      dup2(err[1], STDERR_FILENO);
+      close(out[0]);
+      close(err[0]);
+      std::vector<char*> argv;
+      std::string binary = VANTAGE_SERVER_BINARY;
+      argv.push_back(binary.data());
+      for (std::string& arg : args) argv.push_back(arg.data());
+      argv.push_back(nullptr);
+      execv(binary.c_str(), argv.data());
+      _exit(127);
+    }
+    close(out[1]);
+    close(err[1]);
+    stdout_ = fdopen(out[0], "r");
+    stderr_fd_ = err[0];
+    char line[256] = {0};
+    if (fgets(line, sizeof(line), stdout_) != nullptr) first_line_ = line;
+    const auto colon = first_line_.rfind(':');
+    if (colon != std::string::npos) port_ = std::atoi(first_line_.c_str() + colon + 1);
+  }
+  ~ServerProcess() {
+    if (pid_ > 0 && !exited_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (stdout_) fclose(stdout_);
+    close(stderr_fd_);
+  }
+
+  int port() const { return port_; }
+  const std::string& first_line() const { return first_line_; }
+  // Sends a signal and waits for the exit; returns the exit code (-1 if killed by a signal).
+  int StopWith(int signal_number) {
+    kill(pid_, signal_number);
+    return Wait();
+  }
+  int Wait() {
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    exited_ = true;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string Stderr() {
+    std::string text;
+    char buffer[4096];
+    ssize_t n;
+    while ((n = read(stderr_fd_, buffer, sizeof(buffer))) > 0) text.append(buffer, std::size_t(n));
+    return text;
+  }
+  std::unique_ptr<v1::ViewPlanner::Stub> Stub() const {
+    return v1::ViewPlanner::NewStub(grpc::CreateChannel("127.0.0.1:" + std::to_string(port_),
+                                                        grpc::InsecureChannelCredentials()));
+  }
+
+ private:
+  pid_t pid_ = -1;
+  FILE* stdout_ = nullptr;
+  int stderr_fd_ = -1;
+  std::string first_line_;
+  int port_ = 0;
+  bool exited_ = false;
+};
+
+TEST(ServerProcess, ServesOverTcpAndStopsGracefullyOnSigterm) {
+  ServerProcess server({"--listen", "127.0.0.1:0", "--threads", "2", "--grace-period", "5"});
+  ASSERT_GT(server.port(), 0) << server.first_line();
+  auto stub = server.Stub();
+  grpc::ClientContext create_context;
+  v1::CreateSessionRequest create;
+  *create.mutable_config() = test::SmallConfig();
+  v1::Session session;
+  ASSERT_TRUE(stub->CreateSession(&create_context, create, &session).ok());
+  grpc::ClientContext scan_context;
+  v1::IntegrateScanResponse scanned;
+  ASSERT_TRUE(stub->IntegrateScan(&scan_context,
+                                  test::SphereScan(session.session_id(), Vec3(1, 0, 0)), &scanned)
+                  .ok());
+
+  // A plan in flight when SIGTERM arrives still completes within the grace period.
+  v1::PlanViewsRequest plan;
+  plan.set_session_id(session.session_id());
+  (*plan.mutable_synthesis()->mutable_params())["count"] = "400";
+  grpc::Status plan_status;
+  v1::PlanViewsResponse planned;
+  std::thread caller([&] {
+    grpc::ClientContext context;
+    plan_status = stub->PlanViews(&context, plan, &planned);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(server.StopWith(SIGTERM), 0);
+  caller.join();
+  EXPECT_TRUE(plan_status.ok()) << plan_status.error_message();
+  EXPECT_EQ(planned.views_size(), 10);
+  const std::string log = server.Stderr();
+  EXPECT_THAT(log, ::testing::HasSubstr("rpc=CreateSession session=" + session.session_id()));
+  EXPECT_THAT(log, ::testing::HasSubstr("rpc=PlanViews"));
+  EXPECT_THAT(log, ::testing::HasSubstr("received Terminated"));
+  EXPECT_THAT(log, ::testing::HasSubstr("stopped"));
+}
+
+TEST(ServerProcess, ReadsAYamlConfigAndFlagsWin) {
+  const std::string path = ::testing::TempDir() + "/vantage_server_test.yaml";
+  std::ofstream(path) << "listen: 127.0.0.1:1\nmax_sessions: 1\nlog-level: debug\n";
+  ServerProcess server({"--config", path, "--listen", "127.0.0.1:0"});
+  ASSERT_GT(server.port(), 1) << server.first_line();
+  auto stub = server.Stub();
+  for (int i = 0; i < 2; ++i) {
+    grpc::ClientContext context;
+    v1::Session session;
+    const grpc::Status status = stub->CreateSession(&context, {}, &session);
+    EXPECT_EQ(status.error_code(),
+              i == 0 ? grpc::StatusCode::OK : grpc::StatusCode::RESOURCE_EXHAUSTED);
+  }
+  EXPECT_EQ(server.StopWith(SIGINT), 0);
+}
+
+TEST(ServerProcess, BadOptionsExitWithAMessage) {
+  const std::string path = ::testing::TempDir() + "/vantage_server_bad.yaml";
+  std::ofstream(path) << "listen: 127.0.0.1:0\nmax_sesions: 3\n";
+  ServerProcess bad_file({"--config", path});
+  EXPECT_EQ(bad_file.Wait(), 2);
+  EXPECT_THAT(bad_file.Stderr(), ::testing::HasSubstr("unknown key 'max-sesions'"));
+  ServerProcess bad_flag({"--log-level", "loud"});
+  EXPECT_EQ(bad_flag.Wait(), 2);
+  EXPECT_THAT(bad_flag.Stderr(), ::testing::HasSubstr("log-level"));
+}
+
+}  // namespace
+}  // namespace vantage::server
