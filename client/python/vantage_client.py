@@ -1,0 +1,176 @@
+"""A small Python client for the Vantage next-best-view planner.
+
+Stubs come from planner.proto at build time (<build>/python); put that folder and this one on
+PYTHONPATH. Use Debian's /usr/bin/python3, which has grpcio and protobuf.
+"""
+
+import math
+import struct
+
+import grpc
+
+from vantage.v1 import planner_pb2 as pb
+from vantage.v1 import planner_pb2_grpc as pb_grpc
+
+__all__ = ["VantageClient", "pb", "pack_points", "unpack_points", "look_at", "pose"]
+
+
+def pack_points(points):
+    """(x, y, z) triples -> packed little-endian float32 bytes, as IntegrateScan takes them."""
+    flat = [c for p in points for c in p]
+    return struct.pack("<%df" % len(flat), *flat)
+
+
+def unpack_points(data):
+    values = struct.unpack("<%df" % (len(data) // 4), data)
+    return [values[i:i + 3] for i in range(0, len(values), 3)]
+
+
+def _normalize(v):
+    n = math.sqrt(sum(c * c for c in v))
+    return tuple(c / n for c in v)
+
+
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _quaternion_from_columns(x, y, z):
+    """Unit quaternion (w, x, y, z) of the rotation whose columns are x, y, z."""
+    m = ((x[0], y[0], z[0]), (x[1], y[1], z[1]), (x[2], y[2], z[2]))
+    trace = m[0][0] + m[1][1] + m[2][2]
+    if trace > 0:
+        s = 2.0 * math.sqrt(trace + 1.0)
+        q = (0.25 * s, (m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s)
+    elif m[0][0] > m[1][1] and m[0][0] > m[2][2]:
+        s = 2.0 * math.sqrt(1.0 + m[0][0] - m[1][1] - m[2][2])
+        q = ((m[2][1] - m[1][2]) / s, 0.25 * s, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s)
+    elif m[1][1] > m[2][2]:
+        s = 2.0 * math.sqrt(1.0 + m[1][1] - m[0][0] - m[2][2])
+        q = ((m[0][2] - m[2][0]) / s, (m[0][1] + m[1][0]) / s, 0.25 * s, (m[1][2] + m[2][1]) / s)
+    else:
+        s = 2.0 * math.sqrt(1.0 + m[2][2] - m[0][0] - m[1][1])
+        q = ((m[1][0] - m[0][1]) / s, (m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, 0.25 * s)
+    return _normalize(q)
+
+
+def look_at(eye, target):
+    """A sensor pose (position, (w, x, y, z)) at eye whose optical axis (z) points at target,
+    image right (x) horizontal and image down (y) toward world -z."""
+    z = _normalize(tuple(t - e for t, e in zip(target, eye)))
+    up = (0.0, 0.0, 1.0) if abs(z[2]) < 1 - 1e-9 else (0.0, 1.0, 0.0)
+    x = _normalize(_cross(z, up))
+    y = _cross(z, x)
+    return tuple(eye), _quaternion_from_columns(x, y, z)
+
+
+def rotate(q, v):
+    """Rotates v by the unit quaternion q = (w, x, y, z)."""
+    w, qx, qy, qz = q
+    u = (qx, qy, qz)
+    t = tuple(2.0 * c for c in _cross(u, v))
+    c = _cross(u, t)
+    return tuple(v[i] + w * t[i] + c[i] for i in range(3))
+
+
+def pose(position, orientation):
+    """A planner_pb2.Pose from a position and a (w, x, y, z) quaternion."""
+    return pb.Pose(position=pb.Vec3(x=position[0], y=position[1], z=position[2]),
+                   orientation=pb.Quaternion(w=orientation[0], x=orientation[1],
+                                             y=orientation[2], z=orientation[3]))
+
+
+class VantageClient:
+    """One connection to a vantage-server. Every call of a session sends the x-session-id
+    metadata, so a proxy in front of several replicas can keep a session on one of them."""
+
+    def __init__(self, target="127.0.0.1:50051", timeout=60.0):
+        self.channel = grpc.insecure_channel(target)
+        self.stub = pb_grpc.ViewPlannerStub(self.channel)
+        self.timeout = timeout
+
+    def close(self):
+        self.channel.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    @staticmethod
+    def _meta(session_id):
+        return (("x-session-id", session_id),)
+
+    def create_session(self, config=None):
+        """Returns the new session (a planner_pb2.Session); config is a planner_pb2.SessionConfig."""
+        return self.stub.CreateSession(pb.CreateSessionRequest(config=config or pb.SessionConfig()),
+                                       timeout=self.timeout)
+
+    def get_session(self, session_id):
+        return self.stub.GetSession(pb.GetSessionRequest(session_id=session_id),
+                                    timeout=self.timeout, metadata=self._meta(session_id))
+
+    def list_sessions(self):
+        return self.stub.ListSessions(pb.ListSessionsRequest(), timeout=self.timeout).sessions
+
+    def delete_session(self, session_id):
+        self.stub.DeleteSession(pb.DeleteSessionRequest(session_id=session_id),
+                                timeout=self.timeout, metadata=self._meta(session_id))
+
+    def integrate_scan(self, session_id, points, sensor_pose=None, robot_pose=None,
+                       frame=pb.FRAME_SENSOR, max_range=None):
+        """points: (x, y, z) triples (or packed bytes); poses as (position, (w, x, y, z))."""
+        request = pb.IntegrateScanRequest(
+            session_id=session_id,
+            points=points if isinstance(points, (bytes, bytearray)) else pack_points(points),
+            frame=frame)
+        if sensor_pose is not None:
+            request.sensor_pose.CopyFrom(pose(*sensor_pose))
+        if robot_pose is not None:
+            request.robot_pose.CopyFrom(pose(*robot_pose))
+        if max_range is not None:
+            request.max_range = max_range
+        return self.stub.IntegrateScan(request, timeout=self.timeout,
+                                       metadata=self._meta(session_id))
+
+    def plan_views(self, session_id, synthesis="view_sphere", synthesis_params=None,
+                   metric="fig", metric_params=None, top_k=10, **fields):
+        """Returns the planner_pb2.PlanViewsResponse; extra fields (min_overlap, stop_criteria,
+        ...) go into the request as they are."""
+        request = pb.PlanViewsRequest(
+            session_id=session_id,
+            synthesis=pb.Strategy(name=synthesis, params={k: str(v) for k, v in
+                                                          (synthesis_params or {}).items()}),
+            metric=pb.Strategy(name=metric, params={k: str(v) for k, v in
+                                                    (metric_params or {}).items()}),
+            top_k=top_k, **fields)
+        return self.stub.PlanViews(request, timeout=self.timeout, metadata=self._meta(session_id))
+
+    def evaluate_views(self, session_id, sensor_poses, metric="fig", metric_params=None):
+        request = pb.EvaluateViewsRequest(
+            session_id=session_id, sensor_poses=[pose(*p) for p in sensor_poses],
+            metric=pb.Strategy(name=metric, params={k: str(v) for k, v in
+                                                    (metric_params or {}).items()}))
+        return self.stub.EvaluateViews(request, timeout=self.timeout,
+                                       metadata=self._meta(session_id)).views
+
+    def list_methods(self):
+        return self.stub.ListMethods(pb.ListMethodsRequest(), timeout=self.timeout)
+
+    def export_model(self, session_id, model_format=pb.MODEL_FORMAT_BT):
+        """The model as OctoMap file bytes (.bt by default)."""
+        chunks = self.stub.ExportModel(
+            pb.ExportModelRequest(session_id=session_id, format=model_format),
+            timeout=self.timeout, metadata=self._meta(session_id))
+        return b"".join(chunk.data for chunk in chunks)
+
+    def get_voxels(self, session_id, classes=(pb.VOXEL_CLASS_OCCUPIED,)):
+        """[(center, probability, class)] of the workspace voxels of the given classes."""
+        voxels = []
+        for batch in self.stub.GetVoxels(
+                pb.GetVoxelsRequest(session_id=session_id, classes=list(classes)),
+                timeout=self.timeout, metadata=self._meta(session_id)):
+            centers = unpack_points(batch.centers)
+            voxels.extend(zip(centers, batch.probabilities, batch.classes))
+        return voxels

@@ -1,0 +1,105 @@
+"""The Python client against a real vantage-server on loopback: the example, health checking,
+reflection, and the errors a Python caller sees."""
+
+import contextlib
+import io
+import os
+import subprocess
+import unittest
+
+import grpc
+
+import example
+from vantage_client import VantageClient, look_at, pb
+
+
+class ServerTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.server = subprocess.Popen(
+            [os.environ["VANTAGE_SERVER"], "--listen", "127.0.0.1:0", "--threads", "2"],
+            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+        line = cls.server.stdout.readline()
+        assert "listening on" in line, line
+        cls.address = line.strip().rsplit(" ", 1)[-1]
+        cls.channel = grpc.insecure_channel(cls.address)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.channel.close()
+        cls.server.terminate()
+        assert cls.server.wait(timeout=30) == 0
+
+    def test_example_prints_ranked_views(self):
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            self.assertEqual(example.main(["--server", self.address, "--top-k", "4"]), 0)
+        lines = out.getvalue().splitlines()
+        views = [line for line in lines if line.startswith("view ")]
+        self.assertEqual(len(views), 4, out.getvalue())
+        scores = [float(line.split("score ")[1].split()[0]) for line in views]
+        self.assertEqual(scores, sorted(scores, reverse=True))
+        self.assertGreater(scores[0], 0)
+        # The first scan came from +x; the best view looks at the other side.
+        best_x = float(views[0].split("at (")[1].split(",")[0])
+        self.assertLess(best_x, 0)
+        self.assertIn("server offers 3 synthesis methods and 10 metrics", lines[0])
+
+    def test_health_is_serving(self):
+        # grpc.health.v1.Health/Check with an empty request; SERVING is field 1 = 1.
+        check = self.channel.unary_unary("/grpc.health.v1.Health/Check")
+        self.assertEqual(check(b"", timeout=10), b"\x08\x01")
+
+    def test_reflection_lists_the_service(self):
+        # ServerReflectionRequest{list_services: ""} is field 7, an empty string.
+        info = self.channel.stream_stream(
+            "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo")
+        responses = list(info(iter([b"\x3a\x00"]), timeout=10))
+        self.assertEqual(len(responses), 1)
+        self.assertIn(b"vantage.v1.ViewPlanner", responses[0])
+
+    def test_errors_name_the_field(self):
+        with VantageClient(self.address) as client:
+            sid = client.create_session().session_id
+            pose = look_at((1.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+            with self.assertRaises(grpc.RpcError) as raised:
+                client.integrate_scan(sid, [(0.0, 0.0, 1.0), (float("nan"), 0.0, 1.0)],
+                                      sensor_pose=pose)
+            self.assertEqual(raised.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
+            self.assertIn("points[1]", raised.exception.details())
+            with self.assertRaises(grpc.RpcError) as raised:
+                client.integrate_scan(sid, b"\x00" * 13, sensor_pose=pose)
+            self.assertIn("multiple of 12", raised.exception.details())
+            with self.assertRaises(grpc.RpcError) as raised:
+                client.plan_views(sid)
+            self.assertEqual(raised.exception.code(), grpc.StatusCode.FAILED_PRECONDITION)
+            with self.assertRaises(grpc.RpcError) as raised:
+                client.plan_views("f" * 32)
+            self.assertEqual(raised.exception.code(), grpc.StatusCode.NOT_FOUND)
+            client.integrate_scan(sid, [(0.0, 0.0, 1.0)], sensor_pose=pose)
+            with self.assertRaises(grpc.RpcError) as raised:
+                client.plan_views(sid, metric="best")
+            self.assertEqual(raised.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
+            self.assertIn("available: average_entropy", raised.exception.details())
+            client.delete_session(sid)
+
+    def test_export_and_voxels(self):
+        with VantageClient(self.address) as client:
+            config = pb.SessionConfig()
+            config.model.resolution = 0.02
+            sid = client.create_session(config).session_id
+            client.integrate_scan(sid, [(0.0, 0.0, 0.9), (0.0, 0.02, 0.9)],
+                                  sensor_pose=look_at((1.0, 0.0, 0.0), (0.0, 0.0, 0.0)))
+            data = client.export_model(sid)
+            self.assertTrue(data.startswith(b"# Octomap OcTree binary file"))
+            voxels = client.get_voxels(sid)
+            self.assertEqual(len(voxels), client.get_session(sid).stats.occupied)
+            for centre, probability, voxel_class in voxels:
+                self.assertAlmostEqual(centre[0], 0.1, delta=0.02)
+                self.assertGreater(probability, 0.55)
+                self.assertEqual(voxel_class, pb.VOXEL_CLASS_OCCUPIED)
+            client.delete_session(sid)
+
+
+if __name__ == "__main__":
+    unittest.main()
