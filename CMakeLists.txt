@@ -28,6 +28,12 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(core)
 
+if(VANTAGE_BUILD_CLIENT OR VANTAGE_BUILD_BENCH)
+  find_package(assimp 5 REQUIRED)
+  find_package(embree 3 REQUIRED)
+  add_subdirectory(sim)
+endif()
+
 if(VANTAGE_BUILD_SERVER OR VANTAGE_BUILD_CLIENT)
   find_package(Protobuf 3.21 REQUIRED)
   find_package(gRPC 1.51 CONFIG REQUIRED)

@@ -1,0 +1,198 @@
+// vantage-sim: a simulated free-flyer sensor reconstructs a mesh through the planner.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <sstream>
+
+#include "compare.h"
+#include "reconstruction.h"
+#include "vantage/registry.h"
+#include "vantage/sim/objects.h"
+
+namespace {
+
+using namespace vantage;
+using namespace vantage::sim_client;
+
+std::vector<std::string> Split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::stringstream stream(text);
+  std::string part;
+  while (std::getline(stream, part, separator)) {
+    if (!part.empty()) parts.push_back(part);
+  }
+  return parts;
+}
+
+bool Declares(const std::vector<ParamSpec>& specs, const std::string& key) {
+  for (const ParamSpec& spec : specs) {
+    if (spec.name == key) return true;
+  }
+  return false;
+}
+
+template <typename Info>
+const std::vector<ParamSpec>* SpecsOf(const std::vector<Info>& infos, const std::string& name) {
+  for (const Info& info : infos) {
+    if (info.name == name) return &info.params;
+  }
+  return nullptr;
+}
+
+// k=v,... into the synthesis or the metric parameters: "synthesis.k" and "metric.k" say which;
+// a bare key goes to whichever declares it.
+Status RouteParams(const std::string& text, SimConfig* config) {
+  static const std::vector<ParamSpec> none;
+  const auto* synthesis = SpecsOf(RegisteredSynthesisMethods(), config->synthesis);
+  const auto* metric = SpecsOf(RegisteredMetrics(), config->metric);
+  for (const std::string& pair : Split(text, ',')) {
+    const auto equals = pair.find('=');
+    if (equals == std::string::npos) {
+      return Status::InvalidArgument("--params: '" + pair + "' is not key=value");
+    }
+    std::string key = pair.substr(0, equals);
+    const std::string value = pair.substr(equals + 1);
+    if (key.rfind("synthesis.", 0) == 0) {
+      config->synthesis_params[key.substr(10)] = value;
+    } else if (key.rfind("metric.", 0) == 0) {
+      config->metric_params[key.substr(7)] = value;
+    } else if (Declares(synthesis ? *synthesis : none, key)) {
+      config->synthesis_params[key] = value;
+    } else if (Declares(metric ? *metric : none, key)) {
+      config->metric_params[key] = value;
+    } else {
+      return Status::InvalidArgument("--params: neither synthesis '" + config->synthesis +
+                                     "' nor metric '" + config->metric + "' takes '" + key + "'");
+    }
+  }
+  return Status::Ok();
+}
+
+void AddCommonOptions(CLI::App& app, SimConfig& config, std::string& sensor, std::string& engine) {
+  app.add_option("--size", config.size, "longest side of the object (m)")->capture_default_str();
+  app.add_option("--synthesis", config.synthesis, "synthesis method")->capture_default_str();
+  app.add_option("--max-views", config.max_views, "views at most, the first included")
+      ->capture_default_str();
+  app.add_option("--seed", config.seed, "seed of noise, random views and surface samples")
+      ->capture_default_str();
+  app.add_option("--resolution", config.resolution, "voxel edge (m)")->capture_default_str();
+  app.add_option("--sensor", sensor, "rays, WxH")->capture_default_str();
+  app.add_option("--fov", config.horizontal_fov_deg, "horizontal field of view (deg)")
+      ->capture_default_str();
+  app.add_option("--vfov", config.vertical_fov_deg, "vertical field of view (deg)")
+      ->capture_default_str();
+  app.add_option("--min-depth", config.min_depth, "sensor min depth (m)")->capture_default_str();
+  app.add_option("--max-depth", config.max_depth, "sensor max depth (m)")->capture_default_str();
+  app.add_option("--radius", config.view_radius, "view sphere radius (m)")->capture_default_str();
+  app.add_option("--noise", config.noise_stddev, "range noise, standard deviation (m)")
+      ->capture_default_str();
+  app.add_flag("!--keep-misses", config.clear_misses,
+               "do not clear free space along rays without a return");
+  app.add_option("--engine", engine, "reference or fast")->capture_default_str();
+  app.add_option("--samples", config.coverage_samples, "ground-truth surface samples")
+      ->capture_default_str();
+}
+
+Status FinishConfig(const std::string& sensor, const std::string& engine, SimConfig* config) {
+  const std::vector<std::string> size = Split(sensor, 'x');
+  if (size.size() != 2) return Status::InvalidArgument("--sensor must be WxH, got " + sensor);
+  try {
+    config->width = std::stoi(size[0]);
+    config->height = std::stoi(size[1]);
+  } catch (const std::exception&) {
+    return Status::InvalidArgument("--sensor must be WxH, got " + sensor);
+  }
+  StatusOr<EngineKind> kind = EngineKindFromName(engine);
+  if (!kind.ok()) return kind.status();
+  config->engine = *kind;
+  return Status::Ok();
+}
+
+int Fail(const Status& status) {
+  std::cerr << "vantage-sim: " << status.message() << "\n";
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vantage-sim: a simulated sensor reconstructs an object through the planner"};
+  app.require_subcommand(0, 1);
+  SimConfig config;
+  std::string server, params, sensor = "160x120", engine = "reference", out = "vantage-sim-out";
+  bool in_process = false;
+  app.add_option("--server", server, "HOST:PORT of a running vantage-server");
+  app.add_flag("--in-process", in_process, "run the planner in this process instead");
+  app.add_option("--object", config.object,
+                 "bunny, armadillo, dragon, sphere, box, torus, cup, or a mesh file")
+      ->capture_default_str();
+  app.add_option("--metric", config.metric, "metric, or random_views")->capture_default_str();
+  app.add_option("--params", params, "k=v,... for the synthesis method and the metric");
+  app.add_option("--out", out, "folder for summary.json, coverage.csv, coverage.svg, model.bt")
+      ->capture_default_str();
+  app.add_option("--stop-relative", config.min_relative_information,
+                 "stop when the NBV's score falls below this share of the first (0: never)")
+      ->capture_default_str();
+  AddCommonOptions(app, config, sensor, engine);
+
+  CompareConfig compare;
+  std::string objects = "bunny,armadillo,dragon", synthesis = "view_sphere", seeds = "1";
+  std::string metrics;
+  for (const std::string& metric : compare.metrics)
+    metrics += (metrics.empty() ? "" : ",") + metric;
+  CLI::App* compare_app = app.add_subcommand(
+      "compare", "synthesis methods x metrics x objects x seeds, in this process");
+  compare_app->add_option("--objects", objects, "comma-separated")->capture_default_str();
+  compare_app->add_option("--synthesis-methods", synthesis, "comma-separated")
+      ->capture_default_str();
+  compare_app->add_option("--metrics", metrics, "comma-separated (random_views is added)")
+      ->capture_default_str();
+  compare_app->add_option("--seeds", seeds, "comma-separated")->capture_default_str();
+  compare_app->add_option("--out", compare.out_dir, "folder for comparison.md/.csv/.svg")
+      ->capture_default_str();
+  AddCommonOptions(*compare_app, compare.base, sensor, engine);
+
+  CLI11_PARSE(app, argc, argv);
+
+  if (compare_app->parsed()) {
+    if (Status status = FinishConfig(sensor, engine, &compare.base); !status.ok()) {
+      return Fail(status);
+    }
+    compare.objects = Split(objects, ',');
+    compare.synthesis = Split(synthesis, ',');
+    compare.metrics = Split(metrics, ',');
+    compare.seeds.clear();
+    for (const std::string& seed : Split(seeds, ',')) compare.seeds.push_back(std::stoull(seed));
+    StatusOr<std::vector<MethodSummary>> rows = RunComparison(compare, std::cout);
+    if (!rows.ok()) return Fail(rows.status());
+    std::cout << "\n"
+              << MarkdownTable(*rows, compare.base.max_views) << "\nwritten to " << compare.out_dir
+              << "/comparison.md, comparison.csv, comparison_<object>.svg\n";
+    return 0;
+  }
+
+  if (server.empty() == !in_process)
+    return Fail(Status::InvalidArgument("give exactly one of --server HOST:PORT or --in-process"));
+  if (Status status = FinishConfig(sensor, engine, &config); !status.ok()) return Fail(status);
+  if (Status status = RouteParams(params, &config); !status.ok()) return Fail(status);
+  StatusOr<sim::Mesh> mesh = sim::LoadObject(config.object, config.size);
+  if (!mesh.ok()) return Fail(mesh.status());
+  std::unique_ptr<Backend> backend = in_process ? MakeInProcessBackend() : MakeGrpcBackend(server);
+  std::cout << "vantage-sim: " << config.object << " (" << mesh->triangles.size() << " triangles, "
+            << config.size << " m), " << config.synthesis << " + " << config.metric << ", up to "
+            << config.max_views << " views, "
+            << (in_process ? std::string("in process") : "server " + server) << "\n";
+  StatusOr<SimResult> result =
+      RunReconstruction(config, *mesh, *backend, [](const StepRecord& step, const SimConfig& c) {
+        std::cout << ProgressLine(step, c) << "\n" << std::flush;
+      });
+  if (!result.ok()) return Fail(result.status());
+  if (Status status = WriteReports(out, config, *result); !status.ok()) return Fail(status);
+  if (Status status = backend->ExportModel(out + "/model.bt"); !status.ok()) return Fail(status);
+  backend->Close();
+  std::printf(
+      "final coverage %.1f %% after %zu views (%s), %.1f s\nresults in %s: summary.json, "
+      "coverage.csv, coverage.svg, model.bt\n",
+      100.0 * result->steps.back().coverage, result->steps.size(), result->stop_reason.c_str(),
+      result->total_s, out.c_str());
+  return 0;
+}

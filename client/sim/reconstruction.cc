@@ -1,0 +1,259 @@
+#include "reconstruction.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "vantage/sim/coverage.h"
+#include "vantage/sim/range_simulator.h"
+
+namespace vantage::sim_client {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+SessionSpec MakeSpec(const SimConfig& config, const sim::Mesh& mesh) {
+  SessionSpec spec;
+  spec.model.resolution = config.resolution;
+  // The object's bounds with a margin, so the planner sees the space around the surface.
+  const Box bounds = mesh.Bounds();
+  const double margin = std::max(3 * config.resolution, 0.1 * bounds.Size().maxCoeff());
+  spec.model.workspace =
+      Box{bounds.min - Vec3::Constant(margin), bounds.max + Vec3::Constant(margin)};
+  spec.sensor = SensorConfig{
+      config.width,     config.height,   config.horizontal_fov_deg, config.vertical_fov_deg,
+      config.min_depth, config.max_depth};
+  const double reach = 2.5 * config.view_radius;
+  spec.robot.position_limits = Box{Vec3::Constant(-reach), Vec3::Constant(reach)};
+  return spec;
+}
+
+PlanQuery MakeQuery(const SimConfig& config, int view) {
+  PlanQuery query;
+  query.engine = config.engine;
+  query.min_relative_information = config.min_relative_information;
+  if (config.metric == "random_views") {
+    // The baseline: one random view on the sphere, a new draw each time.
+    query.synthesis = "random";
+    const std::string radius = std::to_string(config.view_radius);
+    query.synthesis_params = {{"count", "1"},
+                              {"min_radius", radius},
+                              {"max_radius", radius},
+                              {"seed", std::to_string((config.seed * 1000 + view) % 2147483647)}};
+    query.metric = "fig";
+    return query;
+  }
+  query.synthesis = config.synthesis;
+  query.synthesis_params = config.synthesis_params;
+  if (config.synthesis == "view_sphere" && !query.synthesis_params.count("radius")) {
+    query.synthesis_params["radius"] = std::to_string(config.view_radius);
+  }
+  query.metric = config.metric;
+  query.metric_params = config.metric_params;
+  return query;
+}
+
+}  // namespace
+
+std::string ProgressLine(const StepRecord& step, const SimConfig& config) {
+  char line[256];
+  const Vec3 p = step.sensor_pose.translation();
+  std::snprintf(line, sizeof(line),
+                "view %2d/%d  at (%6.3f, %6.3f, %6.3f)  score %10.2f  coverage %5.1f %%  "
+                "points %6zu  plan %7.1f ms",
+                step.view, config.max_views, p.x(), p.y(), p.z(), step.score, 100.0 * step.coverage,
+                step.points, step.plan_ms);
+  return line;
+}
+
+StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& mesh,
+                                      Backend& backend, const ProgressFn& progress) {
+  if (config.max_views < 1) return Status::InvalidArgument("max-views must be >= 1");
+  const Clock::time_point start = Clock::now();
+  const SessionSpec spec = MakeSpec(config, mesh);
+  VANTAGE_RETURN_IF_ERROR(backend.CreateSession(spec));
+  const Sensor sensor(spec.sensor);
+  const sim::RangeSimulator simulator(mesh);
+  const std::vector<Vec3> samples = sim::SampleSurface(mesh, config.coverage_samples, config.seed);
+  const double tolerance =
+      config.coverage_tolerance > 0 ? config.coverage_tolerance : config.resolution;
+  const sim::NoiseConfig noise{config.noise_stddev, config.seed};
+
+  SimResult result;
+  const Vec3 centre = spec.model.workspace.Center();
+  Pose pose = LookAt(centre + config.view_radius * Vec3(1, 0, 0.3).normalized(), centre);
+  double score = 0;
+  for (int view = 1;; ++view) {
+    StepRecord step;
+    step.view = view;
+    step.sensor_pose = pose;
+    step.score = score;
+    Clock::time_point phase = Clock::now();
+    const sim::SimulatedScan scan = simulator.Scan(sensor, pose, noise, std::uint64_t(view));
+    step.scan_ms = MillisecondsSince(phase);
+    step.points = scan.points.size();
+    std::vector<Vec3> points = scan.points;
+    if (config.clear_misses) {
+      for (const Vec3& direction : scan.no_returns)
+        points.push_back(2 * config.max_depth * direction);
+    }
+    // Nothing beyond the workspace matters to the planner: clear free space only as far as its
+    // farthest corner (every hit lies on the object, inside it).
+    double max_range = 0;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Box& box = spec.model.workspace;
+      const Vec3 c((corner & 1) ? box.max.x() : box.min.x(),
+                   (corner & 2) ? box.max.y() : box.min.y(),
+                   (corner & 4) ? box.max.z() : box.min.z());
+      max_range = std::max(max_range, (c - pose.translation()).norm());
+    }
+    max_range = std::min(max_range, config.max_depth);
+    phase = Clock::now();
+    if (!points.empty()) VANTAGE_RETURN_IF_ERROR(backend.Integrate(points, pose, max_range));
+    step.integrate_ms = MillisecondsSince(phase);
+    StatusOr<std::vector<Vec3>> occupied = backend.OccupiedCentres();
+    if (!occupied.ok()) return occupied.status();
+    step.coverage = sim::Coverage(samples, *occupied, tolerance);
+
+    bool done = false;
+    if (view >= config.max_views) {
+      result.stop_reason = "max_views";
+      done = true;
+    } else {
+      StatusOr<PlanAnswer> plan = backend.Plan(MakeQuery(config, view));
+      if (!plan.ok()) return plan.status();
+      step.plan_ms = plan->plan_ms;
+      if (plan->views.empty() || plan->stop) {
+        result.stop_reason = plan->views.empty() ? "no_feasible_candidate" : plan->stop_reason;
+        done = true;
+      } else {
+        pose = plan->views.front();
+        score = plan->best_score;
+      }
+    }
+    if (progress) progress(step, config);
+    result.steps.push_back(step);
+    if (done) break;
+  }
+  result.total_s = MillisecondsSince(start) / 1000.0;
+  return result;
+}
+
+Status WriteReports(const std::string& dir, const SimConfig& config, const SimResult& result) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) return Status::InvalidArgument("cannot create " + dir + ": " + error.message());
+  nlohmann::json summary;
+  summary["final_coverage"] = result.steps.empty() ? 0.0 : result.steps.back().coverage;
+  summary["stop_reason"] = result.stop_reason;
+  nlohmann::json coverage = nlohmann::json::array(), views = nlohmann::json::array();
+  nlohmann::json plan_ms = nlohmann::json::array(), scan_ms = nlohmann::json::array(),
+                 integrate_ms = nlohmann::json::array();
+  for (const StepRecord& step : result.steps) {
+    coverage.push_back(step.coverage);
+    const Vec3 p = step.sensor_pose.translation();
+    Eigen::Quaterniond q(step.sensor_pose.linear());
+    views.push_back({{"view", step.view},
+                     {"position", {p.x(), p.y(), p.z()}},
+                     {"orientation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                     {"score", step.score},
+                     {"points", step.points}});
+    plan_ms.push_back(step.plan_ms);
+    scan_ms.push_back(step.scan_ms);
+    integrate_ms.push_back(step.integrate_ms);
+  }
+  summary["coverage"] = coverage;
+  summary["views"] = views;
+  summary["timings"] = {{"plan_ms", plan_ms},
+                        {"scan_ms", scan_ms},
+                        {"integrate_ms", integrate_ms},
+                        {"total_s", result.total_s}};
+  summary["configuration"] = {
+      {"object", config.object},
+      {"size", config.size},
+      {"synthesis", config.synthesis},
+      {"synthesis_params", config.synthesis_params},
+      {"metric", config.metric},
+      {"metric_params", config.metric_params},
+      {"max_views", config.max_views},
+      {"seed", config.seed},
+      {"resolution", config.resolution},
+      {"sensor", {config.width, config.height}},
+      {"fov_deg", {config.horizontal_fov_deg, config.vertical_fov_deg}},
+      {"depth", {config.min_depth, config.max_depth}},
+      {"view_radius", config.view_radius},
+      {"noise_stddev", config.noise_stddev},
+      {"clear_misses", config.clear_misses},
+      {"engine", EngineKindName(config.engine)},
+      {"coverage_samples", config.coverage_samples},
+      {"coverage_tolerance",
+       config.coverage_tolerance > 0 ? config.coverage_tolerance : config.resolution}};
+  std::ofstream(dir + "/summary.json") << summary.dump(2) << "\n";
+
+  std::ofstream csv(dir + "/coverage.csv");
+  csv << "view,coverage,score,points,plan_ms\n";
+  for (const StepRecord& step : result.steps) {
+    csv << step.view << "," << step.coverage << "," << step.score << "," << step.points << ","
+        << step.plan_ms << "\n";
+  }
+  std::vector<double> curve;
+  for (const StepRecord& step : result.steps) curve.push_back(step.coverage);
+  std::ofstream(dir + "/coverage.svg")
+      << CoverageSvg(config.object + ": " + config.synthesis + " + " + config.metric,
+                     {{config.metric, curve}}, config.max_views);
+  if (!csv) return Status::InvalidArgument("cannot write into " + dir);
+  return Status::Ok();
+}
+
+std::string CoverageSvg(const std::string& title,
+                        const std::vector<std::pair<std::string, std::vector<double>>>& series,
+                        int max_views) {
+  const int width = 720, height = 440, left = 60, right = 190, top = 40, bottom = 50;
+  const double plot_w = width - left - right, plot_h = height - top - bottom;
+  const auto x_of = [&](double view) {
+    return left + plot_w * (view - 1) / std::max(1, max_views - 1);
+  };
+  const auto y_of = [&](double coverage) { return top + plot_h * (1.0 - coverage); };
+  static const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                   "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+  std::ostringstream svg;
+  svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << width << "' height='" << height
+      << "' font-family='sans-serif' font-size='12'>\n"
+      << "<rect width='100%' height='100%' fill='white'/>\n"
+      << "<text x='" << left << "' y='24' font-size='15'>" << title << "</text>\n";
+  for (int percent = 0; percent <= 100; percent += 20) {
+    const double y = y_of(percent / 100.0);
+    svg << "<line x1='" << left << "' y1='" << y << "' x2='" << left + plot_w << "' y2='" << y
+        << "' stroke='#ddd'/>\n<text x='" << left - 8 << "' y='" << y + 4 << "' text-anchor='end'>"
+        << percent << "%</text>\n";
+  }
+  for (int view = 1; view <= max_views; ++view) {
+    svg << "<text x='" << x_of(view) << "' y='" << top + plot_h + 18 << "' text-anchor='middle'>"
+        << view << "</text>\n";
+  }
+  svg << "<text x='" << left + plot_w / 2 << "' y='" << height - 10
+      << "' text-anchor='middle'>views</text>\n"
+      << "<rect x='" << left << "' y='" << top << "' width='" << plot_w << "' height='" << plot_h
+      << "' fill='none' stroke='black'/>\n";
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    const char* colour = kColours[s % 10];
+    svg << "<polyline fill='none' stroke='" << colour << "' stroke-width='2' points='";
+    for (std::size_t i = 0; i < series[s].second.size(); ++i) {
+      svg << x_of(double(i + 1)) << "," << y_of(series[s].second[i]) << " ";
+    }
+    svg << "'/>\n<text x='" << left + plot_w + 10 << "' y='" << top + 16 * (s + 1) << "' fill='"
+        << colour << "'>" << series[s].first << "</text>\n";
+  }
+  svg << "</svg>\n";
+  return svg.str();
+}
+
+}  // namespace vantage::sim_client

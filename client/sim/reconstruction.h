@@ -1,0 +1,74 @@
+// The simulated reconstruction: a free-flyer sensor around a mesh, driven by the planner.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "backend.h"
+#include "vantage/sim/mesh.h"
+
+namespace vantage::sim_client {
+
+struct SimConfig {
+  std::string object = "bunny";
+  double size = 0.4;  // longest side of the object (m)
+  std::string synthesis = "view_sphere";
+  ParamMap synthesis_params;
+  // A metric name, or "random_views": each next view drawn at random on the view sphere.
+  std::string metric = "fig";
+  ParamMap metric_params;
+  int max_views = 12;
+  std::uint64_t seed = 1;
+  double resolution = 0.01;
+  int width = 160;
+  int height = 120;
+  double horizontal_fov_deg = 58;
+  double vertical_fov_deg = 45;
+  double min_depth = 0.1;
+  double max_depth = 3.0;
+  double view_radius = 1.0;  // of the initial view and the default view sphere
+  double noise_stddev = 0.0;
+  // Rays without a return clear free space up to max depth (sent as points beyond it).
+  bool clear_misses = true;
+  double min_relative_information = 0.0;  // stop when the NBV's score falls below this share
+  EngineKind engine = EngineKind::kReference;
+  std::size_t coverage_samples = 20000;
+  double coverage_tolerance = 0;  // 0: the resolution
+};
+
+struct StepRecord {
+  int view = 0;  // 1-based
+  Pose sensor_pose;
+  double score = 0;     // the planner's score of this view (0 for the first)
+  double coverage = 0;  // after integrating it
+  std::size_t points = 0;
+  double scan_ms = 0;
+  double integrate_ms = 0;
+  double plan_ms = 0;  // planning that followed (0 after the last view)
+};
+
+struct SimResult {
+  std::vector<StepRecord> steps;
+  std::string stop_reason;
+  double total_s = 0;
+};
+
+// One progress line per view.
+using ProgressFn = std::function<void(const StepRecord&, const SimConfig&)>;
+
+StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& mesh,
+                                      Backend& backend, const ProgressFn& progress = {});
+
+// The line printed per view: "view  3/12  score ...  coverage  71.2 %  plan ...".
+std::string ProgressLine(const StepRecord& step, const SimConfig& config);
+
+// DIR/summary.json, DIR/coverage.csv, DIR/coverage.svg (and the caller writes DIR/model.bt).
+Status WriteReports(const std::string& dir, const SimConfig& config, const SimResult& result);
+
+// A line plot of coverage (%) against views, one polyline per series, as SVG.
+std::string CoverageSvg(const std::string& title,
+                        const std::vector<std::pair<std::string, std::vector<double>>>& series,
+                        int max_views);
+
+}  // namespace vantage::sim_client
