@@ -1,9 +1,13 @@
 include(GoogleTest)
 
 add_subdirectory(core)
+if(TARGET vantage_sim)
+  add_subdirectory(sim)
+endif()
 if(VANTAGE_BUILD_SERVER)
   add_subdirectory(server)
   if(VANTAGE_BUILD_CLIENT)
     add_subdirectory(python)
+    add_subdirectory(client)
   endif()
 endif()

@@ -1,0 +1,9 @@
+add_executable(vantage_client_tests reconstruction_test.cc)
+target_link_libraries(vantage_client_tests PRIVATE vantage_sim_client GTest::gtest GTest::gtest_main)
+vantage_target_options(vantage_client_tests)
+gtest_discover_tests(vantage_client_tests DISCOVERY_TIMEOUT 60)
+
+add_test(NAME vantage_sim_end_to_end
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vantage_sim_e2e.sh $<TARGET_FILE:vantage-server>
+          $<TARGET_FILE:vantage-sim>)
+set_tests_properties(vantage_sim_end_to_end PROPERTIES TIMEOUT 300)

@@ -1,0 +1,5 @@
+add_executable(vantage_sim_tests sim_test.cc)
+target_link_libraries(vantage_sim_tests PRIVATE vantage::sim GTest::gtest GTest::gtest_main)
+target_include_directories(vantage_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/core)
+vantage_target_options(vantage_sim_tests)
+gtest_discover_tests(vantage_sim_tests DISCOVERY_TIMEOUT 60)
