@@ -21,7 +21,7 @@ struct PlanQuery {
   ParamMap synthesis_params;
   std::string metric;
   ParamMap metric_params;
-  EngineKind engine = EngineKind::kReference;
+  EngineKind engine = EngineKind::kFast;
   int top_k = 1;
   double min_relative_information = 0;  // stop suggestion; 0 disables
 };

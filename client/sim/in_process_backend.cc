@@ -28,7 +28,9 @@ class InProcessBackend final : public Backend {
                    double max_range) override {
     std::vector<Vec3> world(points.size());
     for (std::size_t i = 0; i < points.size(); ++i) world[i] = sensor_pose * points[i];
-    return model_->Integrate(world, sensor_pose.translation(), max_range).status();
+    IntegrationOptions options;
+    options.pool = &pool_;
+    return model_->Integrate(world, sensor_pose.translation(), max_range, options).status();
   }
 
   StatusOr<PlanAnswer> Plan(const PlanQuery& query) override {

@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
   CLI::App app{"vantage-sim: a simulated sensor reconstructs an object through the planner"};
   app.require_subcommand(0, 1);
   SimConfig config;
-  std::string server, params, sensor = "160x120", engine = "reference", out = "vantage-sim-out";
+  std::string server, params, sensor = "160x120", engine = "fast", out = "vantage-sim-out";
   bool in_process = false;
   app.add_option("--server", server, "HOST:PORT of a running vantage-server");
   app.add_flag("--in-process", in_process, "run the planner in this process instead");

@@ -32,7 +32,7 @@ struct SimConfig {
   // Rays without a return clear free space up to max depth (sent as points beyond it).
   bool clear_misses = true;
   double min_relative_information = 0.0;  // stop when the NBV's score falls below this share
-  EngineKind engine = EngineKind::kReference;
+  EngineKind engine = EngineKind::kFast;
   std::size_t coverage_samples = 20000;
   double coverage_tolerance = 0;  // 0: the resolution
 };

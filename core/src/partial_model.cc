@@ -3,12 +3,14 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <istream>
 #include <ostream>
 #include <sstream>
 
 #include "neighbourhood.h"
+#include "vantage/thread_pool.h"
 #include "vantage/workspace_grid.h"
 
 namespace vantage {
@@ -155,8 +157,87 @@ PartialModel::PartialModel(PartialModel&&) noexcept = default;
 PartialModel& PartialModel::operator=(PartialModel&&) noexcept = default;
 PartialModel::~PartialModel() = default;
 
+namespace {
+
+// The dense path of Integrate; false when the scan's box is too large for it.
+bool IntegrateDense(octomap::OcTree* tree, const std::vector<octomap::point3d>& ends,
+                    const std::vector<bool>& hits, const octomap::point3d& origin,
+                    const IntegrationOptions& options) {
+  // The key box of every ray (a ray's keys lie between its end keys), one voxel of slack for the
+  // DDA's rounding.
+  int lo[3], hi[3];
+  for (int axis = 0; axis < 3; ++axis) lo[axis] = hi[axis] = tree->coordToKey(origin(axis));
+  for (const octomap::point3d& end : ends) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const int key = tree->coordToKey(end(axis));
+      lo[axis] = std::min(lo[axis], key);
+      hi[axis] = std::max(hi[axis], key);
+    }
+  }
+  std::int64_t dims[3];
+  std::uint64_t cells = 1;
+  for (int axis = 0; axis < 3; ++axis) {
+    lo[axis] -= 1;
+    hi[axis] += 1;
+    dims[axis] = hi[axis] - lo[axis] + 1;
+    cells *= std::uint64_t(dims[axis]);
+  }
+  if (cells > options.max_dense_voxels) return false;
+  // 1 = traversed (free), 2 = end point (occupied). Bytes set with relaxed atomic stores: each
+  // thread only ever sets bits, and the reading happens after the loop's join.
+  std::vector<std::uint8_t> marks(cells, 0);
+  const auto cell_of = [&](const octomap::OcTreeKey& key) {
+    return std::size_t((key[0] - lo[0]) +
+                       dims[0] * ((key[1] - lo[1]) + dims[1] * (key[2] - lo[2])));
+  };
+  const auto mark = [&](const octomap::OcTreeKey& key, std::uint8_t bit) {
+    std::atomic_ref<std::uint8_t> cell(marks[cell_of(key)]);
+    if ((cell.load(std::memory_order_relaxed) & bit) == 0)
+      cell.fetch_or(bit, std::memory_order_relaxed);
+  };
+  constexpr std::size_t kChunk = 512;
+  const std::size_t chunks = (ends.size() + kChunk - 1) / kChunk;
+  std::vector<octomap::KeyRay> rays(options.pool ? options.pool->slots() : 1);
+  const auto trace_chunk = [&](std::size_t chunk, std::size_t slot) {
+    octomap::KeyRay& ray = rays[slot];
+    const std::size_t end = std::min(ends.size(), (chunk + 1) * kChunk);
+    for (std::size_t i = chunk * kChunk; i < end; ++i) {
+      if (tree->computeRayKeys(origin, ends[i], ray)) {
+        for (const octomap::OcTreeKey& key : ray) mark(key, 1);
+      }
+      octomap::OcTreeKey key;
+      if (hits[i] && tree->coordToKeyChecked(ends[i], key)) mark(key, 2);
+    }
+  };
+  if (options.pool != nullptr) {
+    options.pool->ParallelFor(chunks, trace_chunk);
+  } else {
+    for (std::size_t chunk = 0; chunk < chunks; ++chunk) trace_chunk(chunk, 0);
+  }
+  // One update per voxel, occupied winning over free; inner nodes once at the end.
+  octomap::OcTreeKey key;
+  std::size_t cell = 0;
+  for (int z = lo[2]; z <= hi[2]; ++z) {
+    key[2] = octomap::key_type(z);
+    for (int y = lo[1]; y <= hi[1]; ++y) {
+      key[1] = octomap::key_type(y);
+      for (int x = lo[0]; x <= hi[0]; ++x, ++cell) {
+        if (marks[cell] == 0) continue;
+        key[0] = octomap::key_type(x);
+        tree->updateNode(key, (marks[cell] & 2) != 0, /*lazy_eval=*/true);
+      }
+    }
+  }
+  tree->updateInnerOccupancy();
+  tree->prune();
+  return true;
+}
+
+}  // namespace
+
 StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& points_world,
-                                                   const Vec3& sensor_origin, double max_range) {
+                                                   const Vec3& sensor_origin, double max_range,
+                                                   const IntegrationOptions& options) {
   VANTAGE_RETURN_IF_ERROR(ValidateFinite(sensor_origin, "sensor_origin"));
   if (std::isnan(max_range)) return Status::InvalidArgument("max_range must not be NaN");
   // Stay clear of the addressable range's edge so every ray's keys exist.
@@ -179,15 +260,33 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
                                      "] lies outside the map's range of +-" + Describe(limit) +
                                      " m");
     }
-    if (max_range > 0 && (p - sensor_origin).norm() > max_range) ++stats.points_beyond_range;
     cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
                     static_cast<float>(p.z()));
   }
   const octomap::point3d origin(static_cast<float>(sensor_origin.x()),
                                 static_cast<float>(sensor_origin.y()),
                                 static_cast<float>(sensor_origin.z()));
-  tree_->insertPointCloud(cloud, origin, max_range > 0 ? max_range : -1.0, /*lazy_eval=*/false,
-                          /*discretize=*/false);
+  const double octomap_range = max_range > 0 ? max_range : -1.0;
+  // Each ray's end as OctoMap's computeUpdate finds it, in its float arithmetic: the point, or
+  // for a point beyond max range the point at max range along its ray, which only clears.
+  std::vector<octomap::point3d> ends(cloud.size());
+  std::vector<bool> hits(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const octomap::point3d& p = cloud[i];
+    hits[i] = octomap_range < 0.0 || (p - origin).norm() <= octomap_range;
+    if (hits[i]) {
+      ends[i] = p;
+    } else {
+      ++stats.points_beyond_range;
+      const octomap::point3d direction = (p - origin).normalized();
+      ends[i] = origin + direction * float(octomap_range);
+    }
+  }
+  stats.dense = options.dense && IntegrateDense(tree_.get(), ends, hits, origin, options);
+  if (!stats.dense) {
+    tree_->insertPointCloud(cloud, origin, octomap_range, /*lazy_eval=*/false,
+                            /*discretize=*/false);
+  }
   ++scans_;
   return stats;
 }

@@ -2,7 +2,10 @@
 
 #include <octomap/octomap_utils.h>
 
+#include <unordered_map>
+
 #include "neighbourhood.h"
+#include "vantage/metric.h"
 
 namespace vantage {
 
@@ -21,17 +24,31 @@ WorkspaceGrid::WorkspaceGrid(const PartialModel& model) : model_(&model) {
   strides_[1] = dims_[0];
   strides_[2] = std::int64_t(dims_[0]) * dims_[1];
   const std::size_t cells = std::size_t(strides_[2]) * dims_[2];
-  log_odds_.assign(cells, 0.0f);
+  // Palette entry 0 is the unmeasured voxel: log-odds 0, p = 0.5.
+  std::unordered_map<float, std::uint32_t> palette_of;
+  const auto entry = [&](float log_odds) {
+    const auto [it, added] = palette_of.emplace(log_odds, std::uint32_t(palette_log_odds_.size()));
+    if (added) {
+      const double probability = octomap::probability(log_odds);
+      palette_log_odds_.push_back(log_odds);
+      palette_probability_.push_back(probability);
+      palette_entropy_.push_back(vantage::Entropy(probability));
+    }
+    return it->second;
+  };
+  entry(0.0f);
+  palette_index_.assign(cells, 0);
   class_.assign(cells, band.Classify(0.5));
   model.ForEachLeaf(padded, [&](const KeyBox& extent, float log_odds) {
-    const VoxelClass voxel_class = band.Classify(octomap::probability(log_odds));
+    const std::uint32_t palette = entry(log_odds);
+    const VoxelClass voxel_class = band.Classify(palette_probability_[palette]);
     for (int z = extent.min[2]; z <= extent.max[2]; ++z) {
       for (int y = extent.min[1]; y <= extent.max[1]; ++y) {
         VoxelKey key(extent.min[0], static_cast<octomap::key_type>(y),
                      static_cast<octomap::key_type>(z));
         std::uint32_t index = Index(key);
         for (int x = extent.min[0]; x <= extent.max[0]; ++x, ++index) {
-          log_odds_[index] = log_odds;
+          palette_index_[index] = palette;
           class_[index] = voxel_class;
         }
       }
@@ -69,10 +86,6 @@ bool WorkspaceGrid::InWorkspace(std::uint32_t index) const {
     if (coords[axis] == 0 || coords[axis] == dims_[axis] - 1) return false;
   }
   return true;
-}
-
-double WorkspaceGrid::Probability(std::uint32_t index) const {
-  return octomap::probability(log_odds_[index]);
 }
 
 namespace {

@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   CLI::App app{"vantage-server: next-best-view planning over gRPC"};
   ServerOptions flags;
   std::string config_path;
-  std::string engine = "reference";
+  std::string engine = "fast";
   app.add_option("--config", config_path, "YAML file with the same keys as the flags");
   app.add_option("--listen", flags.listen, "HOST:PORT to listen on; port 0 picks a free one")
       ->capture_default_str();

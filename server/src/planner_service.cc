@@ -110,7 +110,7 @@ StopCheck StopFor(grpc::CallbackServerContext* context) {
 
 PlannerService::PlannerService(SessionStore& sessions, WorkQueue& work, ThreadPool& pool,
                                ServiceLimits limits)
-    : sessions_(sessions), work_(work), planner_(pool), limits_(limits) {}
+    : sessions_(sessions), work_(work), pool_(pool), planner_(pool), limits_(limits) {}
 
 grpc::ServerUnaryReactor* PlannerService::RunUnary(grpc::CallbackServerContext* context,
                                                    const char* method, std::string session_id,
@@ -220,8 +220,10 @@ grpc::ServerUnaryReactor* PlannerService::IntegrateScan(grpc::CallbackServerCont
           for (Vec3& point : points) point = sensor_pose * point;
         }
         std::unique_lock lock(session.model_mutex);
+        IntegrationOptions options;
+        options.pool = &pool_;
         StatusOr<IntegrationStats> stats =
-            session.model.Integrate(points, sensor_pose.translation(), max_range);
+            session.model.Integrate(points, sensor_pose.translation(), max_range, options);
         if (!stats.ok()) return stats.status();
         response->set_points(stats->points);
         response->set_points_beyond_range(stats->points_beyond_range);

@@ -16,7 +16,7 @@
 namespace vantage::server {
 
 struct ServiceLimits {
-  EngineKind default_engine = EngineKind::kReference;
+  EngineKind default_engine = EngineKind::kFast;
   std::size_t max_points = 5'000'000;       // per scan
   std::size_t max_evaluated_views = 10000;  // per EvaluateViews call
   std::size_t export_chunk_bytes = 1 << 20;
@@ -64,6 +64,7 @@ class PlannerService final : public v1::ViewPlanner::CallbackService {
 
   SessionStore& sessions_;
   WorkQueue& work_;
+  ThreadPool& pool_;
   Planner planner_;
   ServiceLimits limits_;
 };

@@ -18,7 +18,7 @@ struct ServerOptions {
   std::string log_level = "info";
   double grace_period_s = 5;                   // on SIGTERM/SIGINT, in-flight calls get this long
   std::size_t max_points = 5'000'000;          // per scan
-  EngineKind engine = EngineKind::kReference;  // for requests that leave it unspecified
+  EngineKind engine = EngineKind::kFast;  // for requests that leave it unspecified
 };
 
 Status ValidateServerOptions(const ServerOptions& options);

@@ -1,4 +1,6 @@
 add_executable(vantage_core_tests
+  engine_equivalence_test.cc
+  integration_test.cc
   metrics_test.cc
   parameters_test.cc
   partial_model_test.cc

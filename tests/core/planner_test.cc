@@ -176,9 +176,6 @@ TEST_F(PlannerTest, BadRequestsNameTheField) {
   request = request_;
   request.synthesis_params["count"] = "-3";
   expect_invalid(request, "'count'");
-  request = request_;
-  request.engine = EngineKind::kFast;
-  expect_invalid(request, "fast");
 }
 
 TEST_F(PlannerTest, StopCheckCancelsOrTimesOut) {

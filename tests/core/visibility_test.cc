@@ -13,7 +13,7 @@ using test::MakeModel;
 Vec3 OnAxis(double x) { return Vec3(x, 0.05, 0.05); }
 
 // A wall at x in [1.0, 1.1) seen along +x through free space, at 0.1 m voxels.
-class WallScene : public ::testing::Test {
+class WallScene : public ::testing::TestWithParam<EngineKind> {
  protected:
   WallScene() : model_(MakeModel(0.1, Box{Vec3(-0.5, -0.5, -0.5), Vec3(2.5, 0.5, 0.5)})) {
     EXPECT_TRUE(model_.Integrate({OnAxis(1.05)}, OnAxis(0.05), -1).ok());
@@ -24,21 +24,24 @@ class WallScene : public ::testing::Test {
                         const Vec3& target = OnAxis(10)) {
     const Sensor sensor(SensorConfig{1, 1, 10, 10, min_depth, max_depth});
     const WorkspaceGrid grid(model_);
-    const ReferenceEngine engine(grid, sensor);
+    const auto engine = MakeEngine(GetParam(), grid, sensor).value();
     ViewTrace trace;
-    engine.Trace(LookAt(eye, target), &trace);
+    engine->Trace(LookAt(eye, target), &trace);
     centres_.clear();
+    probabilities_.clear();
     for (const TracedVoxel& voxel : trace.voxels) {
       centres_.push_back(model_.CenterOf(grid.KeyAt(voxel.index)).x());
+      probabilities_.push_back(grid.Probability(voxel.index));
     }
     return trace;
   }
 
   PartialModel model_;
   std::vector<double> centres_;  // x of each traced voxel's centre
+  std::vector<double> probabilities_;
 };
 
-TEST_F(WallScene, RayVisitsEachVoxelInOrderAndStopsAtTheWall) {
+TEST_P(WallScene, RayVisitsEachVoxelInOrderAndStopsAtTheWall) {
   const ViewTrace trace = TraceOneRay(OnAxis(0.05), 0.0, 3.0);
   ASSERT_EQ(trace.rays.size(), 1u);
   ASSERT_EQ(trace.voxels.size(), 11u);
@@ -47,31 +50,31 @@ TEST_F(WallScene, RayVisitsEachVoxelInOrderAndStopsAtTheWall) {
     EXPECT_NEAR(centres_[k], 0.05 + 0.1 * k, 1e-9) << k;
     EXPECT_EQ(trace.voxels[k].voxel_class, k < 10 ? VoxelClass::kFree : VoxelClass::kOccupied);
   }
-  EXPECT_NEAR(trace.voxels[10].probability, 0.7, 1e-6);
-  EXPECT_NEAR(trace.voxels[0].probability, 0.4, 1e-6);
+  EXPECT_NEAR(probabilities_[10], 0.7, 1e-6);
+  EXPECT_NEAR(probabilities_[0], 0.4, 1e-6);
 }
 
-TEST_F(WallScene, VoxelsBeforeMinDepthAreNotCounted) {
+TEST_P(WallScene, VoxelsBeforeMinDepthAreNotCounted) {
   const ViewTrace trace = TraceOneRay(OnAxis(0.05), 0.3, 3.0);
   ASSERT_EQ(trace.voxels.size(), 8u);
   EXPECT_NEAR(centres_.front(), 0.35, 1e-9);
   EXPECT_TRUE(trace.rays[0].hit_occupied);
 }
 
-TEST_F(WallScene, RayStopsAtMaxDepth) {
+TEST_P(WallScene, RayStopsAtMaxDepth) {
   const ViewTrace trace = TraceOneRay(OnAxis(0.05), 0.0, 0.5);
   ASSERT_EQ(trace.voxels.size(), 6u);
   EXPECT_NEAR(centres_.back(), 0.55, 1e-9);
   EXPECT_FALSE(trace.rays[0].hit_occupied);
 }
 
-TEST_F(WallScene, OnlyTheWorkspaceIsTraced) {
+TEST_P(WallScene, OnlyTheWorkspaceIsTraced) {
   // From outside the box the ray starts at the box face x = -0.5.
   const ViewTrace trace = TraceOneRay(OnAxis(-2.05), 0.0, 5.0);
   ASSERT_EQ(trace.voxels.size(), 16u);
   EXPECT_NEAR(centres_.front(), -0.45, 1e-9);
   EXPECT_EQ(trace.voxels.front().voxel_class, VoxelClass::kUnknown);
-  EXPECT_DOUBLE_EQ(trace.voxels.front().probability, 0.5);
+  EXPECT_DOUBLE_EQ(probabilities_.front(), 0.5);
   EXPECT_TRUE(trace.rays[0].hit_occupied);
   // Looking away from the box sees nothing.
   const ViewTrace away = TraceOneRay(OnAxis(-2.05), 0.0, 5.0, OnAxis(-10));
@@ -80,7 +83,7 @@ TEST_F(WallScene, OnlyTheWorkspaceIsTraced) {
   EXPECT_EQ(away.rays[0].begin, away.rays[0].end);
 }
 
-TEST_F(WallScene, BeyondTheWallIsHidden) {
+TEST_P(WallScene, BeyondTheWallIsHidden) {
   // From the far side the wall is reached through unknown space and hides the free corridor.
   const ViewTrace trace = TraceOneRay(OnAxis(2.45), 0.0, 5.0, OnAxis(-10));
   ASSERT_EQ(trace.voxels.size(), 15u);
@@ -88,14 +91,13 @@ TEST_F(WallScene, BeyondTheWallIsHidden) {
   EXPECT_TRUE(trace.rays[0].hit_occupied);
 }
 
-TEST(Engines, FastEngineIsNotAvailableYet) {
-  const PartialModel model = MakeModel(0.1, Box{Vec3(0, 0, 0), Vec3(1, 1, 1)});
-  const WorkspaceGrid grid(model);
-  const Sensor sensor(SensorConfig{});
-  EXPECT_EQ(MakeEngine(EngineKind::kFast, grid, sensor).status().code(),
-            StatusCode::kInvalidArgument);
-  EXPECT_TRUE(MakeEngine(EngineKind::kReference, grid, sensor).ok());
+INSTANTIATE_TEST_SUITE_P(BothEngines, WallScene,
+                         ::testing::Values(EngineKind::kReference, EngineKind::kFast),
+                         [](const auto& info) { return std::string(EngineKindName(info.param)); });
+
+TEST(Engines, NamesRoundTrip) {
   EXPECT_EQ(EngineKindFromName("reference").value(), EngineKind::kReference);
+  EXPECT_EQ(EngineKindFromName("fast").value(), EngineKind::kFast);
   EXPECT_FALSE(EngineKindFromName("gpu").ok());
 }
 

@@ -82,6 +82,20 @@ struct KeyBox {
 struct IntegrationStats {
   std::size_t points = 0;               // end points given
   std::size_t points_beyond_range = 0;  // end points that only cleared free space
+  bool dense = false;                   // took the dense path (see IntegrationOptions)
+};
+
+class ThreadPool;
+
+struct IntegrationOptions {
+  // The dense path: the rays' voxel keys are computed in parallel (OctoMap's own computeRayKeys)
+  // and de-duplicated in a flat byte map over the scan's bounding box instead of OctoMap's hash
+  // sets, each voxel updated once, inner nodes once at the end. The map is leaf for leaf the
+  // one insertPointCloud makes. false: plain insertPointCloud.
+  bool dense = true;
+  ThreadPool* pool = nullptr;  // for the parallel part; none: this thread only
+  // A scan whose bounding box holds more voxels falls back to insertPointCloud.
+  std::uint64_t max_dense_voxels = 64ull << 20;
 };
 
 struct ModelStats {
@@ -130,7 +144,8 @@ class PartialModel {
   // max_range (<= 0: unlimited) clear free space up to max_range only; occupied wins over free
   // within one scan (OctoMap's semantics). Invalid input leaves the model unchanged.
   StatusOr<IntegrationStats> Integrate(const std::vector<Vec3>& points_world,
-                                       const Vec3& sensor_origin, double max_range);
+                                       const Vec3& sensor_origin, double max_range,
+                                       const IntegrationOptions& options = {});
 
   // Sets one voxel's occupancy directly: prior knowledge (a known table top), or a hand-built
   // scene. probability in (0, 1), clamped like a measurement.

@@ -23,7 +23,7 @@ struct PlanRequest {
   std::string metric = "fig";
   ParamMap metric_params;
   int top_k = 10;  // in [1, 10000]
-  EngineKind engine = EngineKind::kReference;
+  EngineKind engine = EngineKind::kFast;
   // Utility = score - motion_cost_weight * MotionCost(current_state, candidate state).
   std::optional<RobotState> current_state;
   double motion_cost_weight = 0.0;  // >= 0; needs current_state when > 0

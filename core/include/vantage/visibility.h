@@ -12,9 +12,10 @@
 
 namespace vantage {
 
+// 8 bytes: a view's trace holds up to a million of them. Probability and entropy come from the
+// grid (WorkspaceGrid::Probability / Entropy of `index`).
 struct TracedVoxel {
   std::uint32_t index;  // cell of the WorkspaceGrid the trace was made on
-  double probability;   // occupancy probability (0.5 when never measured)
   VoxelClass voxel_class;
 };
 
@@ -60,7 +61,31 @@ class ReferenceEngine final : public VisibilityEngine {
   Box workspace_bounds_;  // the workspace voxels' outer faces
 };
 
-// The engine of `kind` over `grid`. (The fast engine is not built yet: it is rejected.)
+// The fast engine: the same traversal (OctoMap's DDA, step for step, in the same arithmetic) over
+// the grid's flat arrays instead of a tree search per voxel, with no allocation per ray.
+class FastEngine final : public VisibilityEngine {
+ public:
+  FastEngine(const WorkspaceGrid& grid, const Sensor& sensor);
+  void Trace(const Pose& sensor_pose, ViewTrace* trace) const override;
+
+ private:
+  const WorkspaceGrid& grid_;
+  const Sensor& sensor_;
+  Box workspace_bounds_;
+  VoxelKey workspace_min_;
+  VoxelKey workspace_max_;
+  VoxelKey grid_origin_;
+  double resolution_;
+  double resolution_factor_;
+};
+
+// The segment a ray of direction `direction` from `origin` traverses: inside `bounds` and
+// within [min_depth, max_depth], its ends pulled in by a hair so float rounding keeps them
+// inside. False when there is none. Both engines use it.
+bool RaySegment(const Vec3& origin, const Vec3& direction, const Box& bounds, double min_depth,
+                double max_depth, double resolution, Vec3* from, Vec3* to);
+
+// The engine of `kind` over `grid`.
 StatusOr<std::unique_ptr<VisibilityEngine>> MakeEngine(EngineKind kind, const WorkspaceGrid& grid,
                                                        const Sensor& sensor);
 

@@ -1,6 +1,8 @@
-// A flat, read-only snapshot of the workspace box: one log-odds value and one class per voxel,
-// with a one-voxel ring around the box so neighbour lookups need no bounds checks. Taken once
-// per plan request; evaluation and derived classes read it instead of descending the tree.
+// A flat, read-only snapshot of the workspace box, with a one-voxel ring around it so neighbour
+// lookups need no bounds checks. Taken once per plan request; evaluation and derived classes read
+// it instead of descending the tree. A map holds few distinct log-odds values (sums of the hit
+// and miss updates, clamped), so each voxel stores a class byte and an index into a palette of
+// the distinct values with their probability and entropy computed once: 5 bytes a voxel.
 #pragma once
 
 #include <cstdint>
@@ -24,9 +26,14 @@ class WorkspaceGrid {
   VoxelKey KeyAt(std::uint32_t index) const;
   bool InWorkspace(std::uint32_t index) const;
 
-  float LogOdds(std::uint32_t index) const { return log_odds_[index]; }
-  double Probability(std::uint32_t index) const;
+  float LogOdds(std::uint32_t index) const { return palette_log_odds_[palette_index_[index]]; }
+  double Probability(std::uint32_t index) const {
+    return palette_probability_[palette_index_[index]];
+  }
+  // H(p) of the voxel, as Entropy(Probability(index)).
+  double Entropy(std::uint32_t index) const { return palette_entropy_[palette_index_[index]]; }
   VoxelClass Class(std::uint32_t index) const { return class_[index]; }
+  std::size_t palette_size() const { return palette_log_odds_.size(); }
 
   bool IsVisibleUnknown(std::uint32_t index) const;
   bool IsFrontierUnknown(std::uint32_t index) const;
@@ -44,8 +51,11 @@ class WorkspaceGrid {
   VoxelKey origin_key_;
   int dims_[3];
   std::int64_t strides_[3];
-  std::vector<float> log_odds_;
+  std::vector<std::uint32_t> palette_index_;
   std::vector<VoxelClass> class_;
+  std::vector<float> palette_log_odds_;
+  std::vector<double> palette_probability_;
+  std::vector<double> palette_entropy_;
 };
 
 }  // namespace vantage

@@ -7,13 +7,15 @@ namespace {
 
 class AverageEntropyImpl final : public Metric {
  public:
-  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks&) const override {
+  double Score(const ViewTrace& trace, const EvaluationContext& context,
+               VoxelMarks&) const override {
+    const WorkspaceGrid& grid = context.grid;
     double sum = 0;
     std::uint64_t voxels = 0;
     for (const TracedRay& ray : trace.rays) {
       if (!ray.hit_occupied) continue;
       for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
-        sum += Entropy(trace.voxels[i].probability);
+        sum += grid.Entropy(trace.voxels[i].index);
       }
       voxels += ray.end - ray.begin;
     }

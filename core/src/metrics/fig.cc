@@ -6,11 +6,13 @@ namespace {
 
 class FigMetricImpl final : public Metric {
  public:
-  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks& marks) const override {
+  double Score(const ViewTrace& trace, const EvaluationContext& context,
+               VoxelMarks& marks) const override {
+    const WorkspaceGrid& grid = context.grid;
     double sum = 0;
     for (const TracedVoxel& voxel : trace.voxels) {
       if (voxel.voxel_class == VoxelClass::kUnknown && marks.Mark(voxel.index)) {
-        sum += Entropy(voxel.probability);
+        sum += grid.Entropy(voxel.index);
       }
     }
     return sum;

@@ -6,14 +6,16 @@ namespace {
 
 class OcclusionAwareImpl final : public Metric {
  public:
-  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks&) const override {
+  double Score(const ViewTrace& trace, const EvaluationContext& context,
+               VoxelMarks&) const override {
+    const WorkspaceGrid& grid = context.grid;
     double sum = 0;
     for (const TracedRay& ray : trace.rays) {
       double visibility = 1.0;  // product of (1 - p) over the voxels before
       for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
         const TracedVoxel& voxel = trace.voxels[i];
-        sum += visibility * Entropy(voxel.probability);
-        visibility *= 1.0 - voxel.probability;
+        sum += visibility * grid.Entropy(voxel.index);
+        visibility *= 1.0 - grid.Probability(voxel.index);
       }
     }
     return sum;

@@ -49,7 +49,9 @@ class ProximityCountImpl final : public Metric {
     return Status::Ok();
   }
 
-  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks&) const override {
+  double Score(const ViewTrace& trace, const EvaluationContext& context,
+               VoxelMarks&) const override {
+    const WorkspaceGrid& grid = context.grid;
     double sum = 0;
     for (const TracedRay& ray : trace.rays) {
       double visibility = 1.0;
@@ -58,7 +60,7 @@ class ProximityCountImpl final : public Metric {
         if (voxel.voxel_class == VoxelClass::kUnknown) {
           sum += visibility * std::max(0.0, max_distance_ - double(distance_[voxel.index]));
         }
-        visibility *= 1.0 - voxel.probability;
+        visibility *= 1.0 - grid.Probability(voxel.index);
       }
     }
     return sum;

@@ -7,7 +7,9 @@ namespace {
 
 class RearSideEntropyImpl final : public Metric {
  public:
-  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks&) const override {
+  double Score(const ViewTrace& trace, const EvaluationContext& context,
+               VoxelMarks&) const override {
+    const WorkspaceGrid& grid = context.grid;
     double sum = 0;
     for (const TracedRay& ray : trace.rays) {
       if (!ray.hit_occupied) continue;
@@ -16,11 +18,11 @@ class RearSideEntropyImpl final : public Metric {
       for (std::uint32_t i = ray.begin; i + 1 < ray.end; ++i) {
         const TracedVoxel& voxel = trace.voxels[i];
         if (voxel.voxel_class == VoxelClass::kUnknown) {
-          run += visibility * Entropy(voxel.probability);
+          run += visibility * grid.Entropy(voxel.index);
         } else {
           run = 0;
         }
-        visibility *= 1.0 - voxel.probability;
+        visibility *= 1.0 - grid.Probability(voxel.index);
       }
       sum += run;
     }

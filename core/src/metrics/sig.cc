@@ -7,10 +7,12 @@ namespace {
 
 class SigMetricImpl final : public Metric {
  public:
-  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks&) const override {
+  double Score(const ViewTrace& trace, const EvaluationContext& context,
+               VoxelMarks&) const override {
+    const WorkspaceGrid& grid = context.grid;
     double sum = 0;
     for (const TracedVoxel& voxel : trace.voxels) {
-      if (voxel.voxel_class == VoxelClass::kUnknown) sum += Entropy(voxel.probability);
+      if (voxel.voxel_class == VoxelClass::kUnknown) sum += grid.Entropy(voxel.index);
     }
     return sum;
   }

@@ -6,14 +6,16 @@ namespace {
 
 class UnobservedVoxelImpl final : public Metric {
  public:
-  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks&) const override {
+  double Score(const ViewTrace& trace, const EvaluationContext& context,
+               VoxelMarks&) const override {
+    const WorkspaceGrid& grid = context.grid;
     double sum = 0;
     for (const TracedRay& ray : trace.rays) {
       double visibility = 1.0;
       for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
         const TracedVoxel& voxel = trace.voxels[i];
         if (voxel.voxel_class == VoxelClass::kUnknown) sum += visibility;
-        visibility *= 1.0 - voxel.probability;
+        visibility *= 1.0 - grid.Probability(voxel.index);
       }
     }
     return sum;

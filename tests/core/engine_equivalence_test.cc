@@ -1,0 +1,132 @@
+// The fast engine against the reference engine over random scenes and views: the same voxels in
+// the same order on every ray, so every registered metric gives the same score.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "scenes.h"
+#include "vantage/planner.h"
+#include "vantage/registry.h"
+
+namespace vantage {
+namespace {
+
+class Random {
+ public:
+  explicit Random(std::uint64_t seed) : engine_(seed) {}
+  double operator()(double lo, double hi) {
+    return lo + (hi - lo) * double(engine_() >> 11) * 0x1.0p-53;
+  }
+  Vec3 InBox(const Vec3& lo, const Vec3& hi) {
+    return Vec3((*this)(lo.x(), hi.x()), (*this)(lo.y(), hi.y()), (*this)(lo.z(), hi.z()));
+  }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+PartialModel RandomScene(Random& random) {
+  PartialModelConfig config;
+  config.resolution = random(0.015, 0.05);
+  const Vec3 half(random(0.2, 0.4), random(0.2, 0.4), random(0.2, 0.4));
+  const Vec3 offset = random.InBox(Vec3::Constant(-0.1), Vec3::Constant(0.1));
+  config.workspace = Box{offset - half, offset + half};
+  PartialModel model = PartialModel::Create(config).value();
+  const Sensor sensor(SensorConfig{40, 30, 60, 45, 0.05, 3.0});
+  const Vec3 centre = offset + random.InBox(Vec3::Constant(-0.05), Vec3::Constant(0.05));
+  const double radius = random(0.08, 0.18);
+  const int scans = int(random(1, 4));
+  for (int s = 0; s < scans; ++s) {
+    const Vec3 eye = centre + random(0.5, 1.2) *
+                                  random.InBox(Vec3::Constant(-1), Vec3::Constant(1)).normalized();
+    const Scan scan = test::ScanSphere(sensor, LookAt(eye, centre), centre, radius, s % 2 == 0);
+    EXPECT_TRUE(model.Integrate(scan.points, scan.origin, 2.0).ok());
+  }
+  // Scattered voxels of every class, including some hand-set probabilities.
+  for (int i = 0; i < 200; ++i) {
+    const auto key = model.KeyOf(random.InBox(config.workspace.min, config.workspace.max));
+    if (key) (void)model.SetProbability(*key, random(0.05, 0.95));
+  }
+  return model;
+}
+
+TEST(EngineEquivalence, SameVoxelsOnEveryRayOfRandomViews) {
+  Random random(20261213);
+  std::size_t rays = 0, voxels = 0, hits = 0;
+  for (int scene = 0; scene < 12; ++scene) {
+    const PartialModel model = RandomScene(random);
+    const WorkspaceGrid grid(model);
+    const Box& box = model.config().workspace;
+    for (int view = 0; view < 10; ++view) {
+      const Sensor sensor(SensorConfig{int(random(4, 40)), int(random(3, 30)), random(20, 100),
+                                       random(15, 80), random(0.0, 0.3), random(0.4, 3.0)});
+      const ReferenceEngine reference(grid, sensor);
+      const FastEngine fast(grid, sensor);
+      // Views from outside, from the box's edge and from inside it, at any angle.
+      const Vec3 eye = random.InBox(box.min - Vec3::Constant(0.8), box.max + Vec3::Constant(0.8));
+      const Vec3 target = random.InBox(box.min, box.max);
+      const Pose pose = LookAt(eye, target);
+      ViewTrace a, b;
+      reference.Trace(pose, &a);
+      fast.Trace(pose, &b);
+      ASSERT_EQ(a.rays.size(), b.rays.size());
+      for (std::size_t r = 0; r < a.rays.size(); ++r) {
+        ASSERT_EQ(a.rays[r].begin, b.rays[r].begin) << "scene " << scene << " view " << view;
+        ASSERT_EQ(a.rays[r].end, b.rays[r].end) << "scene " << scene << " view " << view;
+        ASSERT_EQ(a.rays[r].hit_occupied, b.rays[r].hit_occupied);
+        hits += a.rays[r].hit_occupied ? 1 : 0;
+      }
+      ASSERT_EQ(a.voxels.size(), b.voxels.size());
+      for (std::size_t v = 0; v < a.voxels.size(); ++v) {
+        ASSERT_EQ(a.voxels[v].index, b.voxels[v].index);
+        ASSERT_EQ(a.voxels[v].voxel_class, b.voxels[v].voxel_class);
+      }
+      rays += a.rays.size();
+      voxels += a.voxels.size();
+      // Every metric scores both traces alike.
+      const EvaluationContext context{grid, sensor, model.config().band};
+      VoxelMarks marks(grid.size());
+      for (const MetricInfo& info : RegisteredMetrics()) {
+        auto metric = info.create(ParseParams(info.name, info.params, {}).value());
+        ASSERT_TRUE(metric->Prepare(context, {}).ok());
+        marks.Reset();
+        const double score_a = metric->Score(a, context, marks);
+        marks.Reset();
+        const double score_b = metric->Score(b, context, marks);
+        EXPECT_EQ(score_a, score_b) << info.name;
+      }
+    }
+  }
+  // The scenes exercised the traversal: many rays, voxels and surface hits.
+  EXPECT_GT(rays, 20000u);
+  EXPECT_GT(voxels, 100000u);
+  EXPECT_GT(hits, 500u);
+}
+
+TEST(EngineEquivalence, PlansAreIdenticalWithEitherEngine) {
+  Random random(7);
+  const PartialModel model = RandomScene(random);
+  const Sensor sensor(SensorConfig{32, 24, 58, 45, 0.1, 3.0});
+  const FreeFlyer robot;
+  ThreadPool pool(2);
+  const Planner planner(pool);
+  for (const MetricInfo& info : RegisteredMetrics()) {
+    PlanRequest request;
+    request.metric = info.name;
+    request.synthesis_params = {{"count", "20"}};
+    request.top_k = 20;
+    request.engine = EngineKind::kReference;
+    const PlanResult a = planner.Plan(model, sensor, robot, request).value();
+    request.engine = EngineKind::kFast;
+    const PlanResult b = planner.Plan(model, sensor, robot, request).value();
+    ASSERT_EQ(a.views.size(), b.views.size()) << info.name;
+    EXPECT_EQ(a.voxel_visits, b.voxel_visits);
+    for (std::size_t i = 0; i < a.views.size(); ++i) {
+      EXPECT_EQ(a.views[i].candidate_index, b.views[i].candidate_index) << info.name;
+      EXPECT_EQ(a.views[i].score, b.views[i].score) << info.name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vantage

@@ -1,0 +1,78 @@
+// The dense integration path against OctoMap's insertPointCloud: leaf for leaf the same map.
+#include <gtest/gtest.h>
+
+#include "scenes.h"
+#include "vantage/thread_pool.h"
+
+namespace vantage {
+namespace {
+
+// Every measured voxel of `a` within `box` has the same log-odds in `b`; returns how many.
+std::uint64_t ExpectSameLeaves(const PartialModel& a, const PartialModel& b, const KeyBox& box) {
+  std::uint64_t voxels = 0, mismatches = 0;
+  a.ForEachLeaf(box, [&](const KeyBox& extent, float log_odds) {
+    for (int z = extent.min[2]; z <= extent.max[2]; ++z) {
+      for (int y = extent.min[1]; y <= extent.max[1]; ++y) {
+        for (int x = extent.min[0]; x <= extent.max[0]; ++x) {
+          const VoxelKey key{octomap::key_type(x), octomap::key_type(y), octomap::key_type(z)};
+          ++voxels;
+          if (!b.IsMeasured(key) || b.LogOdds(key) != log_odds) ++mismatches;
+        }
+      }
+    }
+  });
+  EXPECT_EQ(mismatches, 0u);
+  return voxels;
+}
+
+TEST(DenseIntegration, MakesTheMapInsertPointCloudMakes) {
+  const Box workspace{Vec3::Constant(-0.3), Vec3::Constant(0.3)};
+  PartialModel dense = test::MakeModel(0.01, workspace);
+  PartialModel serial = test::MakeModel(0.01, workspace);
+  PartialModel plain = test::MakeModel(0.01, workspace);
+  ThreadPool pool(3);
+  const Sensor sensor(SensorConfig{64, 48, 58, 45, 0.1, 3.0});
+  const Vec3 eyes[] = {Vec3(1, 0, 0.2), Vec3(-0.6, 0.7, -0.3), Vec3(0.1, -0.9, 0.5),
+                       Vec3(0.7, 0.7, 0.1)};
+  for (int i = 0; i < 4; ++i) {
+    // Odd scans also clear along the misses, and a short max range cuts some rays.
+    const Scan scan =
+        test::ScanSphere(sensor, LookAt(eyes[i], Vec3::Zero()), Vec3(0, 0, 0.02), 0.16, i % 2 == 1);
+    const double max_range = i == 2 ? 0.9 : 1.6;
+    IntegrationOptions parallel;
+    parallel.pool = &pool;
+    const IntegrationStats a =
+        dense.Integrate(scan.points, scan.origin, max_range, parallel).value();
+    const IntegrationStats b = serial.Integrate(scan.points, scan.origin, max_range).value();
+    IntegrationOptions octomap_path;
+    octomap_path.dense = false;
+    const IntegrationStats c =
+        plain.Integrate(scan.points, scan.origin, max_range, octomap_path).value();
+    EXPECT_TRUE(a.dense);
+    EXPECT_TRUE(b.dense);
+    EXPECT_FALSE(c.dense);
+    EXPECT_EQ(a.points_beyond_range, c.points_beyond_range);
+  }
+  const KeyBox everything{*plain.KeyOf(Vec3::Constant(-3)), *plain.KeyOf(Vec3::Constant(3))};
+  const std::uint64_t voxels = ExpectSameLeaves(plain, dense, everything);
+  EXPECT_EQ(ExpectSameLeaves(dense, plain, everything), voxels);
+  EXPECT_EQ(ExpectSameLeaves(serial, plain, everything), voxels);
+  EXPECT_GT(voxels, 30000u);
+  const ModelStats a = dense.Stats(), c = plain.Stats();
+  EXPECT_EQ(a.occupied, c.occupied);
+  EXPECT_EQ(a.free, c.free);
+  EXPECT_GT(a.occupied, 500u);
+}
+
+TEST(DenseIntegration, HugeScansFallBackToInsertPointCloud) {
+  PartialModel model = test::MakeModel(0.01, Box{Vec3::Constant(-0.3), Vec3::Constant(0.3)});
+  IntegrationOptions options;
+  options.max_dense_voxels = 1000;
+  const IntegrationStats stats =
+      model.Integrate({Vec3(1, 0, 0), Vec3(0, 1, 0)}, Vec3(0, 0, 0.05), -1, options).value();
+  EXPECT_FALSE(stats.dense);
+  EXPECT_EQ(model.Classify(*model.KeyOf(Vec3(1, 0, 0))), VoxelClass::kOccupied);
+}
+
+}  // namespace
+}  // namespace vantage
