@@ -48,13 +48,13 @@ if(VANTAGE_BUILD_CLIENT)
   add_subdirectory(client)
 endif()
 
-if(VANTAGE_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
-  find_package(benchmark REQUIRED)
-  add_subdirectory(bench)
-endif()
-
 if(VANTAGE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(VANTAGE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
 endif()

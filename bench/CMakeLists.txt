@@ -1,0 +1,10 @@
+add_executable(vantage-bench vantage_bench.cc)
+target_link_libraries(vantage-bench PRIVATE vantage::core vantage::sim benchmark::benchmark)
+vantage_target_options(vantage-bench)
+
+# A smoke run on a small scene: the fast paths must give the plain paths' results. Speed is
+# read from the full run (README), never asserted.
+if(VANTAGE_BUILD_TESTS)
+  add_test(NAME vantage_bench_quick COMMAND vantage-bench --quick --benchmark_min_time=0)
+  set_tests_properties(vantage_bench_quick PROPERTIES TIMEOUT 300)
+endif()

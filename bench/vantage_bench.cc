@@ -1,0 +1,258 @@
+// vantage-bench: the fast paths against the plain ones, both measured in the same run on the
+// same input. 1. planning: the bunny scanned once, 320 view-sphere candidates, every metric,
+// reference engine against fast; 2. integration: one 640 x 480 scan of the bunny,
+// insertPointCloud against the dense path; 3. the peak heap of each. The last line is one JSON
+// object with plan_speedup_min, integrate_speedup, scores_identical and maps_identical.
+//
+// --quick shrinks everything (the ctest smoke run checks the equalities, not the speed).
+#include <benchmark/benchmark.h>
+#include <malloc.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "vantage/planner.h"
+#include "vantage/registry.h"
+#include "vantage/sim/objects.h"
+#include "vantage/sim/range_simulator.h"
+
+// Heap accounting for the peak-memory figures: every operator new/delete of the process.
+namespace {
+std::atomic<long long> g_heap_now{0};
+std::atomic<long long> g_heap_peak{0};
+void CountAlloc(void* p) {
+  const long long now = g_heap_now += (long long)malloc_usable_size(p);
+  long long peak = g_heap_peak.load();
+  while (now > peak && !g_heap_peak.compare_exchange_weak(peak, now)) {
+  }
+}
+}  // namespace
+
+// These are the replaceable global allocation functions: malloc and free are what they wrap.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  void* p = std::malloc(size ? size : 1);
+  if (p == nullptr) throw std::bad_alloc();
+  CountAlloc(p);
+  return p;
+}
+void operator delete(void* p) noexcept {
+  if (p == nullptr) return;
+  g_heap_now -= (long long)malloc_usable_size(p);
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
+#pragma GCC diagnostic pop
+
+namespace {
+
+using namespace vantage;
+
+struct Scene {
+  std::string name;
+  PartialModel model;
+  Sensor sensor;
+};
+
+// The peak heap growth (bytes) while `work` runs.
+template <typename Work>
+long long PeakHeap(const Work& work) {
+  const long long base = g_heap_now.load();
+  g_heap_peak = base;
+  work();
+  return g_heap_peak.load() - base;
+}
+
+// Captures each benchmark's mean time per iteration (ms) while printing as usual.
+class Recorder : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& run : runs) {
+      ms[run.run_name.function_name] = run.GetAdjustedRealTime();  // the unit is set to ms
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  std::map<std::string, double> ms;
+};
+
+Scene ScanOnce(const sim::RangeSimulator& simulator, double resolution, int width, int height) {
+  PartialModelConfig config;
+  config.resolution = resolution;
+  config.workspace = Box{Vec3(-0.25, -0.25, -0.25), Vec3(0.25, 0.25, 0.25)};
+  Scene scene{"", PartialModel::Create(config).value(),
+              Sensor(SensorConfig{width, height, 58, 45, 0.1, 3.0})};
+  const Pose pose = LookAt(Vec3(1, 0, 0.3).normalized(), Vec3::Zero());
+  std::vector<Vec3> points;
+  for (const Vec3& p : simulator.Scan(scene.sensor, pose).points) points.push_back(pose * p);
+  (void)scene.model.Integrate(points, pose.translation(), 3.0).value();
+  char name[64];
+  std::snprintf(name, sizeof(name), "%gcm_%dx%d", resolution * 100, width, height);
+  scene.name = name;
+  return scene;
+}
+
+// Every measured voxel of a has the same log-odds in b, and the other way round.
+bool SameLeaves(const PartialModel& a, const PartialModel& b) {
+  const KeyBox everything{*a.KeyOf(Vec3::Constant(-4)), *a.KeyOf(Vec3::Constant(4))};
+  bool same = true;
+  const auto check = [&](const PartialModel& x, const PartialModel& y) {
+    x.ForEachLeaf(everything, [&](const KeyBox& extent, float log_odds) {
+      for (int z = extent.min[2]; z <= extent.max[2] && same; ++z) {
+        for (int yy = extent.min[1]; yy <= extent.max[1] && same; ++yy) {
+          for (int xx = extent.min[0]; xx <= extent.max[0] && same; ++xx) {
+            const VoxelKey key{octomap::key_type(xx), octomap::key_type(yy), octomap::key_type(z)};
+            same = y.IsMeasured(key) && y.LogOdds(key) == log_odds;
+          }
+        }
+      }
+    });
+  };
+  check(a, b);
+  check(b, a);
+  return same;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--quick") == 0) {
+      quick = true;
+    } else {
+      args.push_back(argv[i]);
+    }
+  }
+  int bench_argc = int(args.size());
+  benchmark::Initialize(&bench_argc, args.data());
+
+  StatusOr<sim::Mesh> mesh = sim::LoadObject(quick ? "torus" : "bunny", 0.4);
+  if (!mesh.ok()) {
+    std::fprintf(stderr, "vantage-bench: %s\n", mesh.status().message().c_str());
+    return 1;
+  }
+  const sim::RangeSimulator simulator(*mesh);
+  ThreadPool pool;
+  const Planner planner(pool);
+  const FreeFlyer robot;
+  std::vector<Scene> scenes;
+  if (quick) {
+    scenes.push_back(ScanOnce(simulator, 0.02, 32, 24));
+  } else {
+    scenes.push_back(ScanOnce(simulator, 0.01, 128, 96));
+    scenes.push_back(ScanOnce(simulator, 0.02, 64, 48));
+  }
+  const int candidates = quick ? 24 : 320;
+
+  // 1. Planning.
+  bool scores_identical = true;
+  std::map<std::string, std::uint64_t> visits;
+  std::map<std::string, long long> plan_heap;
+  for (const Scene& scene : scenes) {
+    for (const MetricInfo& metric : RegisteredMetrics()) {
+      PlanRequest request;
+      request.synthesis = "view_sphere";
+      request.synthesis_params = {{"count", std::to_string(candidates)}};
+      request.metric = metric.name;
+      request.top_k = candidates;
+      std::vector<double> scores[2];
+      for (const EngineKind engine : {EngineKind::kReference, EngineKind::kFast}) {
+        request.engine = engine;
+        const std::string name =
+            "plan/" + scene.name + "/" + metric.name + "/" + EngineKindName(engine);
+        const PlanResult result = planner.Plan(scene.model, scene.sensor, robot, request).value();
+        visits[name] = result.voxel_visits;
+        for (const ScoredView& view : result.views) {
+          scores[engine == EngineKind::kFast].push_back(view.score);
+        }
+        plan_heap[name] =
+            PeakHeap([&] { (void)planner.Plan(scene.model, scene.sensor, robot, request); });
+        benchmark::RegisterBenchmark(name.c_str(),
+                                     [&planner, &scene, &robot, request](benchmark::State& state) {
+                                       for (auto _ : state) {
+                                         benchmark::DoNotOptimize(
+                                             planner.Plan(scene.model, scene.sensor, robot, request));
+                                       }
+                                     })
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(engine == EngineKind::kReference ? 1 : 3)
+            ->UseRealTime();
+      }
+      scores_identical = scores_identical && scores[0] == scores[1];
+    }
+  }
+
+  // 2. Integration: one 640 x 480 scan from 1 m at 1 cm.
+  PartialModelConfig config;
+  config.resolution = quick ? 0.02 : 0.01;
+  const Sensor camera(quick ? SensorConfig{64, 48, 58, 45, 0.1, 3.0}
+                            : SensorConfig{640, 480, 58, 45, 0.1, 3.0});
+  const Pose pose = LookAt(Vec3(1, 0, 0.3).normalized(), Vec3::Zero());
+  std::vector<Vec3> cloud;
+  for (const Vec3& p : simulator.Scan(camera, pose).points) cloud.push_back(pose * p);
+  const auto integrate = [&](bool dense) {
+    PartialModel model = PartialModel::Create(config).value();
+    IntegrationOptions options;
+    options.dense = dense;
+    options.pool = &pool;
+    (void)model.Integrate(cloud, pose.translation(), 3.0, options).value();
+    return model;
+  };
+  const PartialModel plain_map = integrate(false);
+  const PartialModel dense_map = integrate(true);
+  const bool maps_identical = SameLeaves(plain_map, dense_map);
+  const long long plain_heap = PeakHeap([&] { (void)integrate(false); });
+  const long long dense_heap = PeakHeap([&] { (void)integrate(true); });
+  for (const bool dense : {false, true}) {
+    benchmark::RegisterBenchmark(dense ? "integrate/dense" : "integrate/insertPointCloud",
+                                 [&integrate, dense](benchmark::State& state) {
+                                   for (auto _ : state) benchmark::DoNotOptimize(integrate(dense));
+                                 })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(quick ? 1 : 3)
+        ->UseRealTime();
+  }
+
+  Recorder recorder;
+  benchmark::RunSpecifiedBenchmarks(&recorder);
+
+  // The table.
+  std::printf("\n%-46s %12s %12s %9s %14s %14s\n", "plan (320 view-sphere candidates)",
+              "reference ms", "fast ms", "speedup", "fast visits/s", "heap ref/fast");
+  double plan_speedup_min = 1e300;
+  for (const Scene& scene : scenes) {
+    for (const MetricInfo& metric : RegisteredMetrics()) {
+      const std::string base = "plan/" + scene.name + "/" + metric.name + "/";
+      const double reference = recorder.ms[base + "reference"];
+      const double fast = recorder.ms[base + "fast"];
+      const double speedup = reference / fast;
+      plan_speedup_min = std::min(plan_speedup_min, speedup);
+      std::printf("%-46s %12.1f %12.2f %8.1fx %14.3g %6.1f/%.1f MB\n",
+                  (scene.name + " " + metric.name).c_str(), reference, fast, speedup,
+                  double(visits[base + "fast"]) / (fast / 1000.0),
+                  double(plan_heap[base + "reference"]) / 1e6,
+                  double(plan_heap[base + "fast"]) / 1e6);
+    }
+  }
+  const double plain_ms = recorder.ms["integrate/insertPointCloud"];
+  const double dense_ms = recorder.ms["integrate/dense"];
+  std::printf("\nintegrate %zu points (%dx%d at %g cm): insertPointCloud %.1f ms, dense %.1f ms, "
+              "speedup %.1fx, heap %.1f / %.1f MB, leaf-by-leaf equal: %s\n",
+              cloud.size(), camera.config().width, camera.config().height,
+              config.resolution * 100, plain_ms, dense_ms, plain_ms / dense_ms,
+              double(plain_heap) / 1e6, double(dense_heap) / 1e6, maps_identical ? "yes" : "no");
+  std::printf(
+      "{\"plan_speedup_min\": %.2f, \"integrate_speedup\": %.2f, \"scores_identical\": %s, "
+      "\"maps_identical\": %s, \"threads\": %zu}\n",
+      plan_speedup_min, plain_ms / dense_ms, scores_identical ? "true" : "false",
+      maps_identical ? "true" : "false", pool.slots());
+  return scores_identical && maps_identical ? 0 : 1;
+}
