@@ -175,13 +175,13 @@ int main(int argc, char** argv) {
         }
         plan_heap[name] =
             PeakHeap([&] { (void)planner.Plan(scene.model, scene.sensor, robot, request); });
-        benchmark::RegisterBenchmark(name.c_str(),
-                                     [&planner, &scene, &robot, request](benchmark::State& state) {
-                                       for (auto _ : state) {
-                                         benchmark::DoNotOptimize(
-                                             planner.Plan(scene.model, scene.sensor, robot, request));
-                                       }
-                                     })
+        benchmark::RegisterBenchmark(
+            name.c_str(),
+            [&planner, &scene, &robot, request](benchmark::State& state) {
+              for (auto _ : state) {
+                benchmark::DoNotOptimize(planner.Plan(scene.model, scene.sensor, robot, request));
+              }
+            })
             ->Unit(benchmark::kMillisecond)
             ->Iterations(engine == EngineKind::kReference ? 1 : 3)
             ->UseRealTime();
@@ -244,11 +244,12 @@ int main(int argc, char** argv) {
   }
   const double plain_ms = recorder.ms["integrate/insertPointCloud"];
   const double dense_ms = recorder.ms["integrate/dense"];
-  std::printf("\nintegrate %zu points (%dx%d at %g cm): insertPointCloud %.1f ms, dense %.1f ms, "
-              "speedup %.1fx, heap %.1f / %.1f MB, leaf-by-leaf equal: %s\n",
-              cloud.size(), camera.config().width, camera.config().height,
-              config.resolution * 100, plain_ms, dense_ms, plain_ms / dense_ms,
-              double(plain_heap) / 1e6, double(dense_heap) / 1e6, maps_identical ? "yes" : "no");
+  std::printf(
+      "\nintegrate %zu points (%dx%d at %g cm): insertPointCloud %.1f ms, dense %.1f ms, "
+      "speedup %.1fx, heap %.1f / %.1f MB, leaf-by-leaf equal: %s\n",
+      cloud.size(), camera.config().width, camera.config().height, config.resolution * 100,
+      plain_ms, dense_ms, plain_ms / dense_ms, double(plain_heap) / 1e6, double(dense_heap) / 1e6,
+      maps_identical ? "yes" : "no");
   std::printf(
       "{\"plan_speedup_min\": %.2f, \"integrate_speedup\": %.2f, \"scores_identical\": %s, "
       "\"maps_identical\": %s, \"threads\": %zu}\n",

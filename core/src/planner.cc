@@ -19,12 +19,14 @@ double MillisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// Distinct voxels per class, and ray counts, of one trace.
-ViewStats ComputeStats(const ViewTrace& trace, VoxelMarks& marks) {
+// Ray counts of one trace, and with `distinct` the distinct voxels per class (a pass over the
+// trace with marks, so it is left for the views a plan returns).
+ViewStats ComputeStats(const ViewTrace& trace, bool distinct, VoxelMarks& marks) {
   ViewStats stats;
   stats.rays = trace.rays.size();
   stats.voxel_visits = trace.voxels.size();
   for (const TracedRay& ray : trace.rays) stats.rays_hit_occupied += ray.hit_occupied ? 1 : 0;
+  if (!distinct) return stats;
   marks.Reset();
   for (const TracedVoxel& voxel : trace.voxels) {
     if (!marks.Mark(voxel.index)) continue;
@@ -47,7 +49,7 @@ ViewStats ComputeStats(const ViewTrace& trace, VoxelMarks& marks) {
 // status seen ends the loop early.
 Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sensor,
                   const VisibilityEngine& engine, const Metric& metric, double min_overlap,
-                  const StopCheck& stop, std::vector<ScoredView>* views) {
+                  bool distinct_counts, const StopCheck& stop, std::vector<ScoredView>* views) {
   const EvaluationContext context{grid, sensor, grid.model().config().band};
   struct Scratch {
     ViewTrace trace;
@@ -68,11 +70,11 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
     Scratch& mine = scratch[slot];
     if (mine.metric_marks.size() != grid.size()) {  // first item on this slot
       mine.metric_marks.Resize(grid.size());
-      mine.stats_marks.Resize(grid.size());
+      if (distinct_counts) mine.stats_marks.Resize(grid.size());
     }
     ScoredView& scored = (*views)[i];
     engine.Trace(scored.view.sensor_pose, &mine.trace);
-    scored.stats = ComputeStats(mine.trace, mine.stats_marks);
+    scored.stats = ComputeStats(mine.trace, distinct_counts, mine.stats_marks);
     const double overlap = scored.stats.rays == 0
                                ? 0.0
                                : double(scored.stats.rays_hit_occupied) / double(scored.stats.rays);
@@ -88,6 +90,17 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
     }
   });
   return stop_status;
+}
+
+// The distinct voxel counts of the views a plan returns (a few), traced again.
+void CountDistinctVoxels(const WorkspaceGrid& grid, const VisibilityEngine& engine,
+                         std::vector<ScoredView>* views) {
+  ViewTrace trace;
+  VoxelMarks marks(grid.size());
+  for (ScoredView& view : *views) {
+    engine.Trace(view.view.sensor_pose, &trace);
+    view.stats = ComputeStats(trace, /*distinct=*/true, marks);
+  }
 }
 
 }  // namespace
@@ -158,8 +171,8 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
 
   phase = Clock::now();
-  VANTAGE_RETURN_IF_ERROR(
-      ScoreViews(pool_, grid, sensor, **engine, **metric, request.min_overlap, stop, &scored));
+  VANTAGE_RETURN_IF_ERROR(ScoreViews(pool_, grid, sensor, **engine, **metric, request.min_overlap,
+                                     /*distinct_counts=*/false, stop, &scored));
   for (ScoredView& view : scored) {
     if (request.current_state) {
       view.motion_cost = robot.MotionCost(*request.current_state, view.view.state);
@@ -172,6 +185,7 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
     return a.candidate_index < b.candidate_index;
   });
   if (scored.size() > std::size_t(request.top_k)) scored.resize(std::size_t(request.top_k));
+  CountDistinctVoxels(grid, **engine, &scored);
   result.views = std::move(scored);
   result.timings.evaluation_ms = MillisecondsSince(phase);
   result.timings.total_ms = MillisecondsSince(start);
@@ -199,8 +213,8 @@ StatusOr<Planner::Evaluation> Planner::Evaluate(
                                   IsFeasibleView(model, robot, view.view));
     evaluation.views.push_back(std::move(view));
   }
-  VANTAGE_RETURN_IF_ERROR(
-      ScoreViews(pool_, grid, sensor, **engine, **metric, 0.0, stop, &evaluation.views));
+  VANTAGE_RETURN_IF_ERROR(ScoreViews(pool_, grid, sensor, **engine, **metric, 0.0,
+                                     /*distinct_counts=*/true, stop, &evaluation.views));
   for (ScoredView& view : evaluation.views) {
     view.utility = view.score;
     evaluation.voxel_visits += view.stats.voxel_visits;

@@ -93,7 +93,9 @@ TEST_P(WallScene, BeyondTheWallIsHidden) {
 
 INSTANTIATE_TEST_SUITE_P(BothEngines, WallScene,
                          ::testing::Values(EngineKind::kReference, EngineKind::kFast),
-                         [](const auto& info) { return std::string(EngineKindName(info.param)); });
+                         [](const auto& param) {
+                           return std::string(EngineKindName(param.param));
+                         });
 
 TEST(Engines, NamesRoundTrip) {
   EXPECT_EQ(EngineKindFromName("reference").value(), EngineKind::kReference);

@@ -33,6 +33,8 @@ class WorkspaceGrid {
   // H(p) of the voxel, as Entropy(Probability(index)).
   double Entropy(std::uint32_t index) const { return palette_entropy_[palette_index_[index]]; }
   VoxelClass Class(std::uint32_t index) const { return class_[index]; }
+  // The class array, for the fast engine's inner loop.
+  const VoxelClass& ClassData() const { return class_.front(); }
   std::size_t palette_size() const { return palette_log_odds_.size(); }
 
   bool IsVisibleUnknown(std::uint32_t index) const;
