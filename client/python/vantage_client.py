@@ -5,6 +5,7 @@ PYTHONPATH. Use Debian's /usr/bin/python3, which has grpcio and protobuf.
 """
 
 import math
+import secrets
 import struct
 
 import grpc
@@ -102,10 +103,14 @@ class VantageClient:
     def _meta(session_id):
         return (("x-session-id", session_id),)
 
-    def create_session(self, config=None):
-        """Returns the new session (a planner_pb2.Session); config is a planner_pb2.SessionConfig."""
-        return self.stub.CreateSession(pb.CreateSessionRequest(config=config or pb.SessionConfig()),
-                                       timeout=self.timeout)
+    def create_session(self, config=None, session_id=None):
+        """Returns the new session (a planner_pb2.Session); config is a planner_pb2.SessionConfig.
+        The client draws the id (128 random bits) unless given one, so that a proxy routing by
+        x-session-id sends this call to the replica that will hold the session."""
+        session_id = session_id or secrets.token_hex(16)
+        return self.stub.CreateSession(
+            pb.CreateSessionRequest(config=config or pb.SessionConfig(), session_id=session_id),
+            timeout=self.timeout, metadata=self._meta(session_id))
 
     def get_session(self, session_id):
         return self.stub.GetSession(pb.GetSessionRequest(session_id=session_id),

@@ -23,6 +23,8 @@ Status FromGrpc(const grpc::Status& status, const std::string& what) {
       return Status::NotFound(message);
     case grpc::StatusCode::FAILED_PRECONDITION:
       return Status::FailedPrecondition(message);
+    case grpc::StatusCode::ALREADY_EXISTS:
+      return Status::AlreadyExists(message);
     case grpc::StatusCode::RESOURCE_EXHAUSTED:
       return Status::ResourceExhausted(message);
     case grpc::StatusCode::DEADLINE_EXCEEDED:
@@ -52,12 +54,17 @@ class GrpcBackend final : public Backend {
     v1::CreateSessionRequest request;
     server::SessionSettings settings{spec.model, spec.sensor, spec.robot};
     ToProto(settings, request.mutable_config());
+    // The client draws the id, so that a proxy routing by x-session-id sends this call to the
+    // replica that will hold the session.
+    session_id_ = server::NewSessionId();
+    request.set_session_id(session_id_);
     grpc::ClientContext context;
+    Tag(&context);
     v1::Session session;
-    VANTAGE_RETURN_IF_ERROR(
-        FromGrpc(stub_->CreateSession(&context, request, &session), "CreateSession"));
-    session_id_ = session.session_id();
-    return Status::Ok();
+    const Status created =
+        FromGrpc(stub_->CreateSession(&context, request, &session), "CreateSession");
+    if (!created.ok()) session_id_.clear();
+    return created;
   }
 
   Status Integrate(const std::vector<Vec3>& points, const Pose& sensor_pose,

@@ -12,6 +12,8 @@ const char* StatusCodeName(StatusCode code) {
       return "not_found";
     case StatusCode::kFailedPrecondition:
       return "failed_precondition";
+    case StatusCode::kAlreadyExists:
+      return "already_exists";
     case StatusCode::kResourceExhausted:
       return "resource_exhausted";
     case StatusCode::kCancelled:

@@ -142,7 +142,8 @@ grpc::ServerUnaryReactor* PlannerService::CreateSession(grpc::CallbackServerCont
                   [this, request, response](std::string& log_session) {
                     SessionSettings settings;
                     VANTAGE_RETURN_IF_ERROR(FromProto(request->config(), &settings));
-                    StatusOr<std::shared_ptr<Session>> session = sessions_.Create(settings);
+                    StatusOr<std::shared_ptr<Session>> session =
+                        sessions_.Create(settings, request->session_id());
                     if (!session.ok()) return session.status();
                     std::shared_lock lock((*session)->model_mutex);
                     ToProto(**session, response);

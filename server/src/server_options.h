@@ -16,8 +16,8 @@ struct ServerOptions {
   int max_message_mb = 64;      // largest request or response
   int threads = 0;              // worker threads; 0: one per core
   std::string log_level = "info";
-  double grace_period_s = 5;                   // on SIGTERM/SIGINT, in-flight calls get this long
-  std::size_t max_points = 5'000'000;          // per scan
+  double grace_period_s = 5;              // on SIGTERM/SIGINT, in-flight calls get this long
+  std::size_t max_points = 5'000'000;     // per scan
   EngineKind engine = EngineKind::kFast;  // for requests that leave it unspecified
 };
 

@@ -31,10 +31,19 @@ std::string NewSessionId() {
   return text;
 }
 
+bool IsSessionId(const std::string& text) {
+  return text.size() == 32 && text.find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+
 SessionStore::SessionStore(std::size_t max_sessions, std::int64_t ttl_ms, Clock clock)
     : max_sessions_(max_sessions), ttl_ms_(ttl_ms), clock_(std::move(clock)) {}
 
-StatusOr<std::shared_ptr<Session>> SessionStore::Create(const SessionSettings& settings) {
+StatusOr<std::shared_ptr<Session>> SessionStore::Create(const SessionSettings& settings,
+                                                        const std::string& requested_id) {
+  if (!requested_id.empty() && !IsSessionId(requested_id)) {
+    return Status::InvalidArgument("session_id must be 32 lower-case hex digits, got '" +
+                                   requested_id + "'");
+  }
   VANTAGE_RETURN_IF_ERROR(ValidateSessionSettings(settings));
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -46,12 +55,15 @@ StatusOr<std::shared_ptr<Session>> SessionStore::Create(const SessionSettings& s
   }
   StatusOr<PartialModel> model = PartialModel::Create(settings.model);
   if (!model.ok()) return model.status();
-  std::string id = NewSessionId();
+  std::string id = requested_id.empty() ? NewSessionId() : requested_id;
   auto session = std::make_shared<Session>(id, settings, std::move(*model), clock_());
   std::lock_guard<std::mutex> lock(mutex_);
   if (sessions_.size() >= max_sessions_) {  // filled while the model was built
     return Status::ResourceExhausted("the server holds its maximum of " +
                                      std::to_string(max_sessions_) + " sessions");
+  }
+  if (sessions_.count(id) > 0) {
+    return Status::AlreadyExists("session_id '" + id + "' is taken");
   }
   sessions_.emplace(std::move(id), session);
   return session;

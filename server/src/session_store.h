@@ -65,8 +65,11 @@ class SessionStore {
   // ttl_ms <= 0: sessions never expire.
   SessionStore(std::size_t max_sessions, std::int64_t ttl_ms, Clock clock = SystemNowMs);
 
-  // resource_exhausted when max_sessions are live; invalid_argument for bad settings.
-  StatusOr<std::shared_ptr<Session>> Create(const SessionSettings& settings);
+  // resource_exhausted when max_sessions are live; invalid_argument for bad settings or a
+  // requested id that is not 32 lower-case hex digits; already_exists for a taken one. An empty
+  // requested id: a new random one.
+  StatusOr<std::shared_ptr<Session>> Create(const SessionSettings& settings,
+                                            const std::string& requested_id = "");
   // not_found for an unknown id; marks the session used.
   StatusOr<std::shared_ptr<Session>> Get(const std::string& id);
   Status Delete(const std::string& id);
@@ -87,5 +90,6 @@ class SessionStore {
 
 // 128 random bits from the operating system, as 32 lower-case hex digits.
 std::string NewSessionId();
+bool IsSessionId(const std::string& text);
 
 }  // namespace vantage::server

@@ -368,6 +368,23 @@ TEST_F(ServiceTest, BadScansAreRejectedAndLeaveTheSessionAsItWas) {
   EXPECT_TRUE(Integrate(good).ok());  // and the session still works
 }
 
+TEST_F(ServiceTest, AClientMayChooseTheSessionId) {
+  const std::string id = NewSessionId();
+  v1::CreateSessionRequest request;
+  request.set_session_id(id);
+  v1::Session session;
+  grpc::ClientContext first;
+  ASSERT_TRUE(stub_->CreateSession(&first, request, &session).ok());
+  EXPECT_EQ(session.session_id(), id);
+  grpc::ClientContext again;
+  ExpectStatus(stub_->CreateSession(&again, request, &session), grpc::StatusCode::ALREADY_EXISTS,
+               id);
+  request.set_session_id("not-an-id");
+  grpc::ClientContext bad;
+  ExpectStatus(stub_->CreateSession(&bad, request, &session), grpc::StatusCode::INVALID_ARGUMENT,
+               "session_id");
+}
+
 TEST_F(ServiceTest, BadSessionConfigsNameTheField) {
   const auto expect_invalid = [&](const v1::SessionConfig& config, const std::string& field) {
     grpc::ClientContext context;

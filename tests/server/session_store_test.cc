@@ -40,6 +40,19 @@ TEST_F(SessionStoreTest, RefusesMoreThanTheMaximum) {
   EXPECT_NE(full.message().find("maximum of 3"), std::string::npos);
 }
 
+TEST_F(SessionStoreTest, TakesARequestedIdOnce) {
+  const std::string id(32, 'a');
+  EXPECT_EQ(store_.Create({}, id).value()->id, id);
+  EXPECT_EQ(store_.Create({}, id).status().code(), StatusCode::kAlreadyExists);
+  for (const std::string& bad :
+       std::vector<std::string>{"abc", std::string(32, 'A'), std::string(31, 'a') + "-"}) {
+    const Status status = store_.Create({}, bad).status();
+    EXPECT_EQ(status.code(), StatusCode::kInvalidArgument) << bad;
+    EXPECT_NE(status.message().find("session_id"), std::string::npos);
+  }
+  EXPECT_EQ(store_.size(), 1u);
+}
+
 TEST_F(SessionStoreTest, RejectsBadSettings) {
   SessionSettings settings;
   settings.model.resolution = -1;

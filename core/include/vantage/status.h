@@ -16,6 +16,7 @@ enum class StatusCode {
   kInvalidArgument,
   kNotFound,
   kFailedPrecondition,
+  kAlreadyExists,
   kResourceExhausted,
   kCancelled,
   kDeadlineExceeded,
@@ -39,6 +40,9 @@ class [[nodiscard]] Status {
   }
   static Status FailedPrecondition(std::string message) {
     return {StatusCode::kFailedPrecondition, std::move(message)};
+  }
+  static Status AlreadyExists(std::string message) {
+    return {StatusCode::kAlreadyExists, std::move(message)};
   }
   static Status ResourceExhausted(std::string message) {
     return {StatusCode::kResourceExhausted, std::move(message)};
