@@ -1,13 +1,44 @@
 // vantage-server: the next-best-view planning service.
+#include <grpcpp/generic/generic_stub.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
+#include <future>
 #include <iostream>
 
 #include "server.h"
+
+namespace {
+
+// --probe: asks the server at `address` for its overall health (grpc.health.v1.Health/Check
+// with an empty request) and exits 0 only for SERVING: the container's HEALTHCHECK.
+int Probe(const std::string& address) {
+  grpc::GenericStub stub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  grpc::Slice empty;
+  const grpc::ByteBuffer request(&empty, 1);
+  grpc::ByteBuffer response;
+  std::promise<grpc::Status> done;
+  stub.UnaryCall(&context, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &response,
+                 [&done](grpc::Status status) { done.set_value(std::move(status)); });
+  const grpc::Status status = done.get_future().get();
+  if (!status.ok()) {
+    std::cerr << "vantage-server --probe: " << address << ": " << status.error_message() << "\n";
+    return 1;
+  }
+  grpc::Slice body;
+  (void)response.DumpToSingleSlice(&body);
+  // HealthCheckResponse{status: SERVING} is field 1, varint 1.
+  const bool serving = body.size() == 2 && body.begin()[0] == 0x08 && body.begin()[1] == 0x01;
+  std::cout << address << (serving ? " SERVING" : " NOT_SERVING") << "\n";
+  return serving ? 0 : 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using vantage::server::ServerOptions;
@@ -15,7 +46,10 @@ int main(int argc, char** argv) {
   ServerOptions flags;
   std::string config_path;
   std::string engine = "fast";
+  std::string probe;
   app.add_option("--config", config_path, "YAML file with the same keys as the flags");
+  app.add_option("--probe", probe,
+                 "check the health of the server at HOST:PORT and exit (0: SERVING)");
   app.add_option("--listen", flags.listen, "HOST:PORT to listen on; port 0 picks a free one")
       ->capture_default_str();
   app.add_option("--max-sessions", flags.max_sessions, "most sessions held at once")
@@ -38,6 +72,7 @@ int main(int argc, char** argv) {
   app.add_option("--engine", engine, "default visibility engine: reference or fast")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (!probe.empty()) return Probe(probe);
 
   // The file gives the base; flags given on the command line win.
   ServerOptions options;

@@ -125,6 +125,19 @@ TEST(ServerProcess, ServesOverTcpAndStopsGracefullyOnSigterm) {
   EXPECT_THAT(log, ::testing::HasSubstr("stopped"));
 }
 
+TEST(ServerProcess, ProbeReportsHealth) {
+  ServerProcess server({"--listen", "127.0.0.1:0", "--threads", "1"});
+  ASSERT_GT(server.port(), 0);
+  const std::string address = "127.0.0.1:" + std::to_string(server.port());
+  ServerProcess healthy({"--probe", address});
+  EXPECT_EQ(healthy.first_line(), address + " SERVING\n");
+  EXPECT_EQ(healthy.Wait(), 0);
+  EXPECT_EQ(server.StopWith(SIGTERM), 0);
+  ServerProcess gone({"--probe", address});
+  EXPECT_EQ(gone.Wait(), 1);
+  EXPECT_THAT(gone.Stderr(), ::testing::HasSubstr("--probe"));
+}
+
 TEST(ServerProcess, ReadsAYamlConfigAndFlagsWin) {
   const std::string path = ::testing::TempDir() + "/vantage_server_test.yaml";
   std::ofstream(path) << "listen: 127.0.0.1:1\nmax_sessions: 1\nlog-level: debug\n";
