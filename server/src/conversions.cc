@@ -287,6 +287,20 @@ void ToProto(const PlanTimings& timings, v1::PlanTimings* proto) {
 void ToProto(const MetricInfo& info, v1::MethodInfo* proto) { MethodToProto(info, proto); }
 void ToProto(const SynthesisInfo& info, v1::MethodInfo* proto) { MethodToProto(info, proto); }
 
+v1::StopReason ToProto(StopReason reason) {
+  switch (reason) {
+    case StopReason::kNone:
+      return v1::STOP_REASON_NONE;
+    case StopReason::kIterationBudget:
+      return v1::STOP_REASON_MAX_SCANS;
+    case StopReason::kLowInformation:
+      return v1::STOP_REASON_LOW_INFORMATION;
+    case StopReason::kNoFeasibleCandidate:
+      return v1::STOP_REASON_NO_FEASIBLE_CANDIDATE;
+  }
+  return v1::STOP_REASON_UNSPECIFIED;
+}
+
 v1::VoxelClass ToProto(VoxelClass voxel_class) {
   switch (voxel_class) {
     case VoxelClass::kFree:

@@ -6,6 +6,7 @@
 
 #include "session_store.h"
 #include "vantage/planner.h"
+#include "vantage/reconstructor.h"
 #include "vantage/registry.h"
 #include "vantage/v1/planner.pb.h"
 
@@ -47,5 +48,7 @@ void ToProto(const MetricInfo& info, v1::MethodInfo* proto);
 void ToProto(const SynthesisInfo& info, v1::MethodInfo* proto);
 
 v1::VoxelClass ToProto(VoxelClass voxel_class);
+// kIterationBudget is the service's max_scans.
+v1::StopReason ToProto(StopReason reason);
 
 }  // namespace vantage::server

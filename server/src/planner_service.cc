@@ -81,20 +81,6 @@ class BufferedWriter final : public grpc::ServerWriteReactor<Message> {
   std::size_t next_ = 0;
 };
 
-v1::StopReason ToProto(StopReason reason) {
-  switch (reason) {
-    case StopReason::kNone:
-      return v1::STOP_REASON_NONE;
-    case StopReason::kIterationBudget:
-      return v1::STOP_REASON_MAX_SCANS;
-    case StopReason::kLowInformation:
-      return v1::STOP_REASON_LOW_INFORMATION;
-    case StopReason::kNoFeasibleCandidate:
-      return v1::STOP_REASON_NO_FEASIBLE_CANDIDATE;
-  }
-  return v1::STOP_REASON_UNSPECIFIED;
-}
-
 }  // namespace
 
 StopCheck StopFor(grpc::CallbackServerContext* context) {
