@@ -137,9 +137,7 @@ StatusOr<PartialModel> PartialModel::Load(std::istream& in, ModelFormat format,
   }
   config.resolution = tree->getResolution();
   VANTAGE_RETURN_IF_ERROR(ValidateModelConfig(config));
-  PartialModel model(config, std::move(tree));
-  model.scans_ = model.tree_->getNumLeafNodes() > 0 ? 1 : 0;
-  return model;
+  return PartialModel(config, std::move(tree));
 }
 
 PartialModel::PartialModel(const PartialModel& other)

@@ -123,7 +123,8 @@ StatusOr<ModelFormat> ModelFormatFromName(const std::string& name);
 class PartialModel {
  public:
   static StatusOr<PartialModel> Create(const PartialModelConfig& config);
-  // Reads a .bt or .ot stream; the file's resolution replaces config.resolution.
+  // Reads a .bt or .ot stream; the file's resolution replaces config.resolution. The loaded
+  // model counts no scans of its own, but has measurements.
   static StatusOr<PartialModel> Load(std::istream& in, ModelFormat format,
                                      PartialModelConfig config);
 
