@@ -4,6 +4,7 @@
 
 #include "backend.h"
 #include "conversions.h"
+#include "status_mapping.h"
 #include "vantage/v1/planner.grpc.pb.h"
 
 namespace vantage::sim_client {
@@ -12,29 +13,6 @@ namespace {
 namespace v1 = ::vantage::v1;
 using server::FromProto;
 using server::ToProto;
-
-Status FromGrpc(const grpc::Status& status, const std::string& what) {
-  if (status.ok()) return Status::Ok();
-  const std::string message = what + ": " + status.error_message();
-  switch (status.error_code()) {
-    case grpc::StatusCode::INVALID_ARGUMENT:
-      return Status::InvalidArgument(message);
-    case grpc::StatusCode::NOT_FOUND:
-      return Status::NotFound(message);
-    case grpc::StatusCode::FAILED_PRECONDITION:
-      return Status::FailedPrecondition(message);
-    case grpc::StatusCode::ALREADY_EXISTS:
-      return Status::AlreadyExists(message);
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return Status::ResourceExhausted(message);
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      return Status::DeadlineExceeded(message);
-    case grpc::StatusCode::CANCELLED:
-      return Status::Cancelled(message);
-    default:
-      return Status::Internal(message);
-  }
-}
 
 class GrpcBackend final : public Backend {
  public:
@@ -62,7 +40,7 @@ class GrpcBackend final : public Backend {
     Tag(&context);
     v1::Session session;
     const Status created =
-        FromGrpc(stub_->CreateSession(&context, request, &session), "CreateSession");
+        server::FromGrpcStatus(stub_->CreateSession(&context, request, &session), "CreateSession");
     if (!created.ok()) session_id_.clear();
     return created;
   }
@@ -78,7 +56,8 @@ class GrpcBackend final : public Backend {
     grpc::ClientContext context;
     Tag(&context);
     v1::IntegrateScanResponse response;
-    return FromGrpc(stub_->IntegrateScan(&context, request, &response), "IntegrateScan");
+    return server::FromGrpcStatus(stub_->IntegrateScan(&context, request, &response),
+                                  "IntegrateScan");
   }
 
   StatusOr<PlanAnswer> Plan(const PlanQuery& query) override {
@@ -96,7 +75,8 @@ class GrpcBackend final : public Backend {
     grpc::ClientContext context;
     Tag(&context);
     v1::PlanViewsResponse response;
-    VANTAGE_RETURN_IF_ERROR(FromGrpc(stub_->PlanViews(&context, request, &response), "PlanViews"));
+    VANTAGE_RETURN_IF_ERROR(
+        server::FromGrpcStatus(stub_->PlanViews(&context, request, &response), "PlanViews"));
     PlanAnswer answer;
     for (const v1::ScoredView& view : response.views()) {
       Pose pose;
@@ -127,7 +107,7 @@ class GrpcBackend final : public Backend {
           server::PointsFromBytes(batch.centers(), "centers", std::size_t(1) << 30, &part));
       centres.insert(centres.end(), part.begin(), part.end());
     }
-    VANTAGE_RETURN_IF_ERROR(FromGrpc(reader->Finish(), "GetVoxels"));
+    VANTAGE_RETURN_IF_ERROR(server::FromGrpcStatus(reader->Finish(), "GetVoxels"));
     return centres;
   }
 
@@ -142,7 +122,7 @@ class GrpcBackend final : public Backend {
     if (!file) return Status::InvalidArgument("cannot write " + path);
     v1::ModelChunk chunk;
     while (reader->Read(&chunk)) file << chunk.data();
-    return FromGrpc(reader->Finish(), "ExportModel");
+    return server::FromGrpcStatus(reader->Finish(), "ExportModel");
   }
 
   void Close() override {

@@ -35,4 +35,27 @@ grpc::Status ToGrpcStatus(const Status& status) {
   return grpc::Status(code, status.message());
 }
 
+Status FromGrpcStatus(const grpc::Status& status, const std::string& what) {
+  if (status.ok()) return Status::Ok();
+  std::string message = what + ": " + status.error_message();
+  switch (status.error_code()) {
+    case grpc::StatusCode::INVALID_ARGUMENT:
+      return Status::InvalidArgument(std::move(message));
+    case grpc::StatusCode::NOT_FOUND:
+      return Status::NotFound(std::move(message));
+    case grpc::StatusCode::FAILED_PRECONDITION:
+      return Status::FailedPrecondition(std::move(message));
+    case grpc::StatusCode::ALREADY_EXISTS:
+      return Status::AlreadyExists(std::move(message));
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return Status::ResourceExhausted(std::move(message));
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return Status::DeadlineExceeded(std::move(message));
+    case grpc::StatusCode::CANCELLED:
+      return Status::Cancelled(std::move(message));
+    default:
+      return Status::Internal(std::move(message));
+  }
+}
+
 }  // namespace vantage::server
