@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <new>
 #include <string>
 #include <vector>
@@ -21,6 +22,8 @@
 #include "vantage/registry.h"
 #include "vantage/sim/objects.h"
 #include "vantage/sim/range_simulator.h"
+#include "vantage/synthesis.h"
+#include "vantage/visibility.h"
 
 // Heap accounting for the peak-memory figures: every operator new/delete of the process.
 namespace {
@@ -123,10 +126,13 @@ bool SameLeaves(const PartialModel& a, const PartialModel& b) {
 
 int main(int argc, char** argv) {
   bool quick = false;
+  std::string only_metrics;  // --metrics=a,b: those metrics only (for profiling one)
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) {
       quick = true;
+    } else if (std::strncmp(argv[i], "--metrics=", 10) == 0) {
+      only_metrics = "," + std::string(argv[i] + 10) + ",";
     } else {
       args.push_back(argv[i]);
     }
@@ -156,8 +162,14 @@ int main(int argc, char** argv) {
   bool scores_identical = true;
   std::map<std::string, std::uint64_t> visits;
   std::map<std::string, long long> plan_heap;
+  std::vector<MetricInfo> metrics;
+  for (const MetricInfo& metric : RegisteredMetrics()) {
+    if (only_metrics.empty() || only_metrics.find("," + metric.name + ",") != std::string::npos) {
+      metrics.push_back(metric);
+    }
+  }
   for (const Scene& scene : scenes) {
-    for (const MetricInfo& metric : RegisteredMetrics()) {
+    for (const MetricInfo& metric : metrics) {
       PlanRequest request;
       request.synthesis = "view_sphere";
       request.synthesis_params = {{"count", std::to_string(candidates)}};
@@ -221,15 +233,85 @@ int main(int argc, char** argv) {
         ->UseRealTime();
   }
 
+  // 3. Stages, on one thread: tracing the 320 views with each engine, and each metric's Score on
+  // fast traces of the first 16 views; reported per voxel visit.
+  const Scene& stage_scene = scenes.front();
+  const WorkspaceGrid stage_grid(stage_scene.model);
+  const SynthesisContext synthesis_context{stage_scene.model, stage_grid, stage_scene.sensor, robot,
+                                           stage_scene.model.config().workspace.Center()};
+  const std::vector<Pose> poses =
+      MakeSynthesisMethod("view_sphere", {{"count", std::to_string(candidates)}})
+          .value()
+          ->Generate(synthesis_context, {})
+          .value();
+  std::map<std::string, double> stage_visits;  // visits per iteration of each stage benchmark
+  for (const EngineKind kind : {EngineKind::kReference, EngineKind::kFast}) {
+    const std::string name = std::string("stage/trace/") + EngineKindName(kind);
+    std::shared_ptr<VisibilityEngine> engine =
+        MakeEngine(kind, stage_grid, stage_scene.sensor).value();
+    ViewTrace first_pass;
+    for (const Pose& view_pose : poses) {
+      engine->Trace(view_pose, &first_pass);
+      stage_visits[name] += double(first_pass.voxels.size());
+    }
+    benchmark::RegisterBenchmark(name.c_str(),
+                                 [engine, &poses](benchmark::State& state) {
+                                   ViewTrace trace;
+                                   for (auto _ : state) {
+                                     for (const Pose& view_pose : poses)
+                                       engine->Trace(view_pose, &trace);
+                                     benchmark::DoNotOptimize(trace.voxels.data());
+                                   }
+                                 })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(kind == EngineKind::kReference ? 1 : 3)
+        ->UseRealTime();
+  }
+  auto stage_traces =
+      std::make_shared<std::vector<ViewTrace>>(std::min<std::size_t>(16, poses.size()));
+  {
+    const FastEngine engine(stage_grid, stage_scene.sensor);
+    for (std::size_t i = 0; i < stage_traces->size(); ++i)
+      engine.Trace(poses[i], &(*stage_traces)[i]);
+  }
+  const EvaluationContext stage_context{stage_grid, stage_scene.sensor,
+                                        stage_scene.model.config().band};
+  for (const MetricInfo& info : metrics) {
+    const std::string name = "stage/score/" + info.name;
+    std::shared_ptr<Metric> metric = MakeMetric(info.name, {}).value();
+    (void)metric->Prepare(stage_context, {});
+    for (const ViewTrace& trace : *stage_traces) stage_visits[name] += double(trace.voxels.size());
+    benchmark::RegisterBenchmark(
+        name.c_str(),
+        [metric, stage_traces, &stage_context, &stage_grid](benchmark::State& state) {
+          VoxelMarks marks(stage_grid.size());
+          for (auto _ : state) {
+            for (const ViewTrace& trace : *stage_traces) {
+              marks.Reset();
+              benchmark::DoNotOptimize(metric->Score(trace, stage_context, marks));
+            }
+          }
+        })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(3)
+        ->UseRealTime();
+  }
+
   Recorder recorder;
   benchmark::RunSpecifiedBenchmarks(&recorder);
+
+  std::printf("\n%s, one thread, ns per voxel visit:\n", stage_scene.name.c_str());
+  for (const auto& [name, count] : stage_visits) {
+    std::printf("  %-34s %8.2f ns  (%.3g visits)\n", name.c_str(), recorder.ms[name] * 1e6 / count,
+                count);
+  }
 
   // The table.
   std::printf("\n%-46s %12s %12s %9s %14s %14s\n", "plan (320 view-sphere candidates)",
               "reference ms", "fast ms", "speedup", "fast visits/s", "heap ref/fast");
   double plan_speedup_min = 1e300;
   for (const Scene& scene : scenes) {
-    for (const MetricInfo& metric : RegisteredMetrics()) {
+    for (const MetricInfo& metric : metrics) {
       const std::string base = "plan/" + scene.name + "/" + metric.name + "/";
       const double reference = recorder.ms[base + "reference"];
       const double fast = recorder.ms[base + "fast"];

@@ -35,3 +35,6 @@ target_link_libraries(vantage_core
   PRIVATE dynamicedt3d)
 set_target_properties(vantage_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vantage_target_options(vantage_core)
+# The fast engine and dense integration replicate OctoMap's ray arithmetic rounding for rounding;
+# a fused multiply-add would round differently.
+target_compile_options(vantage_core PRIVATE -ffp-contract=off)

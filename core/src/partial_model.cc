@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "neighbourhood.h"
+#include "ray_walk.h"
 #include "vantage/thread_pool.h"
 #include "vantage/workspace_grid.h"
 
@@ -193,9 +194,14 @@ bool IntegrateDense(octomap::OcTree* tree, const std::vector<octomap::point3d>& 
     if ((cell.load(std::memory_order_relaxed) & bit) == 0)
       cell.fetch_or(bit, std::memory_order_relaxed);
   };
-  constexpr std::size_t kChunk = 512;
+  constexpr std::size_t kChunk = 1024;
   const std::size_t chunks = (ends.size() + kChunk - 1) / kChunk;
-  std::vector<octomap::KeyRay> rays(options.pool ? options.pool->slots() : 1);
+  const std::size_t slots = options.pool ? options.pool->slots() : 1;
+  std::vector<octomap::KeyRay> rays(slots);
+  const auto mark_end = [&](std::size_t i) {
+    octomap::OcTreeKey key;
+    if (hits[i] && tree->coordToKeyChecked(ends[i], key)) mark(key, 2);
+  };
   const auto trace_chunk = [&](std::size_t chunk, std::size_t slot) {
     octomap::KeyRay& ray = rays[slot];
     const std::size_t end = std::min(ends.size(), (chunk + 1) * kChunk);
@@ -203,14 +209,78 @@ bool IntegrateDense(octomap::OcTree* tree, const std::vector<octomap::point3d>& 
       if (tree->computeRayKeys(origin, ends[i], ray)) {
         for (const octomap::OcTreeKey& key : ray) mark(key, 1);
       }
-      octomap::OcTreeKey key;
-      if (hits[i] && tree->coordToKeyChecked(ends[i], key)) mark(key, 2);
+      mark_end(i);
+    }
+  };
+#if VANTAGE_HAS_WIDE_WALK
+  // The same keys by the wide walker: each lane's keys land in its buffer and are marked when
+  // its ray ends.
+  const bool wide = options.simd && internal::WideWalkAvailable();
+  const std::size_t max_ray_keys = std::size_t(dims[0] + dims[1] + dims[2]) + 2;
+  std::vector<std::vector<std::uint64_t>> lane_buffers(wide ? slots * 8 : 0,
+                                                       std::vector<std::uint64_t>(max_ray_keys));
+  struct Client {
+    const std::vector<octomap::point3d>& ends_;
+    const octomap::point3d& origin_;
+    double resolution_;
+    double resolution_factor_;
+    const std::int64_t* strides_;
+    std::int64_t offset_;
+    std::vector<std::uint64_t>* buffers_;  // the slot's eight
+    std::uint8_t* marks_;
+    std::size_t next_, end_;
+
+    void Mark(std::int64_t cell) {
+      std::atomic_ref<std::uint8_t> byte(marks_[cell]);
+      if ((byte.load(std::memory_order_relaxed) & 1) == 0) {
+        byte.fetch_or(1, std::memory_order_relaxed);
+      }
+    }
+    __attribute__((noinline)) bool Next(int lane, internal::WideRay* wide_ray) {
+      while (next_ < end_) {
+        internal::DdaRay dda;
+        if (!internal::StartDda(origin_, ends_[next_++], resolution_, resolution_factor_, &dda)) {
+          continue;  // one voxel: computeRayKeys lists nothing
+        }
+        internal::ToWideRay(dda, strides_, offset_, wide_ray);
+        Mark(wide_ray->index);  // computeRayKeys lists the first key
+        wide_ray->out = buffers_[lane].data();
+        return true;
+      }
+      return false;
+    }
+    void Done(int lane, bool, std::uint64_t* out) {
+      for (const std::uint64_t* key = buffers_[lane].data(); key != out; ++key) {
+        Mark(std::int64_t(*key & 0xFFFFFFFFu));
+      }
+    }
+  };
+  const std::int64_t strides[3] = {1, dims[0], dims[0] * dims[1]};
+  const std::int64_t offset = -(lo[0] + lo[1] * strides[1] + lo[2] * strides[2]);
+  const auto walk_chunk = [&](std::size_t chunk, std::size_t slot) {
+    const std::size_t begin = chunk * kChunk;
+    const std::size_t end = std::min(ends.size(), begin + kChunk);
+    Client client{ends,    origin, tree->getResolution(),   1.0 / tree->getResolution(),
+                  strides, offset, &lane_buffers[slot * 8], marks.data(),
+                  begin,   end};
+    internal::WalkRaysWide(nullptr, 0, client);
+    for (std::size_t i = begin; i < end; ++i) mark_end(i);
+  };
+#else
+  const bool wide = false;
+  const auto walk_chunk = trace_chunk;
+#endif
+  const auto run_chunk = [&](std::size_t chunk, std::size_t slot) {
+    if (wide) {
+      walk_chunk(chunk, slot);
+    } else {
+      trace_chunk(chunk, slot);
     }
   };
   if (options.pool != nullptr) {
-    options.pool->ParallelFor(chunks, trace_chunk);
+    options.pool->ParallelFor(chunks, run_chunk);
   } else {
-    for (std::size_t chunk = 0; chunk < chunks; ++chunk) trace_chunk(chunk, 0);
+    for (std::size_t chunk = 0; chunk < chunks; ++chunk) run_chunk(chunk, 0);
   }
   // One update per voxel, occupied winning over free; inner nodes once at the end.
   octomap::OcTreeKey key;

@@ -2,8 +2,11 @@
 
 #include <octomap/octomap_types.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "ray_walk.h"
 
 namespace vantage {
 namespace {
@@ -71,25 +74,197 @@ void ReferenceEngine::Trace(const Pose& sensor_pose, ViewTrace* trace) const {
   }
 }
 
-FastEngine::FastEngine(const WorkspaceGrid& grid, const Sensor& sensor)
+FastEngine::FastEngine(const WorkspaceGrid& grid, const Sensor& sensor, bool allow_simd)
     : grid_(grid),
       sensor_(sensor),
       workspace_bounds_(WorkspaceBounds(grid.model())),
       workspace_min_(grid.model().workspace_keys().min),
       workspace_max_(grid.model().workspace_keys().max),
-      grid_origin_(grid.KeyAt(0)),
       resolution_(grid.model().resolution()),
-      resolution_factor_(1.0 / grid.model().resolution()) {}
+      resolution_factor_(1.0 / grid.model().resolution()),
+      wide_(allow_simd && internal::WideWalkAvailable()) {
+  const VoxelKey origin = grid.KeyAt(0);
+  index_offset_ =
+      -(std::int64_t(origin[0]) + origin[1] * grid.Stride(1) + origin[2] * grid.Stride(2));
+  if (!wide_) return;
+  // A ray steps one axis at a time and never back: it records at most the sum of the workspace's
+  // spans plus one voxels, and the end voxel may come on top.
+  max_ray_voxels_ = 2;
+  for (int axis = 0; axis < 3; ++axis) {
+    max_ray_voxels_ += std::uint32_t(workspace_max_[axis] - workspace_min_[axis] + 1);
+  }
+  // The walker's class array: the ring is stepped over, not recorded; 8 bytes of tail because it
+  // reads 8 at a time.
+  wide_classes_.assign(grid.size() + 8, internal::kNoClass);
+  for (const std::uint32_t index : grid.WorkspaceIndices()) {
+    wide_classes_[index] = std::uint8_t(grid.Class(index));
+  }
+}
+
+bool FastEngine::uses_simd() const { return wide_; }
 
 void FastEngine::Trace(const Pose& sensor_pose, ViewTrace* trace) const {
+  if (wide_) {
+    TraceWide(sensor_pose, trace);
+  } else {
+    TraceScalar(sensor_pose, trace);
+  }
+}
+
+#if VANTAGE_HAS_WIDE_WALK
+
+static_assert(sizeof(TracedVoxel) == 8 && offsetof(TracedVoxel, voxel_class) == 4,
+              "the wide walker writes a TracedVoxel as one word: index, then the class byte");
+
+// One view's rays handed to the wide walker: each ray's voxels go to its lane's staging buffer,
+// and TraceWide then lays them out ray by ray in sensor order.
+class FastTraceClient {
+ public:
+  FastTraceClient(const FastEngine& engine, const Pose& sensor_pose, ViewTrace* trace)
+      : engine_(engine),
+        rotation_(sensor_pose.linear()),
+        origin_(sensor_pose.translation()),
+        rays_(engine.sensor_.rays()),
+        trace_(trace) {
+    trace->rays.assign(rays_.size(), TracedRay{});
+    trace->ray_lane.resize(rays_.size());
+    for (int lane = 0; lane < 8; ++lane) {
+      std::vector<TracedVoxel>& staging = trace->lane_staging[lane];
+      if (staging.size() < 4 * engine.max_ray_voxels_) staging.resize(4 * engine.max_ray_voxels_);
+      out_[lane] = staging.data();
+    }
+    strides_[0] = 1;
+    strides_[1] = engine.grid_.Stride(1);
+    strides_[2] = engine.grid_.Stride(2);
+  }
+
+  // Kept out of line so that the set-up's arithmetic is compiled once, without AVX-512.
+  __attribute__((noinline)) bool Next(int lane, internal::WideRay* wide) {
+    while (next_ray_ < rays_.size()) {
+      const std::size_t ray = next_ray_++;
+      Reserve(lane);
+      current_[lane] = ray;
+      trace_->ray_lane[ray] = std::uint8_t(lane);
+      trace_->rays[ray].begin = Staged(lane);
+      const Vec3 direction = rotation_ * rays_[ray];
+      Vec3 from_d, to_d;
+      if (!RaySegment(origin_, direction, engine_.workspace_bounds_,
+                      engine_.sensor_.config().min_depth, engine_.sensor_.config().max_depth,
+                      engine_.resolution_, &from_d, &to_d)) {
+        Finish(lane, /*stopped=*/false, /*with_end=*/false);
+        continue;
+      }
+      const octomap::point3d from(float(from_d.x()), float(from_d.y()), float(from_d.z()));
+      const octomap::point3d to(float(to_d.x()), float(to_d.y()), float(to_d.z()));
+      internal::DdaRay dda;
+      const bool walks =
+          internal::StartDda(from, to, engine_.resolution_, engine_.resolution_factor_, &dda);
+      for (int axis = 0; axis < 3; ++axis) {
+        // The segment lies in the workspace, its ends within rounding: every key it reaches is
+        // in the grid's ring or inside, which the walker's indexing relies on.
+        if (std::min(dda.key[axis], dda.end[axis]) < engine_.workspace_min_[axis] - 1 ||
+            std::max(dda.key[axis], dda.end[axis]) > engine_.workspace_max_[axis] + 1) {
+          throw std::logic_error("fast engine: a ray's ends left the workspace grid");
+        }
+        end_[lane][axis] = dda.end[axis];
+      }
+      if (!walks) {  // both ends in one voxel: RayKeys lists just that one
+        Finish(lane, false, true);
+        continue;
+      }
+      if (VisitKey(lane, dda.key)) {  // the first key is occupied
+        Finish(lane, true, false);
+        continue;
+      }
+      internal::ToWideRay(dda, strides_, engine_.index_offset_, wide);
+      wide->out = reinterpret_cast<std::uint64_t*>(out_[lane]);
+      return true;
+    }
+    return false;
+  }
+
+  void Done(int lane, bool stopped, std::uint64_t* out) {
+    out_[lane] = reinterpret_cast<TracedVoxel*>(out);
+    Finish(lane, stopped, !stopped);
+  }
+
+ private:
+  std::uint32_t Staged(int lane) const {
+    return std::uint32_t(out_[lane] - trace_->lane_staging[lane].data());
+  }
+  // Room for one more whole ray in the lane's buffer.
+  void Reserve(int lane) {
+    std::vector<TracedVoxel>& staging = trace_->lane_staging[lane];
+    const std::size_t used = Staged(lane);
+    if (staging.size() - used < engine_.max_ray_voxels_) {
+      staging.resize(2 * staging.size());
+      out_[lane] = staging.data() + used;
+    }
+  }
+  // Records the key if it lies in the workspace; true if it is occupied.
+  bool VisitKey(int lane, const int key[3]) {
+    const std::int64_t index =
+        key[0] + key[1] * strides_[1] + key[2] * strides_[2] + engine_.index_offset_;
+    const std::uint8_t voxel_class = engine_.wide_classes_[std::size_t(index)];
+    if (voxel_class == internal::kNoClass) return false;
+    *out_[lane]++ = TracedVoxel{std::uint32_t(index), VoxelClass(voxel_class)};
+    return VoxelClass(voxel_class) == VoxelClass::kOccupied;
+  }
+  // The lane's ray ends; RayKeys appends the end voxel unless an occupied one stopped it.
+  void Finish(int lane, bool stopped, bool with_end) {
+    TracedRay& ray = trace_->rays[current_[lane]];
+    if (with_end) stopped = VisitKey(lane, end_[lane]);
+    ray.hit_occupied = stopped;
+    ray.end = Staged(lane);
+  }
+
+  const FastEngine& engine_;
+  const Eigen::Matrix3d rotation_;
+  const Vec3 origin_;
+  const std::vector<Vec3>& rays_;
+  ViewTrace* trace_;
+  std::int64_t strides_[3];
+  std::size_t next_ray_ = 0;
+  TracedVoxel* out_[8];
+  std::size_t current_[8] = {};
+  int end_[8][3] = {};
+};
+
+void FastEngine::TraceWide(const Pose& sensor_pose, ViewTrace* trace) const {
+  FastTraceClient client(*this, sensor_pose, trace);
+  internal::WalkRaysWide(wide_classes_.data(), std::uint8_t(VoxelClass::kOccupied), client);
+  // The staged rays, laid out one after the other in sensor order.
+  std::size_t total = 0;
+  for (const TracedRay& ray : trace->rays) total += ray.end - ray.begin;
+  trace->voxels.resize(total);  // overwritten below: only growth is value-initialised
+  TracedVoxel* out = trace->voxels.data();
+  std::uint32_t cursor = 0;
+  for (std::size_t i = 0; i < trace->rays.size(); ++i) {
+    TracedRay& ray = trace->rays[i];
+    const TracedVoxel* staged = trace->lane_staging[trace->ray_lane[i]].data();
+    const std::uint32_t length = ray.end - ray.begin;
+    std::copy(staged + ray.begin, staged + ray.end, out + cursor);
+    ray.begin = cursor;
+    cursor += length;
+    ray.end = cursor;
+  }
+}
+
+#else
+
+void FastEngine::TraceWide(const Pose& sensor_pose, ViewTrace* trace) const {
+  TraceScalar(sensor_pose, trace);
+}
+
+#endif
+
+void FastEngine::TraceScalar(const Pose& sensor_pose, ViewTrace* trace) const {
   trace->Clear();
   trace->rays.reserve(sensor_.rays().size());
   const Vec3 origin = sensor_pose.translation();
   constexpr int kMaxVal = 32768;  // OctoMap's tree_max_val for 16 levels
   const std::int64_t stride1 = grid_.Stride(1), stride2 = grid_.Stride(2);
-  // Index of key (x, y, z) in the grid: x + y * stride1 + z * stride2 + index_offset.
-  const std::int64_t index_offset =
-      -(std::int64_t(grid_origin_[0]) + grid_origin_[1] * stride1 + grid_origin_[2] * stride2);
+  const std::int64_t index_offset = index_offset_;
   const int min0 = workspace_min_[0], min1 = workspace_min_[1], min2 = workspace_min_[2];
   const unsigned span0 = unsigned(workspace_max_[0] - min0);
   const unsigned span1 = unsigned(workspace_max_[1] - min1);

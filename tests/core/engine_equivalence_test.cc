@@ -1,5 +1,6 @@
 // The fast engine against the reference engine over random scenes and views: the same voxels in
-// the same order on every ray, so every registered metric gives the same score.
+// the same order on every ray, so every registered metric gives the same score. The fast engine's
+// scalar loop and its AVX-512 walk (where this CPU has it) are compared too.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -62,13 +63,27 @@ TEST(EngineEquivalence, SameVoxelsOnEveryRayOfRandomViews) {
                                        random(15, 80), random(0.0, 0.3), random(0.4, 3.0)});
       const ReferenceEngine reference(grid, sensor);
       const FastEngine fast(grid, sensor);
+      const FastEngine scalar(grid, sensor, /*allow_simd=*/false);
       // Views from outside, from the box's edge and from inside it, at any angle.
       const Vec3 eye = random.InBox(box.min - Vec3::Constant(0.8), box.max + Vec3::Constant(0.8));
       const Vec3 target = random.InBox(box.min, box.max);
       const Pose pose = LookAt(eye, target);
-      ViewTrace a, b;
+      ViewTrace a, b, c;
       reference.Trace(pose, &a);
       fast.Trace(pose, &b);
+      scalar.Trace(pose, &c);
+      // Both ways of the fast engine (eight rays at a time where the CPU has AVX-512) give the
+      // same trace.
+      ASSERT_EQ(b.voxels.size(), c.voxels.size());
+      for (std::size_t v = 0; v < b.voxels.size(); ++v) {
+        ASSERT_EQ(b.voxels[v].index, c.voxels[v].index);
+        ASSERT_EQ(b.voxels[v].voxel_class, c.voxels[v].voxel_class);
+      }
+      for (std::size_t r = 0; r < b.rays.size(); ++r) {
+        ASSERT_EQ(b.rays[r].begin, c.rays[r].begin);
+        ASSERT_EQ(b.rays[r].end, c.rays[r].end);
+        ASSERT_EQ(b.rays[r].hit_occupied, c.rays[r].hit_occupied);
+      }
       ASSERT_EQ(a.rays.size(), b.rays.size());
       for (std::size_t r = 0; r < a.rays.size(); ++r) {
         ASSERT_EQ(a.rays[r].begin, b.rays[r].begin) << "scene " << scene << " view " << view;

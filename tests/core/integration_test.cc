@@ -30,6 +30,7 @@ TEST(DenseIntegration, MakesTheMapInsertPointCloudMakes) {
   PartialModel dense = test::MakeModel(0.01, workspace);
   PartialModel serial = test::MakeModel(0.01, workspace);
   PartialModel plain = test::MakeModel(0.01, workspace);
+  PartialModel scalar = test::MakeModel(0.01, workspace);  // dense, without the AVX-512 walk
   ThreadPool pool(3);
   const Sensor sensor(SensorConfig{64, 48, 58, 45, 0.1, 3.0});
   const Vec3 eyes[] = {Vec3(1, 0, 0.2), Vec3(-0.6, 0.7, -0.3), Vec3(0.1, -0.9, 0.5),
@@ -44,6 +45,9 @@ TEST(DenseIntegration, MakesTheMapInsertPointCloudMakes) {
     const IntegrationStats a =
         dense.Integrate(scan.points, scan.origin, max_range, parallel).value();
     const IntegrationStats b = serial.Integrate(scan.points, scan.origin, max_range).value();
+    IntegrationOptions no_simd = parallel;
+    no_simd.simd = false;
+    EXPECT_TRUE(scalar.Integrate(scan.points, scan.origin, max_range, no_simd).value().dense);
     IntegrationOptions octomap_path;
     octomap_path.dense = false;
     const IntegrationStats c =
@@ -57,11 +61,47 @@ TEST(DenseIntegration, MakesTheMapInsertPointCloudMakes) {
   const std::uint64_t voxels = ExpectSameLeaves(plain, dense, everything);
   EXPECT_EQ(ExpectSameLeaves(dense, plain, everything), voxels);
   EXPECT_EQ(ExpectSameLeaves(serial, plain, everything), voxels);
+  EXPECT_EQ(ExpectSameLeaves(scalar, plain, everything), voxels);
   EXPECT_GT(voxels, 30000u);
   const ModelStats a = dense.Stats(), c = plain.Stats();
   EXPECT_EQ(a.occupied, c.occupied);
   EXPECT_EQ(a.free, c.free);
   EXPECT_GT(a.occupied, 500u);
+}
+
+// Rays whose components are equal on two or three axes pass exactly through voxel edges and
+// corners, where the traversal must pick the axis OctoMap picks (ties go to the later axis).
+TEST(DenseIntegration, TiesBetweenAxesGoTheWayOctoMapGoes) {
+  const Box workspace{Vec3::Constant(-0.5), Vec3::Constant(0.5)};
+  const Vec3 origin = Vec3::Constant(0.0013);
+  std::vector<Vec3> points;
+  for (const double a : {0.17, -0.23, 0.301, -0.417}) {
+    for (const double b : {0.0, 0.11, -0.29, 0.37}) {
+      points.push_back(origin + Vec3(a, a, b));
+      points.push_back(origin + Vec3(a, b, a));
+      points.push_back(origin + Vec3(b, a, a));
+      points.push_back(origin + Vec3(a, -a, b));
+      points.push_back(origin + Vec3(b, a, -a));
+    }
+    points.push_back(origin + Vec3(a, a, a));
+    points.push_back(origin + Vec3(a, -a, a));
+  }
+  ThreadPool pool(2);
+  PartialModel wide = test::MakeModel(0.01, workspace);
+  PartialModel scalar = test::MakeModel(0.01, workspace);
+  PartialModel plain = test::MakeModel(0.01, workspace);
+  IntegrationOptions options;
+  options.pool = &pool;
+  EXPECT_TRUE(wide.Integrate(points, origin, -1, options).value().dense);
+  options.simd = false;
+  EXPECT_TRUE(scalar.Integrate(points, origin, -1, options).value().dense);
+  options.dense = false;
+  EXPECT_FALSE(plain.Integrate(points, origin, -1, options).value().dense);
+  const KeyBox everything{*plain.KeyOf(Vec3::Constant(-1)), *plain.KeyOf(Vec3::Constant(1))};
+  const std::uint64_t voxels = ExpectSameLeaves(plain, wide, everything);
+  EXPECT_EQ(ExpectSameLeaves(wide, plain, everything), voxels);
+  EXPECT_EQ(ExpectSameLeaves(scalar, plain, everything), voxels);
+  EXPECT_GT(voxels, 1000u);
 }
 
 TEST(DenseIntegration, HugeScansFallBackToInsertPointCloud) {

@@ -88,11 +88,13 @@ struct IntegrationStats {
 class ThreadPool;
 
 struct IntegrationOptions {
-  // The dense path: the rays' voxel keys are computed in parallel (OctoMap's own computeRayKeys)
-  // and de-duplicated in a flat byte map over the scan's bounding box instead of OctoMap's hash
-  // sets, each voxel updated once, inner nodes once at the end. The map is leaf for leaf the
-  // one insertPointCloud makes. false: plain insertPointCloud.
+  // The dense path: the rays' voxel keys are computed in parallel (OctoMap's computeRayKeys, or
+  // its exact replica eight rays at a time with AVX-512) and de-duplicated in a flat byte map
+  // over the scan's bounding box instead of OctoMap's hash sets, each voxel updated once, inner
+  // nodes once at the end. The map is leaf for leaf the one insertPointCloud makes. false: plain
+  // insertPointCloud.
   bool dense = true;
+  bool simd = true;  // false: computeRayKeys even where AVX-512 is there (the tests compare both)
   ThreadPool* pool = nullptr;  // for the parallel part; none: this thread only
   // A scan whose bounding box holds more voxels falls back to insertPointCloud.
   std::uint64_t max_dense_voxels = 64ull << 20;

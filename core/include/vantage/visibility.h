@@ -27,8 +27,13 @@ struct TracedRay {
 
 // Every ray of one view. Reused between views to avoid allocation.
 struct ViewTrace {
-  std::vector<TracedVoxel> voxels;
+  std::vector<TracedVoxel> voxels;  // ray by ray, in the sensor's ray order
   std::vector<TracedRay> rays;
+
+  // The fast engine's staging: one buffer per SIMD lane, and each ray's lane. Kept here so that
+  // reusing a trace reuses them too; nothing to read.
+  std::vector<TracedVoxel> lane_staging[8];
+  std::vector<std::uint8_t> ray_lane;
 
   void Clear() {
     voxels.clear();
@@ -62,21 +67,32 @@ class ReferenceEngine final : public VisibilityEngine {
 };
 
 // The fast engine: the same traversal (OctoMap's DDA, step for step, in the same arithmetic) over
-// the grid's flat arrays instead of a tree search per voxel, with no allocation per ray.
+// the grid's flat arrays instead of a tree search per voxel, with no allocation per ray. With
+// AVX-512 it walks eight rays at a time, one per vector lane (core/src/ray_walk.h).
 class FastEngine final : public VisibilityEngine {
  public:
-  FastEngine(const WorkspaceGrid& grid, const Sensor& sensor);
+  // `allow_simd` false keeps to the scalar loop (which the tests compare as well).
+  FastEngine(const WorkspaceGrid& grid, const Sensor& sensor, bool allow_simd = true);
   void Trace(const Pose& sensor_pose, ViewTrace* trace) const override;
+  // Whether Trace walks eight rays at a time (AVX-512 on this CPU, and allowed).
+  bool uses_simd() const;
 
  private:
+  friend class FastTraceClient;
+  void TraceScalar(const Pose& sensor_pose, ViewTrace* trace) const;
+  void TraceWide(const Pose& sensor_pose, ViewTrace* trace) const;
+
   const WorkspaceGrid& grid_;
   const Sensor& sensor_;
   Box workspace_bounds_;
   VoxelKey workspace_min_;
   VoxelKey workspace_max_;
-  VoxelKey grid_origin_;
+  std::int64_t index_offset_;  // grid index of key (x, y, z): x + y s1 + z s2 + index_offset_
   double resolution_;
   double resolution_factor_;
+  bool wide_;
+  std::uint32_t max_ray_voxels_ = 0;        // no ray records more (wide walk)
+  std::vector<std::uint8_t> wide_classes_;  // workspace classes, the ring marked to skip
 };
 
 // The segment a ray of direction `direction` from `origin` traverses: inside `bounds` and

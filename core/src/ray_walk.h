@@ -1,0 +1,254 @@
+// OctoMap's ray traversal (computeRayKeys: Amanatides-Woo in its float/double arithmetic), run on
+// eight rays at once with AVX-512: one ray per lane, each lane taking the next ray as soon as its
+// own ends. The choice of axis that a scalar loop branches on (and mispredicts about every other
+// voxel) becomes mask arithmetic. The steps are IEEE additions and comparisons of the same values
+// in the same order as OctoMap's, so every lane visits exactly the keys computeRayKeys lists.
+// Machines without AVX-512 use the scalar loops, which the tests compare too.
+//
+// Internal to core: used by the fast engine and by dense scan integration.
+#pragma once
+
+#include <octomap/octomap_types.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// GCC 12 flags the intrinsics' own _mm512_undefined_* operands as maybe-uninitialized wherever
+// they are inlined; the operands are don't-cares by definition.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#define VANTAGE_HAS_WIDE_WALK 1
+#else
+#define VANTAGE_HAS_WIDE_WALK 0
+#endif
+
+namespace vantage::internal {
+
+constexpr int kTreeMaxVal = 32768;  // OctoMap's tree_max_val for 16 levels
+
+// OctoMap's coordToKey for one coordinate (the float widened to double, as OcTreeBaseImpl does).
+inline int CoordToKey(double resolution_factor, float coordinate) {
+  return int(std::floor(resolution_factor * double(coordinate))) + kTreeMaxVal;
+}
+
+// One ray's traversal state as computeRayKeys holds it after listing its first key.
+struct DdaRay {
+  int key[3];  // the current key: the ray's first
+  int end[3];  // the key of the ray's end point, which computeRayKeys does not list
+  int step[3];
+  double t_max[3];
+  double t_delta[3];
+  double length;
+};
+
+// computeRayKeys' set-up from `from` to `to`, operation for operation. False when both lie in
+// one voxel (computeRayKeys then lists nothing); otherwise the first key is ray->key. The core
+// library is built with -ffp-contract=off so that this arithmetic rounds as OctoMap's does.
+inline bool StartDda(const octomap::point3d& from, const octomap::point3d& to, double resolution,
+                     double resolution_factor, DdaRay* ray) {
+  for (int i = 0; i < 3; ++i) {
+    ray->key[i] = CoordToKey(resolution_factor, from(i));
+    ray->end[i] = CoordToKey(resolution_factor, to(i));
+  }
+  if (ray->key[0] == ray->end[0] && ray->key[1] == ray->end[1] && ray->key[2] == ray->end[2]) {
+    return false;
+  }
+  octomap::point3d direction = to - from;
+  const float length = float(direction.norm());
+  direction /= length;
+  for (int i = 0; i < 3; ++i) {
+    ray->step[i] = direction(i) > 0.0 ? 1 : (direction(i) < 0.0 ? -1 : 0);
+    if (ray->step[i] != 0) {
+      double border = (double(ray->key[i] - kTreeMaxVal) + 0.5) * resolution;  // keyToCoord
+      border += float(ray->step[i] * resolution * 0.5);
+      ray->t_max[i] = (border - from(i)) / direction(i);
+      ray->t_delta[i] = resolution / std::fabs(direction(i));
+    } else {
+      ray->t_max[i] = std::numeric_limits<double>::max();
+      ray->t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  ray->length = length;
+  return true;
+}
+
+// A ray for the wide walker: positions are linear indices into a box of cells that holds every
+// key the ray can reach (the box of its first and end keys), so reaching the end key is reaching
+// its index.
+struct WideRay {
+  std::int64_t index;          // the current (first) key's
+  std::int64_t end_index;      // the end key's
+  std::int64_t index_step[3];  // step[i] * stride[i]
+  double t_max[3];
+  double t_delta[3];
+  double length;
+  std::uint64_t* out;  // where the ray's records go, one 8-byte word a key
+};
+
+// Fills `wide` from `ray` for cells with the given strides and offset (index of key k:
+// sum of k[i] * stride[i], plus offset).
+inline void ToWideRay(const DdaRay& ray, const std::int64_t stride[3], std::int64_t offset,
+                      WideRay* wide) {
+  wide->index = offset;
+  wide->end_index = offset;
+  for (int i = 0; i < 3; ++i) {
+    wide->index += ray.key[i] * stride[i];
+    wide->end_index += ray.end[i] * stride[i];
+    wide->index_step[i] = ray.step[i] * stride[i];
+    wide->t_max[i] = ray.t_max[i];
+    wide->t_delta[i] = ray.t_delta[i];
+  }
+  wide->length = ray.length;
+}
+
+#if VANTAGE_HAS_WIDE_WALK
+
+// True when this CPU runs WalkRaysWide.
+inline bool WideWalkAvailable() {
+  static const bool available = __builtin_cpu_supports("avx512f") &&
+                                __builtin_cpu_supports("avx512dq") &&
+                                __builtin_cpu_supports("avx512vl");
+  return available;
+}
+
+constexpr std::uint8_t kNoClass = 0xFF;  // a cell whose keys are walked over, not recorded
+
+// Walks every ray `client` hands out, eight at a time. Each key after a ray's first is recorded
+// as one word at the ray's `out`, advancing it: the key's index in the low 32 bits and, with
+// `classes`, the cell's class byte above it (a cell of class kNoClass is stepped over without a
+// record; a cell of class `stop_class` is recorded and ends the ray). `classes` is read 8 bytes
+// at a time, so it must extend 7 bytes past the last index. Without `classes` every key is
+// recorded with class 0 and rays run to their end. The client provides
+//   bool Next(int lane, WideRay* ray)                   the lane's next ray; false when none
+//   void Done(int lane, bool stopped, std::uint64_t* out) the lane's ray ended at `out`: stopped
+//                                                       at a stop_class cell, or at its end
+//                                                       (where computeRayKeys stops listing)
+#define VANTAGE_WIDE_TARGET __attribute__((target("avx512f,avx512dq,avx512vl"), always_inline))
+
+// The eight lanes' traversal state, in registers while the walk runs.
+struct WideLanes {
+  __m512d m0, m1, m2, d0, d1, d2, limit;
+  __m512i index, end, q0, q1, q2, out;
+  __mmask8 active;
+
+  // Puts `ray` in `lane`, or with none makes the lane idle (stepping by nothing, never ending).
+  VANTAGE_WIDE_TARGET inline void Load(int lane, const WideRay* ray) {
+    const __mmask8 bit = __mmask8(1u << lane);
+    if (ray == nullptr) {
+      active = __mmask8(active & ~bit);
+      d0 = _mm512_mask_mov_pd(d0, bit, _mm512_setzero_pd());
+      d1 = _mm512_mask_mov_pd(d1, bit, _mm512_setzero_pd());
+      d2 = _mm512_mask_mov_pd(d2, bit, _mm512_setzero_pd());
+      limit =
+          _mm512_mask_mov_pd(limit, bit, _mm512_set1_pd(std::numeric_limits<double>::infinity()));
+      end = _mm512_mask_mov_epi64(end, bit, _mm512_set1_epi64(-1));
+      return;
+    }
+    active = __mmask8(active | bit);
+    index = _mm512_mask_mov_epi64(index, bit, _mm512_set1_epi64(ray->index));
+    end = _mm512_mask_mov_epi64(end, bit, _mm512_set1_epi64(ray->end_index));
+    q0 = _mm512_mask_mov_epi64(q0, bit, _mm512_set1_epi64(ray->index_step[0]));
+    q1 = _mm512_mask_mov_epi64(q1, bit, _mm512_set1_epi64(ray->index_step[1]));
+    q2 = _mm512_mask_mov_epi64(q2, bit, _mm512_set1_epi64(ray->index_step[2]));
+    out = _mm512_mask_mov_epi64(
+        out, bit, _mm512_set1_epi64(std::int64_t(reinterpret_cast<std::intptr_t>(ray->out))));
+    m0 = _mm512_mask_mov_pd(m0, bit, _mm512_set1_pd(ray->t_max[0]));
+    m1 = _mm512_mask_mov_pd(m1, bit, _mm512_set1_pd(ray->t_max[1]));
+    m2 = _mm512_mask_mov_pd(m2, bit, _mm512_set1_pd(ray->t_max[2]));
+    d0 = _mm512_mask_mov_pd(d0, bit, _mm512_set1_pd(ray->t_delta[0]));
+    d1 = _mm512_mask_mov_pd(d1, bit, _mm512_set1_pd(ray->t_delta[1]));
+    d2 = _mm512_mask_mov_pd(d2, bit, _mm512_set1_pd(ray->t_delta[2]));
+    limit = _mm512_mask_mov_pd(limit, bit, _mm512_set1_pd(ray->length));
+  }
+};
+
+template <typename Client>
+VANTAGE_WIDE_TARGET inline void NextInLane(WideLanes& lanes, int lane, Client& client) {
+  WideRay ray;
+  lanes.Load(lane, client.Next(lane, &ray) ? &ray : nullptr);
+}
+
+// Walks every ray `client` hands out, eight at a time. Each key after a ray's first is recorded
+// as one word at the ray's `out`, advancing it: the key's index in the low 32 bits and, with
+// `classes`, the cell's class byte above it (a cell of class kNoClass is stepped over without a
+// record; a cell of class `stop_class` is recorded and ends the ray). `classes` is read 8 bytes
+// at a time, so it must extend 7 bytes past the last index. Without `classes` every key is
+// recorded with class 0 and rays run to their end. The client provides
+//   bool Next(int lane, WideRay* ray)       the lane's next ray; false when none is left
+//   void Done(int lane, bool stopped, std::uint64_t* out)
+//                                           the lane's ray ended at `out`: stopped at a
+//                                           stop_class cell, or at its end (where
+//                                           computeRayKeys stops listing)
+template <typename Client>
+__attribute__((target("avx512f,avx512dq,avx512vl"))) void WalkRaysWide(const std::uint8_t* classes,
+                                                                       std::uint8_t stop_class,
+                                                                       Client& client) {
+  WideLanes lanes;
+  lanes.m0 = lanes.m1 = lanes.m2 = lanes.d0 = lanes.d1 = lanes.d2 = lanes.limit =
+      _mm512_setzero_pd();
+  lanes.index = lanes.end = lanes.q0 = lanes.q1 = lanes.q2 = lanes.out = _mm512_setzero_si512();
+  lanes.active = 0;
+  const __m512i low_byte = _mm512_set1_epi64(0xFF);
+  const __m512i no_class = _mm512_set1_epi64(kNoClass);
+  const __m512i stop = _mm512_set1_epi64(stop_class);
+  const __m512i record_step = _mm512_set1_epi64(8);
+  alignas(64) std::uint64_t out_lanes[8];
+  for (int lane = 0; lane < 8; ++lane) NextInLane(lanes, lane, client);
+  while (lanes.active != 0) {
+    // computeRayKeys' choice: the smallest t_max, ties going to the later axis.
+    const __mmask8 c01 = _mm512_cmp_pd_mask(lanes.m0, lanes.m1, _CMP_LT_OQ);
+    const __mmask8 c02 = _mm512_cmp_pd_mask(lanes.m0, lanes.m2, _CMP_LT_OQ);
+    const __mmask8 c12 = _mm512_cmp_pd_mask(lanes.m1, lanes.m2, _CMP_LT_OQ);
+    const __mmask8 a0 = __mmask8(c01 & c02);
+    const __mmask8 a1 = __mmask8(~c01 & c12);
+    const __mmask8 a2 = __mmask8(~(a0 | a1));
+    lanes.index = _mm512_mask_add_epi64(lanes.index, a0, lanes.index, lanes.q0);
+    lanes.index = _mm512_mask_add_epi64(lanes.index, a1, lanes.index, lanes.q1);
+    lanes.index = _mm512_mask_add_epi64(lanes.index, a2, lanes.index, lanes.q2);
+    lanes.m0 = _mm512_mask_add_pd(lanes.m0, a0, lanes.m0, lanes.d0);
+    lanes.m1 = _mm512_mask_add_pd(lanes.m1, a1, lanes.m1, lanes.d1);
+    lanes.m2 = _mm512_mask_add_pd(lanes.m2, a2, lanes.m2, lanes.d2);
+    const __m512d nearest = _mm512_min_pd(_mm512_min_pd(lanes.m0, lanes.m1), lanes.m2);
+    const __mmask8 ended = __mmask8((_mm512_cmpeq_epi64_mask(lanes.index, lanes.end) |
+                                     _mm512_cmp_pd_mask(nearest, lanes.limit, _CMP_GT_OQ)) &
+                                    lanes.active);
+    const __mmask8 walking = __mmask8(lanes.active & ~ended);
+    __mmask8 record = walking;
+    __mmask8 stopped = 0;
+    __m512i word = lanes.index;
+    if (classes != nullptr) {
+      const __m512i cell = _mm512_and_si512(
+          _mm512_mask_i64gather_epi64(_mm512_setzero_si512(), walking, lanes.index, classes, 1),
+          low_byte);
+      record = __mmask8(walking & ~_mm512_cmpeq_epi64_mask(cell, no_class));
+      stopped = _mm512_mask_cmpeq_epi64_mask(record, cell, stop);
+      word = _mm512_or_si512(lanes.index, _mm512_slli_epi64(cell, 32));
+    }
+    _mm512_mask_i64scatter_epi64(nullptr, record, lanes.out, word, 1);
+    lanes.out = _mm512_mask_add_epi64(lanes.out, record, lanes.out, record_step);
+    unsigned events = unsigned(ended | stopped);
+    if (events != 0) {
+      _mm512_store_si512(out_lanes, lanes.out);
+      while (events != 0) {
+        const int lane = __builtin_ctz(events);
+        events &= events - 1;
+        client.Done(lane, ((stopped >> lane) & 1) != 0,
+                    reinterpret_cast<std::uint64_t*>(out_lanes[lane]));
+        NextInLane(lanes, lane, client);
+      }
+    }
+  }
+}
+
+#pragma GCC diagnostic pop
+
+#else
+
+inline bool WideWalkAvailable() { return false; }
+
+#endif
+
+}  // namespace vantage::internal
