@@ -182,6 +182,11 @@ int main(int argc, char** argv) {
             "plan/" + scene.name + "/" + metric.name + "/" + EngineKindName(engine);
         const PlanResult result = planner.Plan(scene.model, scene.sensor, robot, request).value();
         visits[name] = result.voxel_visits;
+        if (std::getenv("VANTAGE_BENCH_PHASES") != nullptr) {
+          std::fprintf(stderr, "%s: snapshot %.1f ms, synthesis %.1f ms, evaluation %.1f ms\n",
+                       name.c_str(), result.timings.snapshot_ms, result.timings.synthesis_ms,
+                       result.timings.evaluation_ms);
+        }
         for (const ScoredView& view : result.views) {
           scores[engine == EngineKind::kFast].push_back(view.score);
         }

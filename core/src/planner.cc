@@ -28,20 +28,17 @@ ViewStats ComputeStats(const ViewTrace& trace, bool distinct, VoxelMarks& marks)
   for (const TracedRay& ray : trace.rays) stats.rays_hit_occupied += ray.hit_occupied ? 1 : 0;
   if (!distinct) return stats;
   marks.Reset();
+  // Counted without branches: whether a voxel was seen before is a coin toss where rays overlap.
+  std::uint64_t free = 0, unknown = 0, occupied = 0;
   for (const TracedVoxel& voxel : trace.voxels) {
-    if (!marks.Mark(voxel.index)) continue;
-    switch (voxel.voxel_class) {
-      case VoxelClass::kOccupied:
-        ++stats.occupied;
-        break;
-      case VoxelClass::kFree:
-        ++stats.free;
-        break;
-      case VoxelClass::kUnknown:
-        ++stats.unknown;
-        break;
-    }
+    const std::uint64_t fresh = marks.MarkCount(voxel.index);
+    free += fresh & (voxel.voxel_class == VoxelClass::kFree ? 1u : 0u);
+    unknown += fresh & (voxel.voxel_class == VoxelClass::kUnknown ? 1u : 0u);
+    occupied += fresh & (voxel.voxel_class == VoxelClass::kOccupied ? 1u : 0u);
   }
+  stats.free = free;
+  stats.unknown = unknown;
+  stats.occupied = occupied;
   return stats;
 }
 
@@ -92,15 +89,21 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
   return stop_status;
 }
 
-// The distinct voxel counts of the views a plan returns (a few), traced again.
-void CountDistinctVoxels(const WorkspaceGrid& grid, const VisibilityEngine& engine,
-                         std::vector<ScoredView>* views) {
-  ViewTrace trace;
-  VoxelMarks marks(grid.size());
-  for (ScoredView& view : *views) {
-    engine.Trace(view.view.sensor_pose, &trace);
-    view.stats = ComputeStats(trace, /*distinct=*/true, marks);
-  }
+// The distinct voxel counts of the views a plan returns, traced again on the pool.
+void CountDistinctVoxels(ThreadPool& pool, const WorkspaceGrid& grid,
+                         const VisibilityEngine& engine, std::vector<ScoredView>* views) {
+  struct Scratch {
+    ViewTrace trace;
+    VoxelMarks marks;
+  };
+  std::vector<Scratch> scratch(pool.slots());  // marks sized on a slot's first item only
+  pool.ParallelFor(views->size(), [&](std::size_t i, std::size_t slot) {
+    Scratch& mine = scratch[slot];
+    if (mine.marks.size() != grid.size()) mine.marks.Resize(grid.size());
+    ScoredView& view = (*views)[i];
+    engine.Trace(view.view.sensor_pose, &mine.trace);
+    view.stats = ComputeStats(mine.trace, /*distinct=*/true, mine.marks);
+  });
 }
 
 }  // namespace
@@ -185,7 +188,7 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
     return a.candidate_index < b.candidate_index;
   });
   if (scored.size() > std::size_t(request.top_k)) scored.resize(std::size_t(request.top_k));
-  CountDistinctVoxels(grid, **engine, &scored);
+  CountDistinctVoxels(pool_, grid, **engine, &scored);
   result.views = std::move(scored);
   result.timings.evaluation_ms = MillisecondsSince(phase);
   result.timings.total_ms = MillisecondsSince(start);

@@ -34,6 +34,14 @@ class VoxelMarks {
     marks_[index] = epoch_;
     return true;
   }
+  // Mark without a branch, for loops where whether a voxel was seen is a coin toss (overlapping
+  // rays) that a branch would mispredict: 1 if `index` was not marked yet, else 0.
+  std::uint32_t MarkCount(std::uint32_t index) {
+    std::uint32_t& mark = marks_[index];
+    const std::uint32_t fresh = mark != epoch_ ? 1u : 0u;
+    mark = epoch_;
+    return fresh;
+  }
 
  private:
   std::vector<std::uint32_t> marks_;

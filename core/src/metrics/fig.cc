@@ -10,10 +10,12 @@ class FigMetricImpl final : public Metric {
                VoxelMarks& marks) const override {
     const WorkspaceGrid& grid = context.grid;
     double sum = 0;
+    // Every voxel is marked, whatever its class (it has one), and adds its entropy times 0 or 1:
+    // a loop without branches, the same sum.
     for (const TracedVoxel& voxel : trace.voxels) {
-      if (voxel.voxel_class == VoxelClass::kUnknown && marks.Mark(voxel.index)) {
-        sum += grid.Entropy(voxel.index);
-      }
+      const std::uint32_t counts =
+          marks.MarkCount(voxel.index) & (voxel.voxel_class == VoxelClass::kUnknown ? 1u : 0u);
+      sum += grid.Entropy(voxel.index) * double(counts);
     }
     return sum;
   }
