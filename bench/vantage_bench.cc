@@ -1,10 +1,12 @@
 // vantage-bench: the fast paths against the plain ones, both measured in the same run on the
 // same input. 1. planning: the bunny scanned once, 320 view-sphere candidates, every metric,
 // reference engine against fast; 2. integration: one 640 x 480 scan of the bunny,
-// insertPointCloud against the dense path; 3. the peak heap of each. The last line is one JSON
+// insertPointCloud against the dense path; 3. the peak heap of each; 4. on one thread, each stage
+// per voxel visit (tracing with either engine, each metric's pass). The last line is one JSON
 // object with plan_speedup_min, integrate_speedup, scores_identical and maps_identical.
 //
-// --quick shrinks everything (the ctest smoke run checks the equalities, not the speed).
+// --quick shrinks everything (the ctest smoke run checks the equalities, not the speed);
+// --metrics=a,b keeps those metrics; VANTAGE_BENCH_PHASES=1 prints each plan's phase timings.
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 
