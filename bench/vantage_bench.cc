@@ -331,6 +331,7 @@ int main(int argc, char** argv) {
                   double(plan_heap[base + "fast"]) / 1e6);
     }
   }
+  if (metrics.empty()) plan_speedup_min = 0;  // --metrics kept none: nothing was planned
   const double plain_ms = recorder.ms["integrate/insertPointCloud"];
   const double dense_ms = recorder.ms["integrate/dense"];
   std::printf(

@@ -158,6 +158,15 @@ PartialModel::~PartialModel() = default;
 
 namespace {
 
+// Sets `bit` in the byte map's cell; threads only ever set bits, and the map is read after they
+// join, so relaxed atomics suffice.
+void MarkCell(std::uint8_t* marks, std::size_t cell, std::uint8_t bit) {
+  std::atomic_ref<std::uint8_t> byte(marks[cell]);
+  if ((byte.load(std::memory_order_relaxed) & bit) == 0) {
+    byte.fetch_or(bit, std::memory_order_relaxed);
+  }
+}
+
 // The dense path of Integrate; false when the scan's box is too large for it.
 bool IntegrateDense(octomap::OcTree* tree, const std::vector<octomap::point3d>& ends,
                     const std::vector<bool>& hits, const octomap::point3d& origin,
@@ -190,9 +199,7 @@ bool IntegrateDense(octomap::OcTree* tree, const std::vector<octomap::point3d>& 
                        dims[0] * ((key[1] - lo[1]) + dims[1] * (key[2] - lo[2])));
   };
   const auto mark = [&](const octomap::OcTreeKey& key, std::uint8_t bit) {
-    std::atomic_ref<std::uint8_t> cell(marks[cell_of(key)]);
-    if ((cell.load(std::memory_order_relaxed) & bit) == 0)
-      cell.fetch_or(bit, std::memory_order_relaxed);
+    MarkCell(marks.data(), cell_of(key), bit);
   };
   constexpr std::size_t kChunk = 1024;
   const std::size_t chunks = (ends.size() + kChunk - 1) / kChunk;
@@ -230,12 +237,7 @@ bool IntegrateDense(octomap::OcTree* tree, const std::vector<octomap::point3d>& 
     std::uint8_t* marks_;
     std::size_t next_, end_;
 
-    void Mark(std::int64_t cell) {
-      std::atomic_ref<std::uint8_t> byte(marks_[cell]);
-      if ((byte.load(std::memory_order_relaxed) & 1) == 0) {
-        byte.fetch_or(1, std::memory_order_relaxed);
-      }
-    }
+    void Mark(std::int64_t cell) { MarkCell(marks_, std::size_t(cell), 1); }
     __attribute__((noinline)) bool Next(int lane, internal::WideRay* wide_ray) {
       while (next_ < end_) {
         internal::DdaRay dda;
