@@ -165,6 +165,77 @@ struct WideLanes {
   }
 };
 
+// StartDda and ToWideRay for eight rays at once, from their ends as floats (one register per
+// axis). The same IEEE operations in the same order as the scalar ones, so each lane holds what
+// they would give; nothing is fused (core is built with -ffp-contract=off, and the intrinsics are
+// explicit). `single` has a lane's bit when both ends lie in one voxel (StartDda's false).
+struct WideStart {
+  __mmask8 single;
+  __m256i key[3], end[3];  // OctoMap keys, as int
+  __m512i index, end_index, index_step[3];
+  __m512d t_max[3], t_delta[3], length;
+};
+
+// CoordToKey for eight coordinates.
+VANTAGE_WIDE_TARGET inline __m256i CoordToKeyWide(__m512d resolution_factor, __m256 coordinate) {
+  const __m512d scaled = _mm512_mul_pd(resolution_factor, _mm512_cvtps_pd(coordinate));
+  const __m512d floored = _mm512_roundscale_pd(scaled, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+  return _mm256_add_epi32(_mm512_cvttpd_epi32(floored), _mm256_set1_epi32(kTreeMaxVal));
+}
+
+VANTAGE_WIDE_TARGET inline void StartDdaWide(const __m256 from[3], const __m256 to[3],
+                                             double resolution, double resolution_factor,
+                                             const std::int64_t stride[3], std::int64_t offset,
+                                             WideStart* out) {
+  const __m512d factor = _mm512_set1_pd(resolution_factor);
+  const __m512d cell = _mm512_set1_pd(resolution);
+  const __m256i max_val = _mm256_set1_epi32(kTreeMaxVal);
+  __mmask8 same = 0xFF;
+  __m256 direction[3];
+  for (int i = 0; i < 3; ++i) {
+    out->key[i] = CoordToKeyWide(factor, from[i]);
+    out->end[i] = CoordToKeyWide(factor, to[i]);
+    same = __mmask8(same & _mm256_cmpeq_epi32_mask(out->key[i], out->end[i]));
+    direction[i] = _mm256_sub_ps(to[i], from[i]);
+  }
+  out->single = same;
+  // Vector3::norm: the float squares summed in float, the root in double, then back to float.
+  const __m256 norm_sq = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(direction[0], direction[0]),
+                                                     _mm256_mul_ps(direction[1], direction[1])),
+                                       _mm256_mul_ps(direction[2], direction[2]));
+  const __m256 length = _mm512_cvtpd_ps(_mm512_sqrt_pd(_mm512_cvtps_pd(norm_sq)));
+  out->length = _mm512_cvtps_pd(length);
+  out->index = _mm512_set1_epi64(offset);
+  out->end_index = out->index;
+  const __m512d max_double = _mm512_set1_pd(std::numeric_limits<double>::max());
+  for (int i = 0; i < 3; ++i) {
+    const __m512d unit = _mm512_cvtps_pd(_mm256_div_ps(direction[i], length));
+    const __mmask8 positive = _mm512_cmp_pd_mask(unit, _mm512_setzero_pd(), _CMP_GT_OQ);
+    const __mmask8 negative = _mm512_cmp_pd_mask(unit, _mm512_setzero_pd(), _CMP_LT_OQ);
+    const __mmask8 moves = __mmask8(positive | negative);
+    const __m256i step = _mm256_mask_mov_epi32(
+        _mm256_maskz_mov_epi32(positive, _mm256_set1_epi32(1)), negative, _mm256_set1_epi32(-1));
+    const __m512d step_d = _mm512_cvtepi32_pd(step);
+    // keyToCoord, then the half cell rounded to float as computeRayKeys does.
+    __m512d border =
+        _mm512_mul_pd(_mm512_add_pd(_mm512_cvtepi32_pd(_mm256_sub_epi32(out->key[i], max_val)),
+                                    _mm512_set1_pd(0.5)),
+                      cell);
+    const __m512d half = _mm512_mul_pd(_mm512_mul_pd(step_d, cell), _mm512_set1_pd(0.5));
+    border = _mm512_add_pd(border, _mm512_cvtps_pd(_mm512_cvtpd_ps(half)));
+    const __m512d t_max = _mm512_div_pd(_mm512_sub_pd(border, _mm512_cvtps_pd(from[i])), unit);
+    const __m512d t_delta = _mm512_div_pd(cell, _mm512_abs_pd(unit));
+    out->t_max[i] = _mm512_mask_mov_pd(max_double, moves, t_max);
+    out->t_delta[i] = _mm512_mask_mov_pd(max_double, moves, t_delta);
+    const __m512i stride_i = _mm512_set1_epi64(stride[i]);
+    out->index = _mm512_add_epi64(out->index,
+                                  _mm512_mullo_epi64(_mm512_cvtepi32_epi64(out->key[i]), stride_i));
+    out->end_index = _mm512_add_epi64(
+        out->end_index, _mm512_mullo_epi64(_mm512_cvtepi32_epi64(out->end[i]), stride_i));
+    out->index_step[i] = _mm512_mullo_epi64(_mm512_cvtepi32_epi64(step), stride_i);
+  }
+}
+
 template <typename Client>
 VANTAGE_WIDE_TARGET inline void NextInLane(WideLanes& lanes, int lane, Client& client) {
   WideRay ray;

@@ -118,6 +118,21 @@ void FastEngine::Trace(const Pose& sensor_pose, ViewTrace* trace) const {
 static_assert(sizeof(TracedVoxel) == 8 && offsetof(TracedVoxel, voxel_class) == 4,
               "the wide walker writes a TracedVoxel as one word: index, then the class byte");
 
+// One batch of a view's rays, set up eight at a time (clipped to the workspace, then
+// computeRayKeys' set-up); one array element per ray.
+struct RayBatch {
+  static constexpr std::size_t kRays = 128;            // a multiple of 8; the batch stays in L1/L2
+  enum Kind : std::uint8_t { kMiss, kSingle, kWalk };  // misses the workspace; one voxel; walks
+  alignas(64) double direction[3][kRays];
+  alignas(64) std::int64_t index[kRays];
+  alignas(64) std::int64_t end_index[kRays];
+  alignas(64) std::int64_t index_step[3][kRays];
+  alignas(64) double t_max[3][kRays];
+  alignas(64) double t_delta[3][kRays];
+  alignas(64) double length[kRays];
+  Kind kind[kRays];
+};
+
 // One view's rays handed to the wide walker: each ray's voxels go to its lane's staging buffer,
 // and TraceWide then lays them out ray by ray in sensor order.
 class FastTraceClient {
@@ -140,45 +155,36 @@ class FastTraceClient {
     strides_[2] = engine.grid_.Stride(2);
   }
 
-  // Kept out of line so that the set-up's arithmetic is compiled once, without AVX-512.
   __attribute__((noinline)) bool Next(int lane, internal::WideRay* wide) {
     while (next_ray_ < rays_.size()) {
       const std::size_t ray = next_ray_++;
+      const std::size_t slot = ray % RayBatch::kRays;
+      if (slot == 0) SetUpBatch(ray);
       Reserve(lane);
       current_[lane] = ray;
       trace_->ray_lane[ray] = std::uint8_t(lane);
       trace_->rays[ray].begin = Staged(lane);
-      const Vec3 direction = rotation_ * rays_[ray];
-      Vec3 from_d, to_d;
-      if (!RaySegment(origin_, direction, engine_.workspace_bounds_,
-                      engine_.sensor_.config().min_depth, engine_.sensor_.config().max_depth,
-                      engine_.resolution_, &from_d, &to_d)) {
+      end_index_[lane] = batch_.end_index[slot];
+      if (batch_.kind[slot] == RayBatch::kMiss) {
         Finish(lane, /*stopped=*/false, /*with_end=*/false);
         continue;
       }
-      const octomap::point3d from(float(from_d.x()), float(from_d.y()), float(from_d.z()));
-      const octomap::point3d to(float(to_d.x()), float(to_d.y()), float(to_d.z()));
-      internal::DdaRay dda;
-      const bool walks =
-          internal::StartDda(from, to, engine_.resolution_, engine_.resolution_factor_, &dda);
-      for (int axis = 0; axis < 3; ++axis) {
-        // The segment lies in the workspace, its ends within rounding: every key it reaches is
-        // in the grid's ring or inside, which the walker's indexing relies on.
-        if (std::min(dda.key[axis], dda.end[axis]) < engine_.workspace_min_[axis] - 1 ||
-            std::max(dda.key[axis], dda.end[axis]) > engine_.workspace_max_[axis] + 1) {
-          throw std::logic_error("fast engine: a ray's ends left the workspace grid");
-        }
-        end_[lane][axis] = dda.end[axis];
-      }
-      if (!walks) {  // both ends in one voxel: RayKeys lists just that one
+      if (batch_.kind[slot] == RayBatch::kSingle) {  // both ends in one voxel: RayKeys lists it
         Finish(lane, false, true);
         continue;
       }
-      if (VisitKey(lane, dda.key)) {  // the first key is occupied
+      if (Visit(lane, batch_.index[slot])) {  // the first key is occupied
         Finish(lane, true, false);
         continue;
       }
-      internal::ToWideRay(dda, strides_, engine_.index_offset_, wide);
+      wide->index = batch_.index[slot];
+      wide->end_index = batch_.end_index[slot];
+      for (int axis = 0; axis < 3; ++axis) {
+        wide->index_step[axis] = batch_.index_step[axis][slot];
+        wide->t_max[axis] = batch_.t_max[axis][slot];
+        wide->t_delta[axis] = batch_.t_delta[axis][slot];
+      }
+      wide->length = batch_.length[slot];
       wide->out = reinterpret_cast<std::uint64_t*>(out_[lane]);
       return true;
     }
@@ -191,6 +197,90 @@ class FastTraceClient {
   }
 
  private:
+  // The directions of the batch's rays, by the same Eigen expression as the reference engine's
+  // (so compiled without AVX-512); the tail of the last group of eight is zero.
+  __attribute__((noinline)) void Directions(std::size_t first, std::size_t count) {
+    for (std::size_t k = 0; k < RayBatch::kRays; ++k) {
+      Vec3 direction = Vec3::Zero();
+      if (k < count) direction = rotation_ * rays_[first + k];
+      for (int axis = 0; axis < 3; ++axis) batch_.direction[axis][k] = direction[axis];
+    }
+  }
+
+  // RaySegment, then StartDda and ToWideRay, for the batch that begins at ray `first`: the same
+  // operations as the scalar functions in the same order, eight rays per step.
+  __attribute__((noinline, target("avx512f,avx512dq,avx512vl"))) void SetUpBatch(
+      std::size_t first) {
+    const std::size_t count = std::min(RayBatch::kRays, rays_.size() - first);
+    Directions(first, count);
+    const Box& bounds = engine_.workspace_bounds_;
+    const double inset = 1e-6 * engine_.resolution_;
+    const __m512d inset_v = _mm512_set1_pd(inset);
+    for (std::size_t k = 0; k < count; k += 8) {
+      __m512d direction[3];
+      for (int axis = 0; axis < 3; ++axis)
+        direction[axis] = _mm512_load_pd(&batch_.direction[axis][k]);
+      // Box::ClipRay; a lane's bit leaves `inside` where the scalar code returns false.
+      __mmask8 inside = count - k >= 8 ? 0xFF : __mmask8((1u << (count - k)) - 1);
+      __m512d lo = _mm512_set1_pd(engine_.sensor_.config().min_depth);
+      __m512d hi = _mm512_set1_pd(engine_.sensor_.config().max_depth);
+      for (int axis = 0; axis < 3; ++axis) {
+        const __mmask8 parallel =
+            _mm512_cmp_pd_mask(direction[axis], _mm512_setzero_pd(), _CMP_EQ_OQ);
+        if (origin_[axis] < bounds.min[axis] || origin_[axis] > bounds.max[axis]) {
+          inside = __mmask8(inside & ~parallel);
+        }
+        const __mmask8 crossing = __mmask8(inside & ~parallel);
+        const __m512d inv = _mm512_div_pd(_mm512_set1_pd(1.0), direction[axis]);
+        __m512d t0 = _mm512_mul_pd(_mm512_set1_pd(bounds.min[axis] - origin_[axis]), inv);
+        __m512d t1 = _mm512_mul_pd(_mm512_set1_pd(bounds.max[axis] - origin_[axis]), inv);
+        const __mmask8 swap = _mm512_cmp_pd_mask(t0, t1, _CMP_GT_OQ);
+        const __m512d near = _mm512_mask_mov_pd(t0, swap, t1);
+        const __m512d far = _mm512_mask_mov_pd(t1, swap, t0);
+        lo = _mm512_mask_mov_pd(lo, _mm512_mask_cmp_pd_mask(crossing, lo, near, _CMP_LT_OQ), near);
+        hi = _mm512_mask_mov_pd(hi, _mm512_mask_cmp_pd_mask(crossing, far, hi, _CMP_LT_OQ), far);
+        inside = __mmask8(inside & ~_mm512_mask_cmp_pd_mask(crossing, lo, hi, _CMP_GT_OQ));
+      }
+      // RaySegment: too short a segment is none; its ends, inset, as floats.
+      inside = __mmask8(inside & ~_mm512_cmp_pd_mask(_mm512_sub_pd(hi, lo),
+                                                     _mm512_set1_pd(2 * inset), _CMP_LE_OQ));
+      const __m512d t_from = _mm512_add_pd(lo, inset_v);
+      const __m512d t_to = _mm512_sub_pd(hi, inset_v);
+      __m256 from[3], to[3];
+      for (int axis = 0; axis < 3; ++axis) {
+        const __m512d origin = _mm512_set1_pd(origin_[axis]);
+        from[axis] = _mm512_cvtpd_ps(_mm512_add_pd(origin, _mm512_mul_pd(t_from, direction[axis])));
+        to[axis] = _mm512_cvtpd_ps(_mm512_add_pd(origin, _mm512_mul_pd(t_to, direction[axis])));
+      }
+      internal::WideStart start;
+      internal::StartDdaWide(from, to, engine_.resolution_, engine_.resolution_factor_, strides_,
+                             engine_.index_offset_, &start);
+      for (int axis = 0; axis < 3; ++axis) {
+        // The segment lies in the workspace, its ends within rounding: every key it reaches is
+        // in the grid's ring or inside, which the walker's indexing relies on.
+        const __m256i low = _mm256_set1_epi32(engine_.workspace_min_[axis] - 1);
+        const __m256i high = _mm256_set1_epi32(engine_.workspace_max_[axis] + 1);
+        const __m256i least = _mm256_min_epi32(start.key[axis], start.end[axis]);
+        const __m256i most = _mm256_max_epi32(start.key[axis], start.end[axis]);
+        if ((_mm256_mask_cmplt_epi32_mask(inside, least, low) |
+             _mm256_mask_cmpgt_epi32_mask(inside, most, high)) != 0) {
+          throw std::logic_error("fast engine: a ray's ends left the workspace grid");
+        }
+        _mm512_store_si512(&batch_.index_step[axis][k], start.index_step[axis]);
+        _mm512_store_pd(&batch_.t_max[axis][k], start.t_max[axis]);
+        _mm512_store_pd(&batch_.t_delta[axis][k], start.t_delta[axis]);
+      }
+      _mm512_store_si512(&batch_.index[k], start.index);
+      _mm512_store_si512(&batch_.end_index[k], start.end_index);
+      _mm512_store_pd(&batch_.length[k], start.length);
+      for (int lane = 0; lane < 8; ++lane) {
+        batch_.kind[k + lane] = ((inside >> lane) & 1) == 0    ? RayBatch::kMiss
+                                : ((start.single >> lane) & 1) ? RayBatch::kSingle
+                                                               : RayBatch::kWalk;
+      }
+    }
+  }
+
   std::uint32_t Staged(int lane) const {
     return std::uint32_t(out_[lane] - trace_->lane_staging[lane].data());
   }
@@ -203,10 +293,8 @@ class FastTraceClient {
       out_[lane] = staging.data() + used;
     }
   }
-  // Records the key if it lies in the workspace; true if it is occupied.
-  bool VisitKey(int lane, const int key[3]) {
-    const std::int64_t index =
-        key[0] + key[1] * strides_[1] + key[2] * strides_[2] + engine_.index_offset_;
+  // Records the cell if it lies in the workspace; true if it is occupied.
+  bool Visit(int lane, std::int64_t index) {
     const std::uint8_t voxel_class = engine_.wide_classes_[std::size_t(index)];
     if (voxel_class == internal::kNoClass) return false;
     *out_[lane]++ = TracedVoxel{std::uint32_t(index), VoxelClass(voxel_class)};
@@ -215,7 +303,7 @@ class FastTraceClient {
   // The lane's ray ends; RayKeys appends the end voxel unless an occupied one stopped it.
   void Finish(int lane, bool stopped, bool with_end) {
     TracedRay& ray = trace_->rays[current_[lane]];
-    if (with_end) stopped = VisitKey(lane, end_[lane]);
+    if (with_end) stopped = Visit(lane, end_index_[lane]);
     ray.hit_occupied = stopped;
     ray.end = Staged(lane);
   }
@@ -229,7 +317,8 @@ class FastTraceClient {
   std::size_t next_ray_ = 0;
   TracedVoxel* out_[8];
   std::size_t current_[8] = {};
-  int end_[8][3] = {};
+  std::int64_t end_index_[8] = {};
+  RayBatch batch_;
 };
 
 void FastEngine::TraceWide(const Pose& sensor_pose, ViewTrace* trace) const {

@@ -51,9 +51,55 @@ PartialModel RandomScene(Random& random) {
   return model;
 }
 
+struct Totals {
+  std::size_t rays = 0, voxels = 0, hits = 0;
+};
+
+// Traces one view with the reference engine and both ways of the fast engine (eight rays at a time
+// where the CPU has AVX-512, and the scalar loop): the same rays, the same voxels, the same score
+// from every metric.
+void ExpectSameTraces(const PartialModel& model, const WorkspaceGrid& grid, const Sensor& sensor,
+                      const Pose& pose, Totals* totals) {
+  const ReferenceEngine reference(grid, sensor);
+  const FastEngine fast(grid, sensor);
+  const FastEngine scalar(grid, sensor, /*allow_simd=*/false);
+  ViewTrace a, b, c;
+  reference.Trace(pose, &a);
+  fast.Trace(pose, &b);
+  scalar.Trace(pose, &c);
+  ASSERT_EQ(b.rays.size(), c.rays.size());
+  for (std::size_t r = 0; r < b.rays.size(); ++r) {
+    ASSERT_EQ(b.rays[r].begin, c.rays[r].begin);
+    ASSERT_EQ(b.rays[r].end, c.rays[r].end);
+    ASSERT_EQ(b.rays[r].hit_occupied, c.rays[r].hit_occupied);
+  }
+  ASSERT_EQ(b.voxels, c.voxels);
+  ASSERT_EQ(a.rays.size(), b.rays.size());
+  for (std::size_t r = 0; r < a.rays.size(); ++r) {
+    ASSERT_EQ(a.rays[r].begin, b.rays[r].begin) << "ray " << r;
+    ASSERT_EQ(a.rays[r].end, b.rays[r].end) << "ray " << r;
+    ASSERT_EQ(a.rays[r].hit_occupied, b.rays[r].hit_occupied) << "ray " << r;
+    totals->hits += a.rays[r].hit_occupied ? 1 : 0;
+  }
+  ASSERT_EQ(a.voxels, b.voxels);
+  totals->rays += a.rays.size();
+  totals->voxels += a.voxels.size();
+  const EvaluationContext context{grid, sensor, model.config().band};
+  VoxelMarks marks(grid.size());
+  for (const MetricInfo& info : RegisteredMetrics()) {
+    auto metric = info.create(ParseParams(info.name, info.params, {}).value());
+    ASSERT_TRUE(metric->Prepare(context, {}).ok());
+    marks.Reset();
+    const double score_a = metric->Score(a, context, marks);
+    marks.Reset();
+    const double score_b = metric->Score(b, context, marks);
+    EXPECT_EQ(score_a, score_b) << info.name;
+  }
+}
+
 TEST(EngineEquivalence, SameVoxelsOnEveryRayOfRandomViews) {
   Random random(20261213);
-  std::size_t rays = 0, voxels = 0, hits = 0;
+  Totals totals;
   for (int scene = 0; scene < 12; ++scene) {
     const PartialModel model = RandomScene(random);
     const WorkspaceGrid grid(model);
@@ -61,61 +107,50 @@ TEST(EngineEquivalence, SameVoxelsOnEveryRayOfRandomViews) {
     for (int view = 0; view < 10; ++view) {
       const Sensor sensor(SensorConfig{int(random(4, 40)), int(random(3, 30)), random(20, 100),
                                        random(15, 80), random(0.0, 0.3), random(0.4, 3.0)});
-      const ReferenceEngine reference(grid, sensor);
-      const FastEngine fast(grid, sensor);
-      const FastEngine scalar(grid, sensor, /*allow_simd=*/false);
       // Views from outside, from the box's edge and from inside it, at any angle.
       const Vec3 eye = random.InBox(box.min - Vec3::Constant(0.8), box.max + Vec3::Constant(0.8));
       const Vec3 target = random.InBox(box.min, box.max);
-      const Pose pose = LookAt(eye, target);
-      ViewTrace a, b, c;
-      reference.Trace(pose, &a);
-      fast.Trace(pose, &b);
-      scalar.Trace(pose, &c);
-      // Both ways of the fast engine (eight rays at a time where the CPU has AVX-512) give the
-      // same trace.
-      ASSERT_EQ(b.voxels.size(), c.voxels.size());
-      for (std::size_t v = 0; v < b.voxels.size(); ++v) {
-        ASSERT_EQ(b.voxels[v].index, c.voxels[v].index);
-        ASSERT_EQ(b.voxels[v].voxel_class, c.voxels[v].voxel_class);
-      }
-      for (std::size_t r = 0; r < b.rays.size(); ++r) {
-        ASSERT_EQ(b.rays[r].begin, c.rays[r].begin);
-        ASSERT_EQ(b.rays[r].end, c.rays[r].end);
-        ASSERT_EQ(b.rays[r].hit_occupied, c.rays[r].hit_occupied);
-      }
-      ASSERT_EQ(a.rays.size(), b.rays.size());
-      for (std::size_t r = 0; r < a.rays.size(); ++r) {
-        ASSERT_EQ(a.rays[r].begin, b.rays[r].begin) << "scene " << scene << " view " << view;
-        ASSERT_EQ(a.rays[r].end, b.rays[r].end) << "scene " << scene << " view " << view;
-        ASSERT_EQ(a.rays[r].hit_occupied, b.rays[r].hit_occupied);
-        hits += a.rays[r].hit_occupied ? 1 : 0;
-      }
-      ASSERT_EQ(a.voxels.size(), b.voxels.size());
-      for (std::size_t v = 0; v < a.voxels.size(); ++v) {
-        ASSERT_EQ(a.voxels[v].index, b.voxels[v].index);
-        ASSERT_EQ(a.voxels[v].voxel_class, b.voxels[v].voxel_class);
-      }
-      rays += a.rays.size();
-      voxels += a.voxels.size();
-      // Every metric scores both traces alike.
-      const EvaluationContext context{grid, sensor, model.config().band};
-      VoxelMarks marks(grid.size());
-      for (const MetricInfo& info : RegisteredMetrics()) {
-        auto metric = info.create(ParseParams(info.name, info.params, {}).value());
-        ASSERT_TRUE(metric->Prepare(context, {}).ok());
-        marks.Reset();
-        const double score_a = metric->Score(a, context, marks);
-        marks.Reset();
-        const double score_b = metric->Score(b, context, marks);
-        EXPECT_EQ(score_a, score_b) << info.name;
-      }
+      SCOPED_TRACE("scene " + std::to_string(scene) + " view " + std::to_string(view));
+      ASSERT_NO_FATAL_FAILURE(ExpectSameTraces(model, grid, sensor, LookAt(eye, target), &totals));
     }
   }
   // The scenes exercised the traversal: many rays, voxels and surface hits.
-  EXPECT_GT(rays, 20000u);
-  EXPECT_GT(voxels, 100000u);
-  EXPECT_GT(hits, 500u);
+  EXPECT_GT(totals.rays, 20000u);
+  EXPECT_GT(totals.voxels, 100000u);
+  EXPECT_GT(totals.hits, 500u);
+}
+
+// Views along the axes, from outside, from a face's plane and from inside: an odd image puts rays
+// with direction components of exactly zero (parallel to a face: the clipping's special case) in
+// the middle row and column.
+TEST(EngineEquivalence, SameVoxelsOnAxisAlignedViews) {
+  Random random(5);
+  const PartialModel model = RandomScene(random);
+  const WorkspaceGrid grid(model);
+  const Box& box = model.config().workspace;
+  const Vec3 centre = 0.5 * (box.min + box.max);
+  const Sensor sensor(SensorConfig{41, 31, 60, 45, 0.0, 3.0});
+  Totals totals;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double side : {-1.0, 1.0}) {
+      for (const double distance : {0.5, 0.0, -0.05}) {  // beyond, on and inside the face
+        for (const double aside : {0.0, 0.01, 1.0}) {    // on the next axis: inside, or beyond
+          Vec3 eye = centre;
+          eye[axis] = (side < 0 ? box.min[axis] : box.max[axis]) + side * distance;
+          const int next = (axis + 1) % 3;
+          if (aside > 0) eye[next] = box.max[next] + aside - 0.02;
+          Vec3 target = eye;
+          target[axis] = centre[axis] - side;  // looking across the box
+          SCOPED_TRACE("axis " + std::to_string(axis) + " side " + std::to_string(side) +
+                       " distance " + std::to_string(distance) + " aside " + std::to_string(aside));
+          ASSERT_NO_FATAL_FAILURE(
+              ExpectSameTraces(model, grid, sensor, LookAt(eye, target), &totals));
+        }
+      }
+    }
+  }
+  EXPECT_GT(totals.voxels, 10000u);
+  EXPECT_GT(totals.hits, 100u);
 }
 
 TEST(EngineEquivalence, PlansAreIdenticalWithEitherEngine) {

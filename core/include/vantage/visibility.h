@@ -17,6 +17,7 @@ namespace vantage {
 struct TracedVoxel {
   std::uint32_t index;  // cell of the WorkspaceGrid the trace was made on
   VoxelClass voxel_class;
+  bool operator==(const TracedVoxel&) const = default;
 };
 
 struct TracedRay {
