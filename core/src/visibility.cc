@@ -115,29 +115,47 @@ void FastEngine::Trace(const Pose& sensor_pose, ViewTrace* trace) const {
 
 #if VANTAGE_HAS_WIDE_WALK
 
+// As in ray_walk.h: GCC 12 flags the intrinsics' own _mm512_undefined_* operands.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+
 static_assert(sizeof(TracedVoxel) == 8 && offsetof(TracedVoxel, voxel_class) == 4,
               "the wide walker writes a TracedVoxel as one word: index, then the class byte");
 
-// One batch of a view's rays, set up eight at a time (clipped to the workspace, then
-// computeRayKeys' set-up); one array element per ray.
-struct RayBatch {
-  static constexpr std::size_t kRays = 128;            // a multiple of 8; the batch stays in L1/L2
-  enum Kind : std::uint8_t { kMiss, kSingle, kWalk };  // misses the workspace; one voxel; walks
-  alignas(64) double direction[3][kRays];
-  alignas(64) std::int64_t index[kRays];
-  alignas(64) std::int64_t end_index[kRays];
-  alignas(64) std::int64_t index_step[3][kRays];
-  alignas(64) double t_max[3][kRays];
-  alignas(64) double t_delta[3][kRays];
-  alignas(64) double length[kRays];
-  Kind kind[kRays];
+namespace {
+
+constexpr int kDirectBuffer =
+    8;  // lane_staging[8]: rays that miss the workspace or cover one voxel
+
+// The rays of a view that walk, set up a batch at a time (clipped to the workspace, then
+// computeRayKeys' set-up), eight per step, and kept packed: the walker refills its lanes from the
+// front. One array element per ray.
+struct WalkingRays {
+  static constexpr std::size_t kBatch = 256;                // rays set up at once: stays in L1/L2
+  static constexpr std::size_t kCapacity = kBatch + 8 + 8;  // plus leftovers, plus full stores
+  alignas(64) double direction[3][kBatch];
+  alignas(64) std::int64_t ray[kCapacity];
+  alignas(64) std::int64_t index[kCapacity];
+  alignas(64) std::int64_t end_index[kCapacity];
+  alignas(64) std::int64_t index_step[3][kCapacity];
+  alignas(64) double t_max[3][kCapacity];
+  alignas(64) double t_delta[3][kCapacity];
+  alignas(64) double length[kCapacity];
+  std::size_t count = 0;  // rays [cursor, count) wait for a lane
+  std::size_t cursor = 0;
 };
 
-// One view's rays handed to the wide walker: each ray's voxels go to its lane's staging buffer,
-// and TraceWide then lays them out ray by ray in sensor order.
-class FastTraceClient {
+}  // namespace
+
+// Traces one view eight rays at a time. Each lane takes the next ray as soon as its own ends; its
+// records go to its staging buffer, and a log of finished rays says where each ray's are, so that
+// TraceWide can lay them out in sensor order. The first key and the end voxel are walked in the
+// lanes too (a fresh lane records its key without stepping; an ended lane records the end voxel),
+// so no lane leaves the vector loop for a ray's bookkeeping.
+class WideViewTracer {
  public:
-  FastTraceClient(const FastEngine& engine, const Pose& sensor_pose, ViewTrace* trace)
+  WideViewTracer(const FastEngine& engine, const Pose& sensor_pose, ViewTrace* trace)
       : engine_(engine),
         rotation_(sensor_pose.linear()),
         origin_(sensor_pose.translation()),
@@ -145,167 +163,43 @@ class FastTraceClient {
         trace_(trace) {
     trace->rays.assign(rays_.size(), TracedRay{});
     trace->ray_lane.resize(rays_.size());
+    trace->finished_rays.resize(2 * (rays_.size() + 8));
     for (int lane = 0; lane < 8; ++lane) {
       std::vector<TracedVoxel>& staging = trace->lane_staging[lane];
       if (staging.size() < 4 * engine.max_ray_voxels_) staging.resize(4 * engine.max_ray_voxels_);
-      out_[lane] = staging.data();
     }
+    std::vector<TracedVoxel>& direct = trace->lane_staging[kDirectBuffer];
+    if (direct.size() < rays_.size()) direct.resize(rays_.size());
     strides_[0] = 1;
     strides_[1] = engine.grid_.Stride(1);
     strides_[2] = engine.grid_.Stride(2);
   }
 
-  __attribute__((noinline)) bool Next(int lane, internal::WideRay* wide) {
-    while (next_ray_ < rays_.size()) {
-      const std::size_t ray = next_ray_++;
-      const std::size_t slot = ray % RayBatch::kRays;
-      if (slot == 0) SetUpBatch(ray);
-      Reserve(lane);
-      current_[lane] = ray;
-      trace_->ray_lane[ray] = std::uint8_t(lane);
-      trace_->rays[ray].begin = Staged(lane);
-      end_index_[lane] = batch_.end_index[slot];
-      if (batch_.kind[slot] == RayBatch::kMiss) {
-        Finish(lane, /*stopped=*/false, /*with_end=*/false);
-        continue;
-      }
-      if (batch_.kind[slot] == RayBatch::kSingle) {  // both ends in one voxel: RayKeys lists it
-        Finish(lane, false, true);
-        continue;
-      }
-      if (Visit(lane, batch_.index[slot])) {  // the first key is occupied
-        Finish(lane, true, false);
-        continue;
-      }
-      wide->index = batch_.index[slot];
-      wide->end_index = batch_.end_index[slot];
-      for (int axis = 0; axis < 3; ++axis) {
-        wide->index_step[axis] = batch_.index_step[axis][slot];
-        wide->t_max[axis] = batch_.t_max[axis][slot];
-        wide->t_delta[axis] = batch_.t_delta[axis][slot];
-      }
-      wide->length = batch_.length[slot];
-      wide->out = reinterpret_cast<std::uint64_t*>(out_[lane]);
-      return true;
-    }
-    return false;
-  }
-
-  void Done(int lane, bool stopped, std::uint64_t* out) {
-    out_[lane] = reinterpret_cast<TracedVoxel*>(out);
-    Finish(lane, stopped, !stopped);
-  }
+  // Walks the view's rays; then logged() rays are in finished_rays: their tags (the ray in the
+  // low 32 bits, its lane above, bit 40 when it ended on an occupied voxel), then, rays.size() + 8
+  // words on, their spans in the lane's buffer (begin in the high 32 bits, end in the low).
+  __attribute__((target("avx512f,avx512dq,avx512vl"))) void Run();
+  std::size_t logged() const { return logged_; }
 
  private:
-  // The directions of the batch's rays, by the same Eigen expression as the reference engine's
-  // (so compiled without AVX-512); the tail of the last group of eight is zero.
+  // The directions of rays [first, first + count), by the same Eigen expression as the reference
+  // engine's (so compiled without AVX-512); the rest of the batch is zero.
   __attribute__((noinline)) void Directions(std::size_t first, std::size_t count) {
-    for (std::size_t k = 0; k < RayBatch::kRays; ++k) {
+    for (std::size_t k = 0; k < WalkingRays::kBatch; ++k) {
       Vec3 direction = Vec3::Zero();
       if (k < count) direction = rotation_ * rays_[first + k];
-      for (int axis = 0; axis < 3; ++axis) batch_.direction[axis][k] = direction[axis];
+      for (int axis = 0; axis < 3; ++axis) walking_.direction[axis][k] = direction[axis];
     }
   }
 
-  // RaySegment, then StartDda and ToWideRay, for the batch that begins at ray `first`: the same
-  // operations as the scalar functions in the same order, eight rays per step.
-  __attribute__((noinline, target("avx512f,avx512dq,avx512vl"))) void SetUpBatch(
-      std::size_t first) {
-    const std::size_t count = std::min(RayBatch::kRays, rays_.size() - first);
-    Directions(first, count);
-    const Box& bounds = engine_.workspace_bounds_;
-    const double inset = 1e-6 * engine_.resolution_;
-    const __m512d inset_v = _mm512_set1_pd(inset);
-    for (std::size_t k = 0; k < count; k += 8) {
-      __m512d direction[3];
-      for (int axis = 0; axis < 3; ++axis)
-        direction[axis] = _mm512_load_pd(&batch_.direction[axis][k]);
-      // Box::ClipRay; a lane's bit leaves `inside` where the scalar code returns false.
-      __mmask8 inside = count - k >= 8 ? 0xFF : __mmask8((1u << (count - k)) - 1);
-      __m512d lo = _mm512_set1_pd(engine_.sensor_.config().min_depth);
-      __m512d hi = _mm512_set1_pd(engine_.sensor_.config().max_depth);
-      for (int axis = 0; axis < 3; ++axis) {
-        const __mmask8 parallel =
-            _mm512_cmp_pd_mask(direction[axis], _mm512_setzero_pd(), _CMP_EQ_OQ);
-        if (origin_[axis] < bounds.min[axis] || origin_[axis] > bounds.max[axis]) {
-          inside = __mmask8(inside & ~parallel);
-        }
-        const __mmask8 crossing = __mmask8(inside & ~parallel);
-        const __m512d inv = _mm512_div_pd(_mm512_set1_pd(1.0), direction[axis]);
-        __m512d t0 = _mm512_mul_pd(_mm512_set1_pd(bounds.min[axis] - origin_[axis]), inv);
-        __m512d t1 = _mm512_mul_pd(_mm512_set1_pd(bounds.max[axis] - origin_[axis]), inv);
-        const __mmask8 swap = _mm512_cmp_pd_mask(t0, t1, _CMP_GT_OQ);
-        const __m512d near = _mm512_mask_mov_pd(t0, swap, t1);
-        const __m512d far = _mm512_mask_mov_pd(t1, swap, t0);
-        lo = _mm512_mask_mov_pd(lo, _mm512_mask_cmp_pd_mask(crossing, lo, near, _CMP_LT_OQ), near);
-        hi = _mm512_mask_mov_pd(hi, _mm512_mask_cmp_pd_mask(crossing, far, hi, _CMP_LT_OQ), far);
-        inside = __mmask8(inside & ~_mm512_mask_cmp_pd_mask(crossing, lo, hi, _CMP_GT_OQ));
-      }
-      // RaySegment: too short a segment is none; its ends, inset, as floats.
-      inside = __mmask8(inside & ~_mm512_cmp_pd_mask(_mm512_sub_pd(hi, lo),
-                                                     _mm512_set1_pd(2 * inset), _CMP_LE_OQ));
-      const __m512d t_from = _mm512_add_pd(lo, inset_v);
-      const __m512d t_to = _mm512_sub_pd(hi, inset_v);
-      __m256 from[3], to[3];
-      for (int axis = 0; axis < 3; ++axis) {
-        const __m512d origin = _mm512_set1_pd(origin_[axis]);
-        from[axis] = _mm512_cvtpd_ps(_mm512_add_pd(origin, _mm512_mul_pd(t_from, direction[axis])));
-        to[axis] = _mm512_cvtpd_ps(_mm512_add_pd(origin, _mm512_mul_pd(t_to, direction[axis])));
-      }
-      internal::WideStart start;
-      internal::StartDdaWide(from, to, engine_.resolution_, engine_.resolution_factor_, strides_,
-                             engine_.index_offset_, &start);
-      for (int axis = 0; axis < 3; ++axis) {
-        // The segment lies in the workspace, its ends within rounding: every key it reaches is
-        // in the grid's ring or inside, which the walker's indexing relies on.
-        const __m256i low = _mm256_set1_epi32(engine_.workspace_min_[axis] - 1);
-        const __m256i high = _mm256_set1_epi32(engine_.workspace_max_[axis] + 1);
-        const __m256i least = _mm256_min_epi32(start.key[axis], start.end[axis]);
-        const __m256i most = _mm256_max_epi32(start.key[axis], start.end[axis]);
-        if ((_mm256_mask_cmplt_epi32_mask(inside, least, low) |
-             _mm256_mask_cmpgt_epi32_mask(inside, most, high)) != 0) {
-          throw std::logic_error("fast engine: a ray's ends left the workspace grid");
-        }
-        _mm512_store_si512(&batch_.index_step[axis][k], start.index_step[axis]);
-        _mm512_store_pd(&batch_.t_max[axis][k], start.t_max[axis]);
-        _mm512_store_pd(&batch_.t_delta[axis][k], start.t_delta[axis]);
-      }
-      _mm512_store_si512(&batch_.index[k], start.index);
-      _mm512_store_si512(&batch_.end_index[k], start.end_index);
-      _mm512_store_pd(&batch_.length[k], start.length);
-      for (int lane = 0; lane < 8; ++lane) {
-        batch_.kind[k + lane] = ((inside >> lane) & 1) == 0    ? RayBatch::kMiss
-                                : ((start.single >> lane) & 1) ? RayBatch::kSingle
-                                                               : RayBatch::kWalk;
-      }
-    }
-  }
-
-  std::uint32_t Staged(int lane) const {
-    return std::uint32_t(out_[lane] - trace_->lane_staging[lane].data());
-  }
-  // Room for one more whole ray in the lane's buffer.
-  void Reserve(int lane) {
-    std::vector<TracedVoxel>& staging = trace_->lane_staging[lane];
-    const std::size_t used = Staged(lane);
-    if (staging.size() - used < engine_.max_ray_voxels_) {
-      staging.resize(2 * staging.size());
-      out_[lane] = staging.data() + used;
-    }
-  }
-  // Records the cell if it lies in the workspace; true if it is occupied.
-  bool Visit(int lane, std::int64_t index) {
-    const std::uint8_t voxel_class = engine_.wide_classes_[std::size_t(index)];
-    if (voxel_class == internal::kNoClass) return false;
-    *out_[lane]++ = TracedVoxel{std::uint32_t(index), VoxelClass(voxel_class)};
-    return VoxelClass(voxel_class) == VoxelClass::kOccupied;
-  }
-  // The lane's ray ends; RayKeys appends the end voxel unless an occupied one stopped it.
-  void Finish(int lane, bool stopped, bool with_end) {
-    TracedRay& ray = trace_->rays[current_[lane]];
-    if (with_end) stopped = Visit(lane, end_index_[lane]);
-    ray.hit_occupied = stopped;
-    ray.end = Staged(lane);
+  __attribute__((noinline, target("avx512f,avx512dq,avx512vl"))) void SetUpBatch();
+  __attribute__((noinline)) void Grow(unsigned lanes, std::uint64_t* base, std::uint64_t* out,
+                                      std::uint64_t* out_limit);
+  // The address past which a lane's buffer may not hold a whole ray.
+  std::uint64_t OutLimit(int lane) const {
+    const std::vector<TracedVoxel>& staging = trace_->lane_staging[lane];
+    return reinterpret_cast<std::uint64_t>(staging.data() +
+                                           (staging.size() - engine_.max_ray_voxels_));
   }
 
   const FastEngine& engine_;
@@ -314,16 +208,278 @@ class FastTraceClient {
   const std::vector<Vec3>& rays_;
   ViewTrace* trace_;
   std::int64_t strides_[3];
-  std::size_t next_ray_ = 0;
-  TracedVoxel* out_[8];
-  std::size_t current_[8] = {};
-  std::int64_t end_index_[8] = {};
-  RayBatch batch_;
+  std::size_t set_up_ = 0;    // rays set up so far
+  std::uint32_t direct_ = 0;  // records in the direct buffer
+  std::size_t logged_ = 0;    // rays in the walk's log
+  WalkingRays walking_;
 };
 
+// RaySegment, then StartDda and ToWideRay, for the next batch of rays: the same operations as the
+// scalar functions in the same order. Rays that walk are packed behind those still waiting; the
+// others are finished here.
+void WideViewTracer::SetUpBatch() {
+  WalkingRays& w = walking_;
+  // The rays still waiting move to the front.
+  const std::size_t waiting = w.count - w.cursor;
+  for (std::size_t i = 0; i < waiting; ++i) {
+    const std::size_t from = w.cursor + i;
+    w.ray[i] = w.ray[from];
+    w.index[i] = w.index[from];
+    w.end_index[i] = w.end_index[from];
+    for (int axis = 0; axis < 3; ++axis) {
+      w.index_step[axis][i] = w.index_step[axis][from];
+      w.t_max[axis][i] = w.t_max[axis][from];
+      w.t_delta[axis][i] = w.t_delta[axis][from];
+    }
+    w.length[i] = w.length[from];
+  }
+  w.cursor = 0;
+  w.count = waiting;
+
+  const std::size_t first = set_up_;
+  const std::size_t count = std::min(WalkingRays::kBatch, rays_.size() - first);
+  set_up_ += count;
+  Directions(first, count);
+  const Box& bounds = engine_.workspace_bounds_;
+  const double inset = 1e-6 * engine_.resolution_;
+  const __m512d inset_v = _mm512_set1_pd(inset);
+  const __m512i lane_numbers = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
+  std::vector<TracedVoxel>& direct = trace_->lane_staging[kDirectBuffer];
+  for (std::size_t k = 0; k < count; k += 8) {
+    __m512d direction[3];
+    for (int axis = 0; axis < 3; ++axis) direction[axis] = _mm512_load_pd(&w.direction[axis][k]);
+    // Box::ClipRay; a lane's bit leaves `inside` where the scalar code returns false.
+    const __mmask8 valid = count - k >= 8 ? 0xFF : __mmask8((1u << (count - k)) - 1);
+    __mmask8 inside = valid;
+    __m512d lo = _mm512_set1_pd(engine_.sensor_.config().min_depth);
+    __m512d hi = _mm512_set1_pd(engine_.sensor_.config().max_depth);
+    for (int axis = 0; axis < 3; ++axis) {
+      const __mmask8 parallel =
+          _mm512_cmp_pd_mask(direction[axis], _mm512_setzero_pd(), _CMP_EQ_OQ);
+      if (origin_[axis] < bounds.min[axis] || origin_[axis] > bounds.max[axis]) {
+        inside = __mmask8(inside & ~parallel);
+      }
+      const __mmask8 crossing = __mmask8(inside & ~parallel);
+      const __m512d inv = _mm512_div_pd(_mm512_set1_pd(1.0), direction[axis]);
+      const __m512d t0 = _mm512_mul_pd(_mm512_set1_pd(bounds.min[axis] - origin_[axis]), inv);
+      const __m512d t1 = _mm512_mul_pd(_mm512_set1_pd(bounds.max[axis] - origin_[axis]), inv);
+      const __mmask8 swap = _mm512_cmp_pd_mask(t0, t1, _CMP_GT_OQ);
+      const __m512d near = _mm512_mask_mov_pd(t0, swap, t1);
+      const __m512d far = _mm512_mask_mov_pd(t1, swap, t0);
+      lo = _mm512_mask_mov_pd(lo, _mm512_mask_cmp_pd_mask(crossing, lo, near, _CMP_LT_OQ), near);
+      hi = _mm512_mask_mov_pd(hi, _mm512_mask_cmp_pd_mask(crossing, far, hi, _CMP_LT_OQ), far);
+      inside = __mmask8(inside & ~_mm512_mask_cmp_pd_mask(crossing, lo, hi, _CMP_GT_OQ));
+    }
+    // RaySegment: too short a segment is none; its ends, inset, as floats.
+    inside = __mmask8(
+        inside & ~_mm512_cmp_pd_mask(_mm512_sub_pd(hi, lo), _mm512_set1_pd(2 * inset), _CMP_LE_OQ));
+    const __m512d t_from = _mm512_add_pd(lo, inset_v);
+    const __m512d t_to = _mm512_sub_pd(hi, inset_v);
+    __m256 from[3], to[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      const __m512d origin = _mm512_set1_pd(origin_[axis]);
+      from[axis] = _mm512_cvtpd_ps(_mm512_add_pd(origin, _mm512_mul_pd(t_from, direction[axis])));
+      to[axis] = _mm512_cvtpd_ps(_mm512_add_pd(origin, _mm512_mul_pd(t_to, direction[axis])));
+    }
+    internal::WideStart start;
+    internal::StartDdaWide(from, to, engine_.resolution_, engine_.resolution_factor_, strides_,
+                           engine_.index_offset_, &start);
+    for (int axis = 0; axis < 3; ++axis) {
+      // The segment lies in the workspace, its ends within rounding: every key it reaches is in
+      // the grid's ring or inside, which the walker's indexing relies on.
+      const __m256i low = _mm256_set1_epi32(engine_.workspace_min_[axis] - 1);
+      const __m256i high = _mm256_set1_epi32(engine_.workspace_max_[axis] + 1);
+      const __m256i least = _mm256_min_epi32(start.key[axis], start.end[axis]);
+      const __m256i most = _mm256_max_epi32(start.key[axis], start.end[axis]);
+      if ((_mm256_mask_cmplt_epi32_mask(inside, least, low) |
+           _mm256_mask_cmpgt_epi32_mask(inside, most, high)) != 0) {
+        throw std::logic_error("fast engine: a ray's ends left the workspace grid");
+      }
+    }
+    // The rays that walk, packed at the back of the queue.
+    const __mmask8 walks = __mmask8(inside & ~start.single);
+    const std::size_t at = w.count;
+    _mm512_storeu_si512(
+        &w.ray[at],
+        _mm512_maskz_compress_epi64(
+            walks, _mm512_add_epi64(_mm512_set1_epi64(std::int64_t(first + k)), lane_numbers)));
+    _mm512_storeu_si512(&w.index[at], _mm512_maskz_compress_epi64(walks, start.index));
+    _mm512_storeu_si512(&w.end_index[at], _mm512_maskz_compress_epi64(walks, start.end_index));
+    for (int axis = 0; axis < 3; ++axis) {
+      _mm512_storeu_si512(&w.index_step[axis][at],
+                          _mm512_maskz_compress_epi64(walks, start.index_step[axis]));
+      _mm512_storeu_pd(&w.t_max[axis][at], _mm512_maskz_compress_pd(walks, start.t_max[axis]));
+      _mm512_storeu_pd(&w.t_delta[axis][at], _mm512_maskz_compress_pd(walks, start.t_delta[axis]));
+    }
+    _mm512_storeu_pd(&w.length[at], _mm512_maskz_compress_pd(walks, start.length));
+    w.count += unsigned(__builtin_popcount(walks));
+    // The others: none (no segment in the workspace), or the one voxel both ends lie in.
+    unsigned others = unsigned(valid & ~walks);
+    if (others == 0) continue;
+    alignas(64) std::int64_t end_index[8];
+    _mm512_store_si512(end_index, start.end_index);
+    while (others != 0) {
+      const int lane = __builtin_ctz(others);
+      others &= others - 1;
+      const std::size_t ray = first + k + std::size_t(lane);
+      TracedRay& traced = trace_->rays[ray];
+      trace_->ray_lane[ray] = kDirectBuffer;
+      traced.begin = direct_;
+      if ((inside >> lane) & 1) {
+        const std::uint8_t voxel_class = engine_.wide_classes_[std::size_t(end_index[lane])];
+        if (voxel_class != internal::kNoClass) {
+          direct[direct_++] = TracedVoxel{std::uint32_t(end_index[lane]), VoxelClass(voxel_class)};
+          traced.hit_occupied = VoxelClass(voxel_class) == VoxelClass::kOccupied;
+        }
+      }
+      traced.end = direct_;
+    }
+  }
+}
+
+void WideViewTracer::Grow(unsigned lanes, std::uint64_t* base, std::uint64_t* out,
+                          std::uint64_t* out_limit) {
+  while (lanes != 0) {
+    const int lane = __builtin_ctz(lanes);
+    lanes &= lanes - 1;
+    std::vector<TracedVoxel>& staging = trace_->lane_staging[lane];
+    const std::uint64_t used = out[lane] - base[lane];
+    staging.resize(2 * staging.size());
+    base[lane] = reinterpret_cast<std::uint64_t>(staging.data());
+    out[lane] = base[lane] + used;
+    out_limit[lane] = OutLimit(lane);
+  }
+}
+
+void WideViewTracer::Run() {
+  // The lanes' state; a lane's bit in `active` when it holds a ray, in `fresh` when that ray was
+  // just loaded (its first key is recorded before any step).
+  __m512d m0 = _mm512_setzero_pd(), m1 = m0, m2 = m0, d0 = m0, d1 = m0, d2 = m0, limit = m0;
+  __m512i index = _mm512_setzero_si512(), end = index, q0 = index, q1 = index, q2 = index;
+  __m512i ray = index, begin = index;
+  alignas(64) std::uint64_t base_lanes[8], out_lanes[8], limit_lanes[8];
+  for (int lane = 0; lane < 8; ++lane) {
+    base_lanes[lane] = reinterpret_cast<std::uint64_t>(trace_->lane_staging[lane].data());
+    out_lanes[lane] = base_lanes[lane];
+    limit_lanes[lane] = OutLimit(lane);
+  }
+  __m512i base = _mm512_load_si512(base_lanes);
+  __m512i out = base;
+  __m512i out_limit = _mm512_load_si512(limit_lanes);
+  const __m512i low_byte = _mm512_set1_epi64(0xFF);
+  const __m512i no_class = _mm512_set1_epi64(internal::kNoClass);
+  const __m512i occupied = _mm512_set1_epi64(std::int64_t(VoxelClass::kOccupied));
+  const __m512i record_step = _mm512_set1_epi64(8);
+  const __m512i lane_tags = _mm512_set_epi64(7ll << 32, 6ll << 32, 5ll << 32, 4ll << 32, 3ll << 32,
+                                             2ll << 32, 1ll << 32, 0);
+  const __m512i hit_tag = _mm512_set1_epi64(1ll << 40);
+  const std::uint8_t* classes = engine_.wide_classes_.data();
+  WalkingRays& w = walking_;
+  std::uint64_t* tags = trace_->finished_rays.data();
+  std::uint64_t* spans = tags + rays_.size() + 8;
+  __mmask8 active = 0, fresh = 0, need = 0xFF;
+  for (;;) {
+    if (need != 0) {
+      // The lanes whose rays ended take the next ones waiting.
+      const unsigned wanted = unsigned(__builtin_popcount(need));
+      while (w.count - w.cursor < wanted && set_up_ < rays_.size()) SetUpBatch();
+      unsigned take = need;
+      const std::size_t waiting = w.count - w.cursor;
+      if (waiting < wanted) {  // the view's last rays: some lanes go idle
+        take = 0;
+        unsigned rest = need;
+        for (std::size_t i = 0; i < waiting; ++i) {
+          take |= rest & -rest;
+          rest &= rest - 1;
+        }
+      }
+      const __mmask8 load = __mmask8(take);
+      const std::size_t at = w.cursor;
+      ray = _mm512_mask_expandloadu_epi64(ray, load, &w.ray[at]);
+      index = _mm512_mask_expandloadu_epi64(index, load, &w.index[at]);
+      end = _mm512_mask_expandloadu_epi64(end, load, &w.end_index[at]);
+      q0 = _mm512_mask_expandloadu_epi64(q0, load, &w.index_step[0][at]);
+      q1 = _mm512_mask_expandloadu_epi64(q1, load, &w.index_step[1][at]);
+      q2 = _mm512_mask_expandloadu_epi64(q2, load, &w.index_step[2][at]);
+      m0 = _mm512_mask_expandloadu_pd(m0, load, &w.t_max[0][at]);
+      m1 = _mm512_mask_expandloadu_pd(m1, load, &w.t_max[1][at]);
+      m2 = _mm512_mask_expandloadu_pd(m2, load, &w.t_max[2][at]);
+      d0 = _mm512_mask_expandloadu_pd(d0, load, &w.t_delta[0][at]);
+      d1 = _mm512_mask_expandloadu_pd(d1, load, &w.t_delta[1][at]);
+      d2 = _mm512_mask_expandloadu_pd(d2, load, &w.t_delta[2][at]);
+      limit = _mm512_mask_expandloadu_pd(limit, load, &w.length[at]);
+      w.cursor += unsigned(__builtin_popcount(take));
+      const __mmask8 full = _mm512_mask_cmpgt_epu64_mask(load, out, out_limit);
+      if (full != 0) {  // rare: a lane's buffer may not hold a whole ray more
+        _mm512_store_si512(base_lanes, base);
+        _mm512_store_si512(out_lanes, out);
+        _mm512_store_si512(limit_lanes, out_limit);
+        Grow(full, base_lanes, out_lanes, limit_lanes);
+        base = _mm512_load_si512(base_lanes);
+        out = _mm512_load_si512(out_lanes);
+        out_limit = _mm512_load_si512(limit_lanes);
+      }
+      begin = _mm512_mask_mov_epi64(begin, load, _mm512_srli_epi64(_mm512_sub_epi64(out, base), 3));
+      active = __mmask8((active & ~need) | load);
+      fresh = load;
+      if (active == 0) break;
+    }
+    // computeRayKeys' step: the smallest t_max, ties going to the later axis; fresh lanes stay.
+    const __mmask8 moving = __mmask8(active & ~fresh);
+    const __mmask8 c01 = _mm512_cmp_pd_mask(m0, m1, _CMP_LT_OQ);
+    const __mmask8 c02 = _mm512_cmp_pd_mask(m0, m2, _CMP_LT_OQ);
+    const __mmask8 c12 = _mm512_cmp_pd_mask(m1, m2, _CMP_LT_OQ);
+    const __mmask8 first_axis = __mmask8(c01 & c02);
+    const __mmask8 second_axis = __mmask8(~c01 & c12);
+    const __mmask8 a0 = __mmask8(first_axis & moving);
+    const __mmask8 a1 = __mmask8(second_axis & moving);
+    const __mmask8 a2 = __mmask8(~(first_axis | second_axis) & moving);
+    index = _mm512_mask_add_epi64(index, a0, index, q0);
+    index = _mm512_mask_add_epi64(index, a1, index, q1);
+    index = _mm512_mask_add_epi64(index, a2, index, q2);
+    m0 = _mm512_mask_add_pd(m0, a0, m0, d0);
+    m1 = _mm512_mask_add_pd(m1, a1, m1, d1);
+    m2 = _mm512_mask_add_pd(m2, a2, m2, d2);
+    const __m512d nearest = _mm512_min_pd(_mm512_min_pd(m0, m1), m2);
+    // A ray ends on reaching its end key or its length; RayKeys then lists the end voxel.
+    const __mmask8 ended = __mmask8(
+        (_mm512_cmpeq_epi64_mask(index, end) | _mm512_cmp_pd_mask(nearest, limit, _CMP_GT_OQ)) &
+        moving);
+    const __m512i cell = _mm512_mask_mov_epi64(index, ended, end);
+    const __m512i cell_class = _mm512_and_si512(
+        _mm512_mask_i64gather_epi64(_mm512_setzero_si512(), active, cell, classes, 1), low_byte);
+    const __mmask8 record = _mm512_mask_cmpneq_epi64_mask(active, cell_class, no_class);
+    const __mmask8 hit = _mm512_mask_cmpeq_epi64_mask(record, cell_class, occupied);
+    _mm512_mask_i64scatter_epi64(nullptr, record, out,
+                                 _mm512_or_si512(cell, _mm512_slli_epi64(cell_class, 32)), 1);
+    out = _mm512_mask_add_epi64(out, record, out, record_step);
+    fresh = 0;
+    need = __mmask8(ended | hit);
+    if (need != 0) {
+      // The log: the ray and its lane (bit 40: it ended on an occupied voxel), then its records'
+      // span in the lane's buffer.
+      const __m512i tag =
+          _mm512_or_si512(_mm512_or_si512(ray, lane_tags), _mm512_maskz_mov_epi64(hit, hit_tag));
+      const __m512i span = _mm512_or_si512(_mm512_slli_epi64(begin, 32),
+                                           _mm512_srli_epi64(_mm512_sub_epi64(out, base), 3));
+      _mm512_storeu_si512(tags + logged_, _mm512_maskz_compress_epi64(need, tag));
+      _mm512_storeu_si512(spans + logged_, _mm512_maskz_compress_epi64(need, span));
+      logged_ += unsigned(__builtin_popcount(need));
+    }
+  }
+}
+
 void FastEngine::TraceWide(const Pose& sensor_pose, ViewTrace* trace) const {
-  FastTraceClient client(*this, sensor_pose, trace);
-  internal::WalkRaysWide(wide_classes_.data(), std::uint8_t(VoxelClass::kOccupied), client);
+  WideViewTracer tracer(*this, sensor_pose, trace);
+  tracer.Run();
+  const std::uint64_t* tags = trace->finished_rays.data();
+  const std::uint64_t* spans = tags + trace->rays.size() + 8;
+  for (std::size_t i = 0; i < tracer.logged(); ++i) {
+    const std::size_t ray = tags[i] & 0xFFFFFFFFu;
+    trace->ray_lane[ray] = std::uint8_t((tags[i] >> 32) & 0xFF);
+    trace->rays[ray] = TracedRay{std::uint32_t(spans[i] >> 32), std::uint32_t(spans[i]),
+                                 ((tags[i] >> 40) & 1) != 0};
+  }
   // The staged rays, laid out one after the other in sensor order.
   std::size_t total = 0;
   for (const TracedRay& ray : trace->rays) total += ray.end - ray.begin;
@@ -340,6 +496,8 @@ void FastEngine::TraceWide(const Pose& sensor_pose, ViewTrace* trace) const {
     ray.end = cursor;
   }
 }
+
+#pragma GCC diagnostic pop
 
 #else
 

@@ -31,10 +31,12 @@ struct ViewTrace {
   std::vector<TracedVoxel> voxels;  // ray by ray, in the sensor's ray order
   std::vector<TracedRay> rays;
 
-  // The fast engine's staging: one buffer per SIMD lane, and each ray's lane. Kept here so that
-  // reusing a trace reuses them too; nothing to read.
-  std::vector<TracedVoxel> lane_staging[8];
+  // The fast engine's staging: one buffer per SIMD lane plus one for the rays that do not walk,
+  // each ray's buffer, and the walk's log of finished rays. Kept here so that reusing a trace
+  // reuses them too; nothing to read.
+  std::vector<TracedVoxel> lane_staging[9];
   std::vector<std::uint8_t> ray_lane;
+  std::vector<std::uint64_t> finished_rays;
 
   void Clear() {
     voxels.clear();
@@ -79,7 +81,7 @@ class FastEngine final : public VisibilityEngine {
   bool uses_simd() const;
 
  private:
-  friend class FastTraceClient;
+  friend class WideViewTracer;
   void TraceScalar(const Pose& sensor_pose, ViewTrace* trace) const;
   void TraceWide(const Pose& sensor_pose, ViewTrace* trace) const;
 
