@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -67,6 +68,26 @@ class Metric {
   virtual double Score(const ViewTrace& trace, const EvaluationContext& context,
                        VoxelMarks& marks) const = 0;
 };
+
+// The sum of term(0) ... term(n - 1), in order, into four partial sums (term i into sum i % 4),
+// added as (s0 + s1) + (s2 + s3): four chains of additions that overlap, where one would wait on
+// each addition's latency. The result depends on the terms and their order alone, so traces that
+// are equal voxel for voxel score alike.
+template <typename Term>
+double SumInFourChains(std::size_t n, Term&& term) {
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += term(i);
+    s1 += term(i + 1);
+    s2 += term(i + 2);
+    s3 += term(i + 3);
+  }
+  if (i < n) s0 += term(i++);
+  if (i < n) s1 += term(i++);
+  if (i < n) s2 += term(i++);
+  return (s0 + s1) + (s2 + s3);
+}
 
 // H(p) = -p ln p - (1-p) ln(1-p), 0 at p = 0 and p = 1.
 double Entropy(double probability);

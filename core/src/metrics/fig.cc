@@ -9,15 +9,15 @@ class FigMetricImpl final : public Metric {
   double Score(const ViewTrace& trace, const EvaluationContext& context,
                VoxelMarks& marks) const override {
     const WorkspaceGrid& grid = context.grid;
-    double sum = 0;
     // Every voxel is marked, whatever its class (it has one), and adds its entropy times 0 or 1:
-    // a loop without branches, the same sum.
-    for (const TracedVoxel& voxel : trace.voxels) {
+    // a loop without branches.
+    const TracedVoxel* voxels = trace.voxels.data();
+    return SumInFourChains(trace.voxels.size(), [&](std::size_t i) {
+      const TracedVoxel& voxel = voxels[i];
       const std::uint32_t counts =
           marks.MarkCount(voxel.index) & (voxel.voxel_class == VoxelClass::kUnknown ? 1u : 0u);
-      sum += grid.Entropy(voxel.index) * double(counts);
-    }
-    return sum;
+      return grid.Entropy(voxel.index) * double(counts);
+    });
   }
 };
 

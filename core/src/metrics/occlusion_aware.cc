@@ -12,11 +12,13 @@ class OcclusionAwareImpl final : public Metric {
     double sum = 0;
     for (const TracedRay& ray : trace.rays) {
       double visibility = 1.0;  // product of (1 - p) over the voxels before
+      double ray_sum = 0;       // a sum per ray, so that consecutive rays' chains overlap
       for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
         const TracedVoxel& voxel = trace.voxels[i];
-        sum += visibility * grid.Entropy(voxel.index);
+        ray_sum += visibility * grid.Entropy(voxel.index);
         visibility *= 1.0 - grid.Probability(voxel.index);
       }
+      sum += ray_sum;
     }
     return sum;
   }

@@ -54,14 +54,16 @@ class ProximityCountImpl final : public Metric {
     const WorkspaceGrid& grid = context.grid;
     double sum = 0;
     for (const TracedRay& ray : trace.rays) {
+      // A sum per ray, without branches, so that consecutive rays' chains overlap.
       double visibility = 1.0;
+      double ray_sum = 0;
       for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
         const TracedVoxel& voxel = trace.voxels[i];
-        if (voxel.voxel_class == VoxelClass::kUnknown) {
-          sum += visibility * std::max(0.0, max_distance_ - double(distance_[voxel.index]));
-        }
+        const double proximity = std::max(0.0, max_distance_ - double(distance_[voxel.index]));
+        ray_sum += visibility * proximity * (voxel.voxel_class == VoxelClass::kUnknown ? 1.0 : 0.0);
         visibility *= 1.0 - grid.Probability(voxel.index);
       }
+      sum += ray_sum;
     }
     return sum;
   }

@@ -10,11 +10,12 @@ class SigMetricImpl final : public Metric {
   double Score(const ViewTrace& trace, const EvaluationContext& context,
                VoxelMarks&) const override {
     const WorkspaceGrid& grid = context.grid;
-    double sum = 0;
-    for (const TracedVoxel& voxel : trace.voxels) {
-      if (voxel.voxel_class == VoxelClass::kUnknown) sum += grid.Entropy(voxel.index);
-    }
-    return sum;
+    // Every voxel adds its entropy times 0 or 1: no branch to mispredict.
+    const TracedVoxel* voxels = trace.voxels.data();
+    return SumInFourChains(trace.voxels.size(), [&](std::size_t i) {
+      const TracedVoxel& voxel = voxels[i];
+      return grid.Entropy(voxel.index) * (voxel.voxel_class == VoxelClass::kUnknown ? 1.0 : 0.0);
+    });
   }
 };
 

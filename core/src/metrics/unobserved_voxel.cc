@@ -11,12 +11,15 @@ class UnobservedVoxelImpl final : public Metric {
     const WorkspaceGrid& grid = context.grid;
     double sum = 0;
     for (const TracedRay& ray : trace.rays) {
+      // A sum per ray, without branches, so that consecutive rays' chains overlap.
       double visibility = 1.0;
+      double ray_sum = 0;
       for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
         const TracedVoxel& voxel = trace.voxels[i];
-        if (voxel.voxel_class == VoxelClass::kUnknown) sum += visibility;
+        ray_sum += visibility * (voxel.voxel_class == VoxelClass::kUnknown ? 1.0 : 0.0);
         visibility *= 1.0 - grid.Probability(voxel.index);
       }
+      sum += ray_sum;
     }
     return sum;
   }
