@@ -174,8 +174,11 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
 
   phase = Clock::now();
+  // The distinct counts are wanted for the views returned only; when that is every view, they are
+  // counted on the first pass instead of tracing the views again.
+  const bool returns_all = std::size_t(request.top_k) >= scored.size();
   VANTAGE_RETURN_IF_ERROR(ScoreViews(pool_, grid, sensor, **engine, **metric, request.min_overlap,
-                                     /*distinct_counts=*/false, stop, &scored));
+                                     /*distinct_counts=*/returns_all, stop, &scored));
   for (ScoredView& view : scored) {
     if (request.current_state) {
       view.motion_cost = robot.MotionCost(*request.current_state, view.view.state);
@@ -188,7 +191,7 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
     return a.candidate_index < b.candidate_index;
   });
   if (scored.size() > std::size_t(request.top_k)) scored.resize(std::size_t(request.top_k));
-  CountDistinctVoxels(pool_, grid, **engine, &scored);
+  if (!returns_all) CountDistinctVoxels(pool_, grid, **engine, &scored);
   result.views = std::move(scored);
   result.timings.evaluation_ms = MillisecondsSince(phase);
   result.timings.total_ms = MillisecondsSince(start);

@@ -72,6 +72,31 @@ TEST_F(PlannerTest, ResultsAreIdenticalWhateverTheThreadCount) {
   }
 }
 
+// Distinct voxel counts come from the scoring pass when every view is returned, from a second
+// trace of the returned views otherwise: the same counts either way.
+TEST_F(PlannerTest, DistinctCountsAreTheSameWhetherAllOrSomeViewsAreReturned) {
+  PlanRequest request = request_;
+  request.metric = "fig";
+  request.top_k = 10000;  // more than the candidates
+  const PlanResult all = Plan(request);
+  request.top_k = 5;
+  const PlanResult some = Plan(request);
+  ASSERT_EQ(some.views.size(), 5u);
+  ASSERT_GT(all.views.size(), 5u);
+  for (std::size_t i = 0; i < some.views.size(); ++i) {
+    const ViewStats& a = all.views[i].stats;
+    const ViewStats& b = some.views[i].stats;
+    EXPECT_EQ(all.views[i].candidate_index, some.views[i].candidate_index);
+    EXPECT_EQ(a.free, b.free);
+    EXPECT_EQ(a.unknown, b.unknown);
+    EXPECT_EQ(a.occupied, b.occupied);
+    EXPECT_EQ(a.voxel_visits, b.voxel_visits);
+    EXPECT_EQ(a.rays_hit_occupied, b.rays_hit_occupied);
+    EXPECT_GT(a.free + a.unknown + a.occupied, 0u);
+    EXPECT_LE(a.free + a.unknown + a.occupied, a.voxel_visits);
+  }
+}
+
 TEST_F(PlannerTest, TiesBreakByCandidateOrder) {
   PlanRequest request = request_;
   request.metric = "rsv";
