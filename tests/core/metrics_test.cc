@@ -145,3 +145,25 @@ TEST(Entropy, IsDefinedEverywhere) {
 
 }  // namespace
 }  // namespace vantage
+
+namespace vantage {
+namespace {
+
+// A mark holds for its view only, however many views come between: the byte epochs wrap every
+// 255 views, and a mark left from before a wrap must not count again.
+TEST(VoxelMarks, AMarkFromAnEarlierViewNeverCounts) {
+  for (int views_between = 1; views_between <= 600; ++views_between) {
+    VoxelMarks marks(16);
+    marks.Reset();
+    ASSERT_TRUE(marks.Mark(9));
+    ASSERT_FALSE(marks.Mark(9));
+    for (int view = 0; view < views_between; ++view) marks.Reset();
+    ASSERT_TRUE(marks.Mark(9)) << views_between;
+    ASSERT_EQ(marks.MarkCount(9), 0u) << views_between;
+    ASSERT_EQ(marks.MarkCount(3), 1u) << views_between;
+    ASSERT_EQ(marks.MarkCount(3), 0u) << views_between;
+  }
+}
+
+}  // namespace
+}  // namespace vantage

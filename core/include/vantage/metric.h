@@ -13,7 +13,8 @@
 namespace vantage {
 
 // Per-view de-duplication of voxels without a hash set: a cell counts as marked when it holds
-// the current epoch. One per worker thread, sized to the grid.
+// the current epoch. One per worker thread, sized to the grid. A byte a cell, so that the marks of
+// a grid stay in cache beside the grid's own arrays; the bytes are cleared once every 255 views.
 class VoxelMarks {
  public:
   explicit VoxelMarks(std::uint32_t size = 0) : marks_(size, 0) {}
@@ -38,15 +39,15 @@ class VoxelMarks {
   // Mark without a branch, for loops where whether a voxel was seen is a coin toss (overlapping
   // rays) that a branch would mispredict: 1 if `index` was not marked yet, else 0.
   std::uint32_t MarkCount(std::uint32_t index) {
-    std::uint32_t& mark = marks_[index];
+    std::uint8_t& mark = marks_[index];
     const std::uint32_t fresh = mark != epoch_ ? 1u : 0u;
     mark = epoch_;
     return fresh;
   }
 
  private:
-  std::vector<std::uint32_t> marks_;
-  std::uint32_t epoch_ = 0;
+  std::vector<std::uint8_t> marks_;
+  std::uint8_t epoch_ = 0;
 };
 
 struct EvaluationContext {
