@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "scenes.h"
 
 namespace vantage {
@@ -94,6 +96,18 @@ TEST_F(PlannerTest, DistinctCountsAreTheSameWhetherAllOrSomeViewsAreReturned) {
     EXPECT_EQ(a.rays_hit_occupied, b.rays_hit_occupied);
     EXPECT_GT(a.free + a.unknown + a.occupied, 0u);
     EXPECT_LE(a.free + a.unknown + a.occupied, a.voxel_visits);
+    // Against sets of the traced voxels, class by class.
+    const WorkspaceGrid grid(model_);
+    ViewTrace trace;
+    ReferenceEngine(grid, sensor_).Trace(all.views[i].view.sensor_pose, &trace);
+    std::set<std::uint32_t> seen[3];
+    for (const TracedVoxel& voxel : trace.voxels) {
+      seen[std::size_t(voxel.voxel_class)].insert(voxel.index);
+    }
+    EXPECT_EQ(a.free, seen[0].size());
+    EXPECT_EQ(a.unknown, seen[1].size());
+    EXPECT_EQ(a.occupied, seen[2].size());
+    EXPECT_EQ(a.voxel_visits, trace.voxels.size());
   }
 }
 
