@@ -251,9 +251,9 @@ bool IntegrateDense(octomap::OcTree* tree, const std::vector<octomap::point3d>& 
       }
       return false;
     }
-    void Done(int lane, bool, std::uint64_t* out) {
+    void Done(int lane, std::uint64_t* out) {
       for (const std::uint64_t* key = buffers_[lane].data(); key != out; ++key) {
-        Mark(std::int64_t(*key & 0xFFFFFFFFu));
+        Mark(std::int64_t(*key));
       }
     }
   };
@@ -265,7 +265,7 @@ bool IntegrateDense(octomap::OcTree* tree, const std::vector<octomap::point3d>& 
     Client client{ends,    origin, tree->getResolution(),   1.0 / tree->getResolution(),
                   strides, offset, &lane_buffers[slot * 8], marks.data(),
                   begin,   end};
-    internal::WalkRaysWide(nullptr, 0, client);
+    internal::WalkRaysWide(client);
     for (std::size_t i = begin; i < end; ++i) mark_end(i);
   };
 #else

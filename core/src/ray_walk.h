@@ -5,7 +5,8 @@
 // in the same order as OctoMap's, so every lane visits exactly the keys computeRayKeys lists.
 // Machines without AVX-512 use the scalar loops, which the tests compare too.
 //
-// Internal to core: used by the fast engine and by dense scan integration.
+// Internal to core: dense scan integration walks with WalkRaysWide; the fast engine's tracer (in
+// visibility.cc) uses WideLanes' step and StartDdaWide with a refill of its own.
 #pragma once
 
 #include <octomap/octomap_types.h>
@@ -114,37 +115,23 @@ inline bool WideWalkAvailable() {
   return available;
 }
 
-constexpr std::uint8_t kNoClass = 0xFF;  // a cell whose keys are walked over, not recorded
+constexpr std::uint8_t kNoClass =
+    0xFF;  // the fast engine's class for cells walked over, unrecorded
 
-// Walks every ray `client` hands out, eight at a time. Each key after a ray's first is recorded
-// as one word at the ray's `out`, advancing it: the key's index in the low 32 bits and, with
-// `classes`, the cell's class byte above it (a cell of class kNoClass is stepped over without a
-// record; a cell of class `stop_class` is recorded and ends the ray). `classes` is read 8 bytes
-// at a time, so it must extend 7 bytes past the last index. Without `classes` every key is
-// recorded with class 0 and rays run to their end. The client provides
-//   bool Next(int lane, WideRay* ray)                   the lane's next ray; false when none
-//   void Done(int lane, bool stopped, std::uint64_t* out) the lane's ray ended at `out`: stopped
-//                                                       at a stop_class cell, or at its end
-//                                                       (where computeRayKeys stops listing)
 #define VANTAGE_WIDE_TARGET __attribute__((target("avx512f,avx512dq,avx512vl"), always_inline))
 
-// The eight lanes' traversal state, in registers while the walk runs.
+// The eight lanes' traversal state, in registers while a walk runs; a lane's bit is in `active`
+// while it holds a ray.
 struct WideLanes {
   __m512d m0, m1, m2, d0, d1, d2, limit;
   __m512i index, end, q0, q1, q2, out;
   __mmask8 active;
 
-  // Puts `ray` in `lane`, or with none makes the lane idle (stepping by nothing, never ending).
+  // Puts `ray` in `lane`, or with none makes the lane idle.
   VANTAGE_WIDE_TARGET inline void Load(int lane, const WideRay* ray) {
     const __mmask8 bit = __mmask8(1u << lane);
     if (ray == nullptr) {
       active = __mmask8(active & ~bit);
-      d0 = _mm512_mask_mov_pd(d0, bit, _mm512_setzero_pd());
-      d1 = _mm512_mask_mov_pd(d1, bit, _mm512_setzero_pd());
-      d2 = _mm512_mask_mov_pd(d2, bit, _mm512_setzero_pd());
-      limit =
-          _mm512_mask_mov_pd(limit, bit, _mm512_set1_pd(std::numeric_limits<double>::infinity()));
-      end = _mm512_mask_mov_epi64(end, bit, _mm512_set1_epi64(-1));
       return;
     }
     active = __mmask8(active | bit);
@@ -162,6 +149,30 @@ struct WideLanes {
     d1 = _mm512_mask_mov_pd(d1, bit, _mm512_set1_pd(ray->t_delta[1]));
     d2 = _mm512_mask_mov_pd(d2, bit, _mm512_set1_pd(ray->t_delta[2]));
     limit = _mm512_mask_mov_pd(limit, bit, _mm512_set1_pd(ray->length));
+  }
+
+  // computeRayKeys' step for the lanes in `moving`: along the axis of the smallest t_max, ties
+  // going to the later axis. Returns those whose ray ended: on reaching its end key, or past its
+  // length (where computeRayKeys stops listing).
+  VANTAGE_WIDE_TARGET inline __mmask8 Step(__mmask8 moving) {
+    const __mmask8 c01 = _mm512_cmp_pd_mask(m0, m1, _CMP_LT_OQ);
+    const __mmask8 c02 = _mm512_cmp_pd_mask(m0, m2, _CMP_LT_OQ);
+    const __mmask8 c12 = _mm512_cmp_pd_mask(m1, m2, _CMP_LT_OQ);
+    const __mmask8 first_axis = __mmask8(c01 & c02);
+    const __mmask8 second_axis = __mmask8(~c01 & c12);
+    const __mmask8 a0 = __mmask8(first_axis & moving);
+    const __mmask8 a1 = __mmask8(second_axis & moving);
+    const __mmask8 a2 = __mmask8(~(first_axis | second_axis) & moving);
+    index = _mm512_mask_add_epi64(index, a0, index, q0);
+    index = _mm512_mask_add_epi64(index, a1, index, q1);
+    index = _mm512_mask_add_epi64(index, a2, index, q2);
+    m0 = _mm512_mask_add_pd(m0, a0, m0, d0);
+    m1 = _mm512_mask_add_pd(m1, a1, m1, d1);
+    m2 = _mm512_mask_add_pd(m2, a2, m2, d2);
+    const __m512d nearest = _mm512_min_pd(_mm512_min_pd(m0, m1), m2);
+    return __mmask8(
+        (_mm512_cmpeq_epi64_mask(index, end) | _mm512_cmp_pd_mask(nearest, limit, _CMP_GT_OQ)) &
+        moving);
   }
 };
 
@@ -242,72 +253,32 @@ VANTAGE_WIDE_TARGET inline void NextInLane(WideLanes& lanes, int lane, Client& c
   lanes.Load(lane, client.Next(lane, &ray) ? &ray : nullptr);
 }
 
-// Walks every ray `client` hands out, eight at a time. Each key after a ray's first is recorded
-// as one word at the ray's `out`, advancing it: the key's index in the low 32 bits and, with
-// `classes`, the cell's class byte above it (a cell of class kNoClass is stepped over without a
-// record; a cell of class `stop_class` is recorded and ends the ray). `classes` is read 8 bytes
-// at a time, so it must extend 7 bytes past the last index. Without `classes` every key is
-// recorded with class 0 and rays run to their end. The client provides
-//   bool Next(int lane, WideRay* ray)       the lane's next ray; false when none is left
-//   void Done(int lane, bool stopped, std::uint64_t* out)
-//                                           the lane's ray ended at `out`: stopped at a
-//                                           stop_class cell, or at its end (where
-//                                           computeRayKeys stops listing)
+// Walks every ray `client` hands out, eight at a time, recording each key after a ray's first as
+// its cell index (one 8-byte word) at the ray's `out`, advancing it. The client provides
+//   bool Next(int lane, WideRay* ray)        the lane's next ray; false when none is left
+//   void Done(int lane, std::uint64_t* out)  the lane's ray ended, its records ending at `out`
 template <typename Client>
-__attribute__((target("avx512f,avx512dq,avx512vl"))) void WalkRaysWide(const std::uint8_t* classes,
-                                                                       std::uint8_t stop_class,
-                                                                       Client& client) {
+__attribute__((target("avx512f,avx512dq,avx512vl"))) void WalkRaysWide(Client& client) {
   WideLanes lanes;
   lanes.m0 = lanes.m1 = lanes.m2 = lanes.d0 = lanes.d1 = lanes.d2 = lanes.limit =
       _mm512_setzero_pd();
   lanes.index = lanes.end = lanes.q0 = lanes.q1 = lanes.q2 = lanes.out = _mm512_setzero_si512();
   lanes.active = 0;
-  const __m512i low_byte = _mm512_set1_epi64(0xFF);
-  const __m512i no_class = _mm512_set1_epi64(kNoClass);
-  const __m512i stop = _mm512_set1_epi64(stop_class);
   const __m512i record_step = _mm512_set1_epi64(8);
   alignas(64) std::uint64_t out_lanes[8];
   for (int lane = 0; lane < 8; ++lane) NextInLane(lanes, lane, client);
   while (lanes.active != 0) {
-    // computeRayKeys' choice: the smallest t_max, ties going to the later axis.
-    const __mmask8 c01 = _mm512_cmp_pd_mask(lanes.m0, lanes.m1, _CMP_LT_OQ);
-    const __mmask8 c02 = _mm512_cmp_pd_mask(lanes.m0, lanes.m2, _CMP_LT_OQ);
-    const __mmask8 c12 = _mm512_cmp_pd_mask(lanes.m1, lanes.m2, _CMP_LT_OQ);
-    const __mmask8 a0 = __mmask8(c01 & c02);
-    const __mmask8 a1 = __mmask8(~c01 & c12);
-    const __mmask8 a2 = __mmask8(~(a0 | a1));
-    lanes.index = _mm512_mask_add_epi64(lanes.index, a0, lanes.index, lanes.q0);
-    lanes.index = _mm512_mask_add_epi64(lanes.index, a1, lanes.index, lanes.q1);
-    lanes.index = _mm512_mask_add_epi64(lanes.index, a2, lanes.index, lanes.q2);
-    lanes.m0 = _mm512_mask_add_pd(lanes.m0, a0, lanes.m0, lanes.d0);
-    lanes.m1 = _mm512_mask_add_pd(lanes.m1, a1, lanes.m1, lanes.d1);
-    lanes.m2 = _mm512_mask_add_pd(lanes.m2, a2, lanes.m2, lanes.d2);
-    const __m512d nearest = _mm512_min_pd(_mm512_min_pd(lanes.m0, lanes.m1), lanes.m2);
-    const __mmask8 ended = __mmask8((_mm512_cmpeq_epi64_mask(lanes.index, lanes.end) |
-                                     _mm512_cmp_pd_mask(nearest, lanes.limit, _CMP_GT_OQ)) &
-                                    lanes.active);
+    const __mmask8 ended = lanes.Step(lanes.active);
     const __mmask8 walking = __mmask8(lanes.active & ~ended);
-    __mmask8 record = walking;
-    __mmask8 stopped = 0;
-    __m512i word = lanes.index;
-    if (classes != nullptr) {
-      const __m512i cell = _mm512_and_si512(
-          _mm512_mask_i64gather_epi64(_mm512_setzero_si512(), walking, lanes.index, classes, 1),
-          low_byte);
-      record = __mmask8(walking & ~_mm512_cmpeq_epi64_mask(cell, no_class));
-      stopped = _mm512_mask_cmpeq_epi64_mask(record, cell, stop);
-      word = _mm512_or_si512(lanes.index, _mm512_slli_epi64(cell, 32));
-    }
-    _mm512_mask_i64scatter_epi64(nullptr, record, lanes.out, word, 1);
-    lanes.out = _mm512_mask_add_epi64(lanes.out, record, lanes.out, record_step);
-    unsigned events = unsigned(ended | stopped);
+    _mm512_mask_i64scatter_epi64(nullptr, walking, lanes.out, lanes.index, 1);
+    lanes.out = _mm512_mask_add_epi64(lanes.out, walking, lanes.out, record_step);
+    unsigned events = ended;
     if (events != 0) {
       _mm512_store_si512(out_lanes, lanes.out);
       while (events != 0) {
         const int lane = __builtin_ctz(events);
         events &= events - 1;
-        client.Done(lane, ((stopped >> lane) & 1) != 0,
-                    reinterpret_cast<std::uint64_t*>(out_lanes[lane]));
+        client.Done(lane, reinterpret_cast<std::uint64_t*>(out_lanes[lane]));
         NextInLane(lanes, lane, client);
       }
     }

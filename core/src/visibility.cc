@@ -352,11 +352,14 @@ void WideViewTracer::Grow(unsigned lanes, std::uint64_t* base, std::uint64_t* ou
 }
 
 void WideViewTracer::Run() {
-  // The lanes' state; a lane's bit in `active` when it holds a ray, in `fresh` when that ray was
-  // just loaded (its first key is recorded before any step).
-  __m512d m0 = _mm512_setzero_pd(), m1 = m0, m2 = m0, d0 = m0, d1 = m0, d2 = m0, limit = m0;
-  __m512i index = _mm512_setzero_si512(), end = index, q0 = index, q1 = index, q2 = index;
-  __m512i ray = index, begin = index;
+  // The lanes' state (a lane's bit in `fresh` when its ray was just loaded: its first key is
+  // recorded before any step), each lane's ray and where its records begin.
+  internal::WideLanes lanes;
+  lanes.m0 = lanes.m1 = lanes.m2 = lanes.d0 = lanes.d1 = lanes.d2 = lanes.limit =
+      _mm512_setzero_pd();
+  lanes.index = lanes.end = lanes.q0 = lanes.q1 = lanes.q2 = _mm512_setzero_si512();
+  lanes.active = 0;
+  __m512i ray = _mm512_setzero_si512(), begin = ray;
   alignas(64) std::uint64_t base_lanes[8], out_lanes[8], limit_lanes[8];
   for (int lane = 0; lane < 8; ++lane) {
     base_lanes[lane] = reinterpret_cast<std::uint64_t>(trace_->lane_staging[lane].data());
@@ -364,7 +367,7 @@ void WideViewTracer::Run() {
     limit_lanes[lane] = OutLimit(lane);
   }
   __m512i base = _mm512_load_si512(base_lanes);
-  __m512i out = base;
+  lanes.out = base;
   __m512i out_limit = _mm512_load_si512(limit_lanes);
   const __m512i low_byte = _mm512_set1_epi64(0xFF);
   const __m512i no_class = _mm512_set1_epi64(internal::kNoClass);
@@ -377,7 +380,7 @@ void WideViewTracer::Run() {
   WalkingRays& w = walking_;
   std::uint64_t* tags = trace_->finished_rays.data();
   std::uint64_t* spans = tags + rays_.size() + 8;
-  __mmask8 active = 0, fresh = 0, need = 0xFF;
+  __mmask8 fresh = 0, need = 0xFF;
   for (;;) {
     if (need != 0) {
       // The lanes whose rays ended take the next ones waiting.
@@ -396,63 +399,46 @@ void WideViewTracer::Run() {
       const __mmask8 load = __mmask8(take);
       const std::size_t at = w.cursor;
       ray = _mm512_mask_expandloadu_epi64(ray, load, &w.ray[at]);
-      index = _mm512_mask_expandloadu_epi64(index, load, &w.index[at]);
-      end = _mm512_mask_expandloadu_epi64(end, load, &w.end_index[at]);
-      q0 = _mm512_mask_expandloadu_epi64(q0, load, &w.index_step[0][at]);
-      q1 = _mm512_mask_expandloadu_epi64(q1, load, &w.index_step[1][at]);
-      q2 = _mm512_mask_expandloadu_epi64(q2, load, &w.index_step[2][at]);
-      m0 = _mm512_mask_expandloadu_pd(m0, load, &w.t_max[0][at]);
-      m1 = _mm512_mask_expandloadu_pd(m1, load, &w.t_max[1][at]);
-      m2 = _mm512_mask_expandloadu_pd(m2, load, &w.t_max[2][at]);
-      d0 = _mm512_mask_expandloadu_pd(d0, load, &w.t_delta[0][at]);
-      d1 = _mm512_mask_expandloadu_pd(d1, load, &w.t_delta[1][at]);
-      d2 = _mm512_mask_expandloadu_pd(d2, load, &w.t_delta[2][at]);
-      limit = _mm512_mask_expandloadu_pd(limit, load, &w.length[at]);
+      lanes.index = _mm512_mask_expandloadu_epi64(lanes.index, load, &w.index[at]);
+      lanes.end = _mm512_mask_expandloadu_epi64(lanes.end, load, &w.end_index[at]);
+      lanes.q0 = _mm512_mask_expandloadu_epi64(lanes.q0, load, &w.index_step[0][at]);
+      lanes.q1 = _mm512_mask_expandloadu_epi64(lanes.q1, load, &w.index_step[1][at]);
+      lanes.q2 = _mm512_mask_expandloadu_epi64(lanes.q2, load, &w.index_step[2][at]);
+      lanes.m0 = _mm512_mask_expandloadu_pd(lanes.m0, load, &w.t_max[0][at]);
+      lanes.m1 = _mm512_mask_expandloadu_pd(lanes.m1, load, &w.t_max[1][at]);
+      lanes.m2 = _mm512_mask_expandloadu_pd(lanes.m2, load, &w.t_max[2][at]);
+      lanes.d0 = _mm512_mask_expandloadu_pd(lanes.d0, load, &w.t_delta[0][at]);
+      lanes.d1 = _mm512_mask_expandloadu_pd(lanes.d1, load, &w.t_delta[1][at]);
+      lanes.d2 = _mm512_mask_expandloadu_pd(lanes.d2, load, &w.t_delta[2][at]);
+      lanes.limit = _mm512_mask_expandloadu_pd(lanes.limit, load, &w.length[at]);
       w.cursor += unsigned(__builtin_popcount(take));
-      const __mmask8 full = _mm512_mask_cmpgt_epu64_mask(load, out, out_limit);
+      const __mmask8 full = _mm512_mask_cmpgt_epu64_mask(load, lanes.out, out_limit);
       if (full != 0) {  // rare: a lane's buffer may not hold a whole ray more
         _mm512_store_si512(base_lanes, base);
-        _mm512_store_si512(out_lanes, out);
+        _mm512_store_si512(out_lanes, lanes.out);
         _mm512_store_si512(limit_lanes, out_limit);
         Grow(full, base_lanes, out_lanes, limit_lanes);
         base = _mm512_load_si512(base_lanes);
-        out = _mm512_load_si512(out_lanes);
+        lanes.out = _mm512_load_si512(out_lanes);
         out_limit = _mm512_load_si512(limit_lanes);
       }
-      begin = _mm512_mask_mov_epi64(begin, load, _mm512_srli_epi64(_mm512_sub_epi64(out, base), 3));
-      active = __mmask8((active & ~need) | load);
+      begin = _mm512_mask_mov_epi64(begin, load,
+                                    _mm512_srli_epi64(_mm512_sub_epi64(lanes.out, base), 3));
+      lanes.active = __mmask8((lanes.active & ~need) | load);
       fresh = load;
-      if (active == 0) break;
+      if (lanes.active == 0) break;
     }
-    // computeRayKeys' step: the smallest t_max, ties going to the later axis; fresh lanes stay.
-    const __mmask8 moving = __mmask8(active & ~fresh);
-    const __mmask8 c01 = _mm512_cmp_pd_mask(m0, m1, _CMP_LT_OQ);
-    const __mmask8 c02 = _mm512_cmp_pd_mask(m0, m2, _CMP_LT_OQ);
-    const __mmask8 c12 = _mm512_cmp_pd_mask(m1, m2, _CMP_LT_OQ);
-    const __mmask8 first_axis = __mmask8(c01 & c02);
-    const __mmask8 second_axis = __mmask8(~c01 & c12);
-    const __mmask8 a0 = __mmask8(first_axis & moving);
-    const __mmask8 a1 = __mmask8(second_axis & moving);
-    const __mmask8 a2 = __mmask8(~(first_axis | second_axis) & moving);
-    index = _mm512_mask_add_epi64(index, a0, index, q0);
-    index = _mm512_mask_add_epi64(index, a1, index, q1);
-    index = _mm512_mask_add_epi64(index, a2, index, q2);
-    m0 = _mm512_mask_add_pd(m0, a0, m0, d0);
-    m1 = _mm512_mask_add_pd(m1, a1, m1, d1);
-    m2 = _mm512_mask_add_pd(m2, a2, m2, d2);
-    const __m512d nearest = _mm512_min_pd(_mm512_min_pd(m0, m1), m2);
-    // A ray ends on reaching its end key or its length; RayKeys then lists the end voxel.
-    const __mmask8 ended = __mmask8(
-        (_mm512_cmpeq_epi64_mask(index, end) | _mm512_cmp_pd_mask(nearest, limit, _CMP_GT_OQ)) &
-        moving);
-    const __m512i cell = _mm512_mask_mov_epi64(index, ended, end);
+    // computeRayKeys' step (fresh lanes stay); an ended ray's end voxel is listed by RayKeys.
+    const __mmask8 ended = lanes.Step(__mmask8(lanes.active & ~fresh));
+    const __m512i cell = _mm512_mask_mov_epi64(lanes.index, ended, lanes.end);
     const __m512i cell_class = _mm512_and_si512(
-        _mm512_mask_i64gather_epi64(_mm512_setzero_si512(), active, cell, classes, 1), low_byte);
-    const __mmask8 record = _mm512_mask_cmpneq_epi64_mask(active, cell_class, no_class);
+        _mm512_mask_i64gather_epi64(_mm512_setzero_si512(), lanes.active, cell, classes, 1),
+        low_byte);
+    const __mmask8 record = _mm512_mask_cmpneq_epi64_mask(lanes.active, cell_class, no_class);
     const __mmask8 hit = _mm512_mask_cmpeq_epi64_mask(record, cell_class, occupied);
-    _mm512_mask_i64scatter_epi64(nullptr, record, out,
+    _mm512_mask_i64scatter_epi64(nullptr, record, lanes.out,
                                  _mm512_or_si512(cell, _mm512_slli_epi64(cell_class, 32)), 1);
-    out = _mm512_mask_add_epi64(out, record, out, record_step);
+    lanes.out = _mm512_mask_add_epi64(lanes.out, record, lanes.out, record_step);
     fresh = 0;
     need = __mmask8(ended | hit);
     if (need != 0) {
@@ -461,7 +447,7 @@ void WideViewTracer::Run() {
       const __m512i tag =
           _mm512_or_si512(_mm512_or_si512(ray, lane_tags), _mm512_maskz_mov_epi64(hit, hit_tag));
       const __m512i span = _mm512_or_si512(_mm512_slli_epi64(begin, 32),
-                                           _mm512_srli_epi64(_mm512_sub_epi64(out, base), 3));
+                                           _mm512_srli_epi64(_mm512_sub_epi64(lanes.out, base), 3));
       _mm512_storeu_si512(tags + logged_, _mm512_maskz_compress_epi64(need, tag));
       _mm512_storeu_si512(spans + logged_, _mm512_maskz_compress_epi64(need, span));
       logged_ += unsigned(__builtin_popcount(need));
