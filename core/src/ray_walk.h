@@ -115,8 +115,8 @@ inline bool WideWalkAvailable() {
   return available;
 }
 
-constexpr std::uint8_t kNoClass =
-    0xFF;  // the fast engine's class for cells walked over, unrecorded
+// The fast engine's class for the grid's ring: walked over, recorded, then trimmed from the trace.
+constexpr std::uint8_t kNoClass = 0xFF;
 
 #define VANTAGE_WIDE_TARGET __attribute__((target("avx512f,avx512dq,avx512vl"), always_inline))
 

@@ -89,14 +89,14 @@ FastEngine::FastEngine(const WorkspaceGrid& grid, const Sensor& sensor, bool all
   index_offset_ =
       -(std::int64_t(origin[0]) + origin[1] * grid.Stride(1) + origin[2] * grid.Stride(2));
   if (!wide_) return;
-  // A ray steps one axis at a time and never back: it records at most the sum of the workspace's
-  // spans plus one voxels, and the end voxel may come on top.
-  max_ray_voxels_ = 2;
+  // A ray steps one axis at a time and never back: it records at most the sum of the padded
+  // grid's spans plus one cells, and the end voxel and a late hit's extra cell may come on top.
+  max_ray_voxels_ = 3;
   for (int axis = 0; axis < 3; ++axis) {
-    max_ray_voxels_ += std::uint32_t(workspace_max_[axis] - workspace_min_[axis] + 1);
+    max_ray_voxels_ += std::uint32_t(workspace_max_[axis] - workspace_min_[axis] + 3);
   }
-  // The walker's class array: the ring is stepped over, not recorded; 8 bytes of tail because it
-  // reads 8 at a time.
+  // The walker's class array: the ring's cells are marked, to be trimmed from the records; 8 bytes
+  // of tail because it reads 8 at a time.
   wide_classes_.assign(grid.size() + 8, internal::kNoClass);
   for (const std::uint32_t index : grid.WorkspaceIndices()) {
     wide_classes_[index] = std::uint8_t(grid.Class(index));
@@ -370,7 +370,6 @@ void WideViewTracer::Run() {
   lanes.out = base;
   __m512i out_limit = _mm512_load_si512(limit_lanes);
   const __m512i low_byte = _mm512_set1_epi64(0xFF);
-  const __m512i no_class = _mm512_set1_epi64(internal::kNoClass);
   const __m512i occupied = _mm512_set1_epi64(std::int64_t(VoxelClass::kOccupied));
   const __m512i record_step = _mm512_set1_epi64(8);
   const __m512i lane_tags = _mm512_set_epi64(7ll << 32, 6ll << 32, 5ll << 32, 4ll << 32, 3ll << 32,
@@ -380,7 +379,7 @@ void WideViewTracer::Run() {
   WalkingRays& w = walking_;
   std::uint64_t* tags = trace_->finished_rays.data();
   std::uint64_t* spans = tags + rays_.size() + 8;
-  __mmask8 fresh = 0, need = 0xFF;
+  __mmask8 fresh = 0, need = 0xFF, pending_hit = 0;
   for (;;) {
     if (need != 0) {
       // The lanes whose rays ended take the next ones waiting.
@@ -429,25 +428,34 @@ void WideViewTracer::Run() {
       if (lanes.active == 0) break;
     }
     // computeRayKeys' step (fresh lanes stay); an ended ray's end voxel is listed by RayKeys.
+    // Every active lane records its cell, ring cells too: a ray's cells in the workspace are one
+    // run (each axis moves one way only), so the ring's are a prefix and a suffix of its records,
+    // trimmed when the view is laid out. That keeps the record pointers free of the class gather.
     const __mmask8 ended = lanes.Step(__mmask8(lanes.active & ~fresh));
     const __m512i cell = _mm512_mask_mov_epi64(lanes.index, ended, lanes.end);
     const __m512i cell_class = _mm512_and_si512(
         _mm512_mask_i64gather_epi64(_mm512_setzero_si512(), lanes.active, cell, classes, 1),
         low_byte);
-    const __mmask8 record = _mm512_mask_cmpneq_epi64_mask(lanes.active, cell_class, no_class);
-    const __mmask8 hit = _mm512_mask_cmpeq_epi64_mask(record, cell_class, occupied);
-    _mm512_mask_i64scatter_epi64(nullptr, record, lanes.out,
+    _mm512_mask_i64scatter_epi64(nullptr, lanes.active, lanes.out,
                                  _mm512_or_si512(cell, _mm512_slli_epi64(cell_class, 32)), 1);
-    lanes.out = _mm512_mask_add_epi64(lanes.out, record, lanes.out, record_step);
+    lanes.out = _mm512_mask_add_epi64(lanes.out, lanes.active, lanes.out, record_step);
     fresh = 0;
-    need = __mmask8(ended | hit);
+    // A hit on an occupied cell ends its ray a step late, so that the gather's latency does not
+    // hold up the next step: the lane walks one cell more, whose record is left out of its span.
+    // A hit on a ray's last cell ends with the ray.
+    const __mmask8 late = __mmask8(pending_hit & lanes.active);
+    const __mmask8 hit = _mm512_mask_cmpeq_epi64_mask(lanes.active, cell_class, occupied);
+    need = __mmask8(ended | late);
+    pending_hit = __mmask8(hit & ~need);
     if (need != 0) {
       // The log: the ray and its lane (bit 40: it ended on an occupied voxel), then its records'
       // span in the lane's buffer.
-      const __m512i tag =
-          _mm512_or_si512(_mm512_or_si512(ray, lane_tags), _mm512_maskz_mov_epi64(hit, hit_tag));
+      const __mmask8 hit_end = __mmask8(late | (hit & ended));
+      const __m512i tag = _mm512_or_si512(_mm512_or_si512(ray, lane_tags),
+                                          _mm512_maskz_mov_epi64(hit_end, hit_tag));
+      const __m512i span_end = _mm512_mask_sub_epi64(lanes.out, late, lanes.out, record_step);
       const __m512i span = _mm512_or_si512(_mm512_slli_epi64(begin, 32),
-                                           _mm512_srli_epi64(_mm512_sub_epi64(lanes.out, base), 3));
+                                           _mm512_srli_epi64(_mm512_sub_epi64(span_end, base), 3));
       _mm512_storeu_si512(tags + logged_, _mm512_maskz_compress_epi64(need, tag));
       _mm512_storeu_si512(spans + logged_, _mm512_maskz_compress_epi64(need, span));
       logged_ += unsigned(__builtin_popcount(need));
@@ -462,9 +470,14 @@ void FastEngine::TraceWide(const Pose& sensor_pose, ViewTrace* trace) const {
   const std::uint64_t* spans = tags + trace->rays.size() + 8;
   for (std::size_t i = 0; i < tracer.logged(); ++i) {
     const std::size_t ray = tags[i] & 0xFFFFFFFFu;
-    trace->ray_lane[ray] = std::uint8_t((tags[i] >> 32) & 0xFF);
-    trace->rays[ray] = TracedRay{std::uint32_t(spans[i] >> 32), std::uint32_t(spans[i]),
-                                 ((tags[i] >> 40) & 1) != 0};
+    const std::uint8_t lane = std::uint8_t((tags[i] >> 32) & 0xFF);
+    // The ring's records at either end go: they are not part of the trace.
+    const TracedVoxel* staged = trace->lane_staging[lane].data();
+    std::uint32_t begin = std::uint32_t(spans[i] >> 32), end = std::uint32_t(spans[i]);
+    while (begin < end && std::uint8_t(staged[begin].voxel_class) == internal::kNoClass) ++begin;
+    while (end > begin && std::uint8_t(staged[end - 1].voxel_class) == internal::kNoClass) --end;
+    trace->ray_lane[ray] = lane;
+    trace->rays[ray] = TracedRay{begin, end, ((tags[i] >> 40) & 1) != 0};
   }
   // The staged rays, laid out one after the other in sensor order.
   std::size_t total = 0;
