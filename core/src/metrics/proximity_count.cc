@@ -36,13 +36,15 @@ class ProximityCountImpl final : public Metric {
     transform.initializeMap(nx, ny, nz, occupied);
     VANTAGE_RETURN_IF_ERROR(PollStop(stop));
     transform.update(/*updateRealDist=*/true);
-    distance_.assign(grid.size(), float(max_distance_));
+    // max(0, d_max - d_occ) per cell, so that Score has no branch on it.
+    proximity_.assign(grid.size(), 0.0);
     for (int z = 0; z < nz; ++z) {
       for (int y = 0; y < ny; ++y) {
         for (int x = 0; x < nx; ++x) {
           const auto index =
               static_cast<std::uint32_t>(x + y * grid.Stride(1) + z * grid.Stride(2));
-          distance_[index] = float(transform.getDistance(x, y, z) * resolution);
+          const float distance = float(transform.getDistance(x, y, z) * resolution);
+          proximity_[index] = std::max(0.0, max_distance_ - double(distance));
         }
       }
     }
@@ -59,8 +61,8 @@ class ProximityCountImpl final : public Metric {
       double ray_sum = 0;
       for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
         const TracedVoxel& voxel = trace.voxels[i];
-        const double proximity = std::max(0.0, max_distance_ - double(distance_[voxel.index]));
-        ray_sum += visibility * proximity * (voxel.voxel_class == VoxelClass::kUnknown ? 1.0 : 0.0);
+        ray_sum += visibility * proximity_[voxel.index] *
+                   (voxel.voxel_class == VoxelClass::kUnknown ? 1.0 : 0.0);
         visibility *= 1.0 - grid.Probability(voxel.index);
       }
       sum += ray_sum;
@@ -70,7 +72,7 @@ class ProximityCountImpl final : public Metric {
 
  private:
   double max_distance_;
-  std::vector<float> distance_;
+  std::vector<double> proximity_;
 };
 
 }  // namespace
