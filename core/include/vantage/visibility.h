@@ -95,7 +95,7 @@ class FastEngine final : public VisibilityEngine {
   double resolution_factor_;
   bool wide_;
   std::uint32_t max_ray_voxels_ = 0;        // no ray records more (wide walk)
-  std::vector<std::uint8_t> wide_classes_;  // workspace classes, the ring marked to skip
+  std::vector<std::uint8_t> wide_classes_;  // workspace classes; the ring marked, to be trimmed
 };
 
 // The segment a ray of direction `direction` from `origin` traverses: inside `bounds` and
