@@ -6,6 +6,7 @@ option(VANTAGE_BUILD_CLIENT "Build the sample clients" ON)
 option(VANTAGE_BUILD_TESTS "Build the tests" ON)
 option(VANTAGE_BUILD_BENCH "Build the benchmarks" ON)
 option(VANTAGE_WERROR "Treat warnings as errors" OFF)
+option(VANTAGE_AVX512_WALK "Build the AVX-512 ray walk (x86-64 only; chosen at run time)" ON)
 set(VANTAGE_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
 
 set(CMAKE_CXX_STANDARD 20)

@@ -112,7 +112,7 @@ bool SameLeaves(const PartialModel& a, const PartialModel& b) {
       for (int z = extent.min[2]; z <= extent.max[2] && same; ++z) {
         for (int yy = extent.min[1]; yy <= extent.max[1] && same; ++yy) {
           for (int xx = extent.min[0]; xx <= extent.max[0] && same; ++xx) {
-            const VoxelKey key{octomap::key_type(xx), octomap::key_type(yy), octomap::key_type(z)};
+            const VoxelKey key{std::uint16_t(xx), std::uint16_t(yy), std::uint16_t(z)};
             same = y.IsMeasured(key) && y.LogOdds(key) == log_odds;
           }
         }

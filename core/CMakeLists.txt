@@ -18,6 +18,8 @@ add_library(vantage_core
   src/registry.cc
   src/robot.cc
   src/sensor.cc
+  src/simd/ray_walker.cc
+  src/simd/scalar_walk.cc
   src/status.cc
   src/synthesis/frontier_normals.cc
   src/synthesis/random.cc
@@ -34,6 +36,14 @@ target_link_libraries(vantage_core
   PUBLIC Eigen3::Eigen octomap octomath Threads::Threads
   PRIVATE dynamicedt3d)
 set_target_properties(vantage_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The AVX-512 walk exists for x86-64 only; robot computers are often ARM boards, where the scalar
+# walk runs alone. VANTAGE_AVX512_WALK=OFF leaves it out on x86-64 too (the portable build's test).
+if(VANTAGE_AVX512_WALK AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_sources(vantage_core PRIVATE src/simd/avx512_walk.cc)
+  target_compile_definitions(vantage_core PRIVATE VANTAGE_HAS_AVX512_WALK=1)
+else()
+  target_compile_definitions(vantage_core PRIVATE VANTAGE_HAS_AVX512_WALK=0)
+endif()
 vantage_target_options(vantage_core)
 # The fast engine and dense integration replicate OctoMap's ray arithmetic rounding for rounding;
 # a fused multiply-add would round differently.

@@ -10,12 +10,16 @@
 #include <sstream>
 
 #include "neighbourhood.h"
-#include "ray_walk.h"
+#include "simd/ray_walker.h"
 #include "vantage/thread_pool.h"
 #include "vantage/workspace_grid.h"
 
 namespace vantage {
 namespace {
+
+// Keys cross to and from OctoMap here and nowhere else.
+octomap::OcTreeKey ToOctomap(const VoxelKey& key) { return {key[0], key[1], key[2]}; }
+VoxelKey FromOctomap(const octomap::OcTreeKey& key) { return {key[0], key[1], key[2]}; }
 
 std::string Describe(double value) {
   std::ostringstream out;
@@ -33,18 +37,6 @@ Status CheckRange(const std::string& field, double value, double lo, double hi, 
 }
 
 }  // namespace
-
-const char* VoxelClassName(VoxelClass voxel_class) {
-  switch (voxel_class) {
-    case VoxelClass::kFree:
-      return "free";
-    case VoxelClass::kUnknown:
-      return "unknown";
-    case VoxelClass::kOccupied:
-      return "occupied";
-  }
-  return "invalid";
-}
 
 Status ValidateModelConfig(const PartialModelConfig& config) {
   VANTAGE_RETURN_IF_ERROR(CheckRange("model.resolution", config.resolution, 0.0, 10.0, true));
@@ -158,15 +150,6 @@ PartialModel::~PartialModel() = default;
 
 namespace {
 
-// Sets `bit` in the byte map's cell; threads only ever set bits, and the map is read after they
-// join, so relaxed atomics suffice.
-void MarkCell(std::uint8_t* marks, std::size_t cell, std::uint8_t bit) {
-  std::atomic_ref<std::uint8_t> byte(marks[cell]);
-  if ((byte.load(std::memory_order_relaxed) & bit) == 0) {
-    byte.fetch_or(bit, std::memory_order_relaxed);
-  }
-}
-
 // The dense path of Integrate; false when the scan's box is too large for it.
 bool IntegrateDense(octomap::OcTree* tree, const std::vector<octomap::point3d>& ends,
                     const std::vector<bool>& hits, const octomap::point3d& origin,
@@ -194,89 +177,23 @@ bool IntegrateDense(octomap::OcTree* tree, const std::vector<octomap::point3d>& 
   // 1 = traversed (free), 2 = end point (occupied). Bytes set with relaxed atomic stores: each
   // thread only ever sets bits, and the reading happens after the loop's join.
   std::vector<std::uint8_t> marks(cells, 0);
-  const auto cell_of = [&](const octomap::OcTreeKey& key) {
-    return std::size_t((key[0] - lo[0]) +
-                       dims[0] * ((key[1] - lo[1]) + dims[1] * (key[2] - lo[2])));
-  };
-  const auto mark = [&](const octomap::OcTreeKey& key, std::uint8_t bit) {
-    MarkCell(marks.data(), cell_of(key), bit);
-  };
+  internal::KeyMap map{marks.data(),
+                       {lo[0], lo[1], lo[2]},
+                       {dims[0], dims[1], dims[2]},
+                       {1, dims[0], dims[0] * dims[1]}};
   constexpr std::size_t kChunk = 1024;
   const std::size_t chunks = (ends.size() + kChunk - 1) / kChunk;
-  const std::size_t slots = options.pool ? options.pool->slots() : 1;
-  std::vector<octomap::KeyRay> rays(slots);
-  const auto mark_end = [&](std::size_t i) {
-    octomap::OcTreeKey key;
-    if (hits[i] && tree->coordToKeyChecked(ends[i], key)) mark(key, 2);
-  };
-  const auto trace_chunk = [&](std::size_t chunk, std::size_t slot) {
-    octomap::KeyRay& ray = rays[slot];
-    const std::size_t end = std::min(ends.size(), (chunk + 1) * kChunk);
-    for (std::size_t i = chunk * kChunk; i < end; ++i) {
-      if (tree->computeRayKeys(origin, ends[i], ray)) {
-        for (const octomap::OcTreeKey& key : ray) mark(key, 1);
-      }
-      mark_end(i);
-    }
-  };
-#if VANTAGE_HAS_WIDE_WALK
-  // The same keys by the wide walker: each lane's keys land in its buffer and are marked when
-  // its ray ends.
-  const bool wide = options.simd && internal::WideWalkAvailable();
-  const std::size_t max_ray_keys = std::size_t(dims[0] + dims[1] + dims[2]) + 2;
-  std::vector<std::vector<std::uint64_t>> lane_buffers(wide ? slots * 8 : 0,
-                                                       std::vector<std::uint64_t>(max_ray_keys));
-  struct Client {
-    const std::vector<octomap::point3d>& ends_;
-    const octomap::point3d& origin_;
-    double resolution_;
-    double resolution_factor_;
-    const std::int64_t* strides_;
-    std::int64_t offset_;
-    std::vector<std::uint64_t>* buffers_;  // the slot's eight
-    std::uint8_t* marks_;
-    std::size_t next_, end_;
-
-    void Mark(std::int64_t cell) { MarkCell(marks_, std::size_t(cell), 1); }
-    __attribute__((noinline)) bool Next(int lane, internal::WideRay* wide_ray) {
-      while (next_ < end_) {
-        internal::DdaRay dda;
-        if (!internal::StartDda(origin_, ends_[next_++], resolution_, resolution_factor_, &dda)) {
-          continue;  // one voxel: computeRayKeys lists nothing
-        }
-        internal::ToWideRay(dda, strides_, offset_, wide_ray);
-        Mark(wide_ray->index);  // computeRayKeys lists the first key
-        wide_ray->out = buffers_[lane].data();
-        return true;
-      }
-      return false;
-    }
-    void Done(int lane, std::uint64_t* out) {
-      for (const std::uint64_t* key = buffers_[lane].data(); key != out; ++key) {
-        Mark(std::int64_t(*key));
-      }
-    }
-  };
-  const std::int64_t strides[3] = {1, dims[0], dims[0] * dims[1]};
-  const std::int64_t offset = -(lo[0] + lo[1] * strides[1] + lo[2] * strides[2]);
-  const auto walk_chunk = [&](std::size_t chunk, std::size_t slot) {
+  const internal::RayWalker& walker = internal::WalkerFor(options.walk);
+  const auto run_chunk = [&](std::size_t chunk, std::size_t) {
     const std::size_t begin = chunk * kChunk;
     const std::size_t end = std::min(ends.size(), begin + kChunk);
-    Client client{ends,    origin, tree->getResolution(),   1.0 / tree->getResolution(),
-                  strides, offset, &lane_buffers[slot * 8], marks.data(),
-                  begin,   end};
-    internal::WalkRaysWide(client);
-    for (std::size_t i = begin; i < end; ++i) mark_end(i);
-  };
-#else
-  const bool wide = false;
-  const auto walk_chunk = trace_chunk;
-#endif
-  const auto run_chunk = [&](std::size_t chunk, std::size_t slot) {
-    if (wide) {
-      walk_chunk(chunk, slot);
-    } else {
-      trace_chunk(chunk, slot);
+    walker.MarkRayKeys(origin, ends.data() + begin, end - begin, tree->getResolution(), map);
+    for (std::size_t i = begin; i < end; ++i) {
+      octomap::OcTreeKey key;
+      if (hits[i] && tree->coordToKeyChecked(ends[i], key)) {
+        const int end_key[3] = {key[0], key[1], key[2]};
+        internal::MarkCell(marks.data(), map.Cell(end_key), 2);
+      }
     }
   };
   if (options.pool != nullptr) {
@@ -361,6 +278,11 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
   return stats;
 }
 
+Box PartialModel::WorkspaceBounds() const {
+  const Vec3 half = Vec3::Constant(0.5 * config_.resolution);
+  return Box{CenterOf(workspace_keys_.min) - half, CenterOf(workspace_keys_.max) + half};
+}
+
 bool PartialModel::HasMeasurements() const { return tree_->getRoot() != nullptr; }
 
 Status PartialModel::SetProbability(const VoxelKey& key, double probability) {
@@ -368,26 +290,28 @@ Status PartialModel::SetProbability(const VoxelKey& key, double probability) {
     return Status::InvalidArgument("probability must be in (0, 1), got " + Describe(probability));
   }
   const double clamped = std::clamp(probability, config_.clamp_min, config_.clamp_max);
-  tree_->setNodeValue(key, float(octomap::logodds(clamped)), /*lazy_eval=*/false);
+  tree_->setNodeValue(ToOctomap(key), float(octomap::logodds(clamped)), /*lazy_eval=*/false);
   return Status::Ok();
 }
 
 std::optional<VoxelKey> PartialModel::KeyOf(const Vec3& point) const {
-  VoxelKey key;
+  octomap::OcTreeKey key;
   if (!point.allFinite() || !tree_->coordToKeyChecked(point.x(), point.y(), point.z(), key)) {
     return std::nullopt;
   }
-  return key;
+  return FromOctomap(key);
 }
 
 Vec3 PartialModel::CenterOf(const VoxelKey& key) const {
   return Vec3(tree_->keyToCoord(key[0]), tree_->keyToCoord(key[1]), tree_->keyToCoord(key[2]));
 }
 
-bool PartialModel::IsMeasured(const VoxelKey& key) const { return tree_->search(key) != nullptr; }
+bool PartialModel::IsMeasured(const VoxelKey& key) const {
+  return tree_->search(ToOctomap(key)) != nullptr;
+}
 
 float PartialModel::LogOdds(const VoxelKey& key) const {
-  const octomap::OcTreeNode* node = tree_->search(key);
+  const octomap::OcTreeNode* node = tree_->search(ToOctomap(key));
   return node == nullptr ? 0.0f : node->getLogOdds();
 }
 
@@ -408,7 +332,7 @@ auto TreeNeighbourClass(const PartialModel& model, const VoxelKey& key) {
     for (int axis = 0; axis < 3; ++axis) {
       const int value = int(key[axis]) + internal::kFaceOffsets[face][axis];
       if (value < 0 || value > 0xFFFF) return VoxelClass::kUnknown;
-      neighbour[axis] = static_cast<octomap::key_type>(value);
+      neighbour[axis] = static_cast<std::uint16_t>(value);
     }
     return model.Classify(neighbour);
   };
@@ -464,27 +388,29 @@ bool PartialModel::RayKeys(const Vec3& from, const Vec3& to, std::vector<VoxelKe
   const octomap::point3d b(static_cast<float>(to.x()), static_cast<float>(to.y()),
                            static_cast<float>(to.z()));
   if (!tree_->computeRayKeys(a, b, ray)) return false;
-  keys->assign(ray.begin(), ray.end());
+  for (const octomap::OcTreeKey& key : ray) keys->push_back(FromOctomap(key));
   // computeRayKeys stops before the end voxel; the segment ends inside it, so it is traversed.
-  VoxelKey end_key;
+  octomap::OcTreeKey end_key;
   if (!tree_->coordToKeyChecked(b, end_key)) return false;
-  if (keys->empty() || keys->back() != end_key) keys->push_back(end_key);
+  if (keys->empty() || !(keys->back() == FromOctomap(end_key)))
+    keys->push_back(FromOctomap(end_key));
   return true;
 }
 
 void PartialModel::ForEachLeaf(const KeyBox& box,
                                const std::function<void(const KeyBox&, float)>& fn) const {
   const double res = config_.resolution;
-  for (auto it = tree_->begin_leafs_bbx(box.min, box.max), end = tree_->end_leafs_bbx(); it != end;
-       ++it) {
+  for (auto it = tree_->begin_leafs_bbx(ToOctomap(box.min), ToOctomap(box.max)),
+            end = tree_->end_leafs_bbx();
+       it != end; ++it) {
     // Keys of the leaf's first and last voxel, from centres half a voxel inside its faces.
     const octomap::point3d centre = it.getCoordinate();
     const double half_inner = 0.5 * (it.getSize() - res);
     KeyBox extent;
     bool overlaps = true;
     for (int axis = 0; axis < 3; ++axis) {
-      const octomap::key_type lo = tree_->coordToKey(centre(axis) - half_inner);
-      const octomap::key_type hi = tree_->coordToKey(centre(axis) + half_inner);
+      const std::uint16_t lo = tree_->coordToKey(centre(axis) - half_inner);
+      const std::uint16_t hi = tree_->coordToKey(centre(axis) + half_inner);
       extent.min[axis] = std::max(lo, box.min[axis]);
       extent.max[axis] = std::min(hi, box.max[axis]);
       overlaps = overlaps && extent.min[axis] <= extent.max[axis];

@@ -15,8 +15,8 @@ WorkspaceGrid::WorkspaceGrid(const PartialModel& model) : model_(&model) {
   // One ring of padding on each side; the workspace is validated to stay clear of the key edges.
   KeyBox padded = box;
   for (int axis = 0; axis < 3; ++axis) {
-    padded.min[axis] = static_cast<octomap::key_type>(box.min[axis] - 1);
-    padded.max[axis] = static_cast<octomap::key_type>(box.max[axis] + 1);
+    padded.min[axis] = static_cast<std::uint16_t>(box.min[axis] - 1);
+    padded.max[axis] = static_cast<std::uint16_t>(box.max[axis] + 1);
     origin_key_[axis] = padded.min[axis];
     dims_[axis] = padded.max[axis] - padded.min[axis] + 1;
   }
@@ -44,8 +44,7 @@ WorkspaceGrid::WorkspaceGrid(const PartialModel& model) : model_(&model) {
     const VoxelClass voxel_class = band.Classify(palette_probability_[palette]);
     for (int z = extent.min[2]; z <= extent.max[2]; ++z) {
       for (int y = extent.min[1]; y <= extent.max[1]; ++y) {
-        VoxelKey key(extent.min[0], static_cast<octomap::key_type>(y),
-                     static_cast<octomap::key_type>(z));
+        VoxelKey key(extent.min[0], static_cast<std::uint16_t>(y), static_cast<std::uint16_t>(z));
         std::uint32_t index = Index(key);
         for (int x = extent.min[0]; x <= extent.max[0]; ++x, ++index) {
           palette_index_[index] = palette;
@@ -54,14 +53,6 @@ WorkspaceGrid::WorkspaceGrid(const PartialModel& model) : model_(&model) {
       }
     }
   });
-}
-
-bool WorkspaceGrid::ContainsKey(const VoxelKey& key) const {
-  for (int axis = 0; axis < 3; ++axis) {
-    const int offset = int(key[axis]) - int(origin_key_[axis]);
-    if (offset < 0 || offset >= dims_[axis]) return false;
-  }
-  return true;
 }
 
 std::uint32_t WorkspaceGrid::Index(const VoxelKey& key) const {
@@ -74,9 +65,9 @@ VoxelKey WorkspaceGrid::KeyAt(std::uint32_t index) const {
   const std::int64_t x = index % dims_[0];
   const std::int64_t y = (index / strides_[1]) % dims_[1];
   const std::int64_t z = index / strides_[2];
-  return VoxelKey(static_cast<octomap::key_type>(origin_key_[0] + x),
-                  static_cast<octomap::key_type>(origin_key_[1] + y),
-                  static_cast<octomap::key_type>(origin_key_[2] + z));
+  return VoxelKey(static_cast<std::uint16_t>(origin_key_[0] + x),
+                  static_cast<std::uint16_t>(origin_key_[1] + y),
+                  static_cast<std::uint16_t>(origin_key_[2] + z));
 }
 
 bool WorkspaceGrid::InWorkspace(std::uint32_t index) const {

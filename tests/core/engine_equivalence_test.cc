@@ -55,14 +55,16 @@ struct Totals {
   std::size_t rays = 0, voxels = 0, hits = 0;
 };
 
-// Traces one view with the reference engine and both ways of the fast engine (eight rays at a time
-// where the CPU has AVX-512, and the scalar loop): the same rays, the same voxels, the same score
-// from every metric.
+// Traces one view with the reference engine and both ways of the fast engine (its default walk,
+// which is eight rays at a time where the CPU has AVX-512 unless VANTAGE_RAY_WALK=scalar, and the
+// scalar loop): the same rays, the same voxels, the same score from every metric.
 void ExpectSameTraces(const PartialModel& model, const WorkspaceGrid& grid, const Sensor& sensor,
                       const Pose& pose, Totals* totals) {
   const ReferenceEngine reference(grid, sensor);
   const FastEngine fast(grid, sensor);
-  const FastEngine scalar(grid, sensor, /*allow_simd=*/false);
+  const FastEngine scalar(grid, sensor, RayWalk::kScalar);
+  ASSERT_EQ(fast.walk(), DefaultRayWalk());
+  ASSERT_EQ(scalar.walk(), RayWalk::kScalar);
   ViewTrace a, b, c;
   reference.Trace(pose, &a);
   fast.Trace(pose, &b);
@@ -98,6 +100,7 @@ void ExpectSameTraces(const PartialModel& model, const WorkspaceGrid& grid, cons
 }
 
 TEST(EngineEquivalence, SameVoxelsOnEveryRayOfRandomViews) {
+  RecordProperty("ray_walk", RayWalkName(DefaultRayWalk()));
   Random random(20261213);
   Totals totals;
   for (int scene = 0; scene < 12; ++scene) {

@@ -14,7 +14,7 @@ std::uint64_t ExpectSameLeaves(const PartialModel& a, const PartialModel& b, con
     for (int z = extent.min[2]; z <= extent.max[2]; ++z) {
       for (int y = extent.min[1]; y <= extent.max[1]; ++y) {
         for (int x = extent.min[0]; x <= extent.max[0]; ++x) {
-          const VoxelKey key{octomap::key_type(x), octomap::key_type(y), octomap::key_type(z)};
+          const VoxelKey key{std::uint16_t(x), std::uint16_t(y), std::uint16_t(z)};
           ++voxels;
           if (!b.IsMeasured(key) || b.LogOdds(key) != log_odds) ++mismatches;
         }
@@ -26,11 +26,13 @@ std::uint64_t ExpectSameLeaves(const PartialModel& a, const PartialModel& b, con
 }
 
 TEST(DenseIntegration, MakesTheMapInsertPointCloudMakes) {
+  // The default walk is the process's (VANTAGE_RAY_WALK); the scalar one is compared as well.
+  RecordProperty("ray_walk", RayWalkName(DefaultRayWalk()));
   const Box workspace{Vec3::Constant(-0.3), Vec3::Constant(0.3)};
   PartialModel dense = test::MakeModel(0.01, workspace);
   PartialModel serial = test::MakeModel(0.01, workspace);
   PartialModel plain = test::MakeModel(0.01, workspace);
-  PartialModel scalar = test::MakeModel(0.01, workspace);  // dense, without the AVX-512 walk
+  PartialModel scalar = test::MakeModel(0.01, workspace);  // dense, with the scalar walk
   ThreadPool pool(3);
   const Sensor sensor(SensorConfig{64, 48, 58, 45, 0.1, 3.0});
   const Vec3 eyes[] = {Vec3(1, 0, 0.2), Vec3(-0.6, 0.7, -0.3), Vec3(0.1, -0.9, 0.5),
@@ -45,9 +47,9 @@ TEST(DenseIntegration, MakesTheMapInsertPointCloudMakes) {
     const IntegrationStats a =
         dense.Integrate(scan.points, scan.origin, max_range, parallel).value();
     const IntegrationStats b = serial.Integrate(scan.points, scan.origin, max_range).value();
-    IntegrationOptions no_simd = parallel;
-    no_simd.simd = false;
-    EXPECT_TRUE(scalar.Integrate(scan.points, scan.origin, max_range, no_simd).value().dense);
+    IntegrationOptions scalar_walk = parallel;
+    scalar_walk.walk = RayWalk::kScalar;
+    EXPECT_TRUE(scalar.Integrate(scan.points, scan.origin, max_range, scalar_walk).value().dense);
     IntegrationOptions octomap_path;
     octomap_path.dense = false;
     const IntegrationStats c =
@@ -93,7 +95,7 @@ TEST(DenseIntegration, TiesBetweenAxesGoTheWayOctoMapGoes) {
   IntegrationOptions options;
   options.pool = &pool;
   EXPECT_TRUE(wide.Integrate(points, origin, -1, options).value().dense);
-  options.simd = false;
+  options.walk = RayWalk::kScalar;
   EXPECT_TRUE(scalar.Integrate(points, origin, -1, options).value().dense);
   options.dense = false;
   EXPECT_FALSE(plain.Integrate(points, origin, -1, options).value().dense);

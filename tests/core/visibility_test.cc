@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
 #include "scenes.h"
 
 namespace vantage {
@@ -101,6 +105,37 @@ TEST(Engines, NamesRoundTrip) {
   EXPECT_EQ(EngineKindFromName("reference").value(), EngineKind::kReference);
   EXPECT_EQ(EngineKindFromName("fast").value(), EngineKind::kFast);
   EXPECT_FALSE(EngineKindFromName("gpu").ok());
+}
+
+}  // namespace
+}  // namespace vantage
+
+namespace vantage {
+namespace {
+
+// Which walk runs is never a guess: the AVX-512 walk wherever this build and CPU have it, unless
+// VANTAGE_RAY_WALK=scalar asks for the portable one.
+TEST(RayWalks, TheDefaultIsTheWidestAvailableUnlessScalarIsAsked) {
+  const char* asked = std::getenv("VANTAGE_RAY_WALK");
+  const bool scalar_asked = asked != nullptr && std::string(asked) == "scalar";
+  const RayWalk expected =
+      !scalar_asked && RayWalkAvailable(RayWalk::kAvx512) ? RayWalk::kAvx512 : RayWalk::kScalar;
+  EXPECT_EQ(DefaultRayWalk(), expected);
+  EXPECT_TRUE(RayWalkAvailable(RayWalk::kScalar));
+  std::cout << "ray walk: " << RayWalkName(DefaultRayWalk()) << " (avx512 "
+            << (RayWalkAvailable(RayWalk::kAvx512) ? "available" : "not available") << ")\n";
+  RecordProperty("ray_walk", RayWalkName(DefaultRayWalk()));
+}
+
+TEST(RayWalks, AWalkThatCannotRunFallsBackToTheScalarOne) {
+  const PartialModel model = test::MakeModel(0.05, Box{Vec3::Constant(-0.2), Vec3::Constant(0.2)});
+  const WorkspaceGrid grid(model);
+  const Sensor sensor(SensorConfig{4, 3, 60, 45, 0.1, 3.0});
+  const FastEngine engine(grid, sensor, RayWalk::kAvx512);
+  EXPECT_EQ(engine.walk(),
+            RayWalkAvailable(RayWalk::kAvx512) ? RayWalk::kAvx512 : RayWalk::kScalar);
+  EXPECT_STREQ(RayWalkName(RayWalk::kScalar), "scalar");
+  EXPECT_STREQ(RayWalkName(RayWalk::kAvx512), "avx512");
 }
 
 }  // namespace

@@ -12,12 +12,8 @@
 #include <string>
 #include <vector>
 
-// clang-format off
-// OcTreeKey.h uses uint16_t, size_t and std::vector without including their headers.
-#include <octomap/OcTreeKey.h>
-// clang-format on
-
 #include "vantage/geometry.h"
+#include "vantage/ray_walk.h"
 #include "vantage/status.h"
 
 namespace octomap {
@@ -26,11 +22,20 @@ class OcTree;
 
 namespace vantage {
 
-// A voxel's address at the finest depth of the tree.
-using VoxelKey = octomap::OcTreeKey;
+// A voxel's address at the finest depth of the tree: one 16-bit coordinate per axis, laid out as
+// OctoMap's keys are (the key of coordinate c is floor(c / resolution) + 32768), but a type of
+// our own, so that no OctoMap header reaches a user of core.
+struct VoxelKey {
+  std::uint16_t coordinates[3] = {0, 0, 0};
+
+  VoxelKey() = default;
+  constexpr VoxelKey(std::uint16_t x, std::uint16_t y, std::uint16_t z) : coordinates{x, y, z} {}
+  std::uint16_t& operator[](int axis) { return coordinates[axis]; }
+  const std::uint16_t& operator[](int axis) const { return coordinates[axis]; }
+  bool operator==(const VoxelKey&) const = default;
+};
 
 enum class VoxelClass : std::uint8_t { kFree = 0, kUnknown = 1, kOccupied = 2 };
-const char* VoxelClassName(VoxelClass voxel_class);
 
 // The probability interval of the unknown class; below it is free, above it occupied.
 struct OccupancyBand {
@@ -88,14 +93,13 @@ struct IntegrationStats {
 class ThreadPool;
 
 struct IntegrationOptions {
-  // The dense path: the rays' voxel keys are computed in parallel (OctoMap's computeRayKeys, or
-  // its exact replica eight rays at a time with AVX-512) and de-duplicated in a flat byte map
-  // over the scan's bounding box instead of OctoMap's hash sets, each voxel updated once, inner
-  // nodes once at the end. The map is leaf for leaf the one insertPointCloud makes. false: plain
-  // insertPointCloud.
+  // The dense path: the rays' voxel keys are computed in parallel (OctoMap's computeRayKeys'
+  // traversal, replicated by the ray walk) and de-duplicated in a flat byte map over the scan's
+  // bounding box instead of OctoMap's hash sets, each voxel updated once, inner nodes once at the
+  // end. The map is leaf for leaf the one insertPointCloud makes. false: plain insertPointCloud.
   bool dense = true;
-  bool simd = true;  // false: computeRayKeys even where AVX-512 is there (the tests compare both)
-  ThreadPool* pool = nullptr;  // for the parallel part; none: this thread only
+  RayWalk walk = DefaultRayWalk();  // the dense path's walk (the tests compare both)
+  ThreadPool* pool = nullptr;       // for the parallel part; none: this thread only
   // A scan whose bounding box holds more voxels falls back to insertPointCloud.
   std::uint64_t max_dense_voxels = 64ull << 20;
 };
@@ -139,6 +143,8 @@ class PartialModel {
   const PartialModelConfig& config() const { return config_; }
   double resolution() const { return config_.resolution; }
   const KeyBox& workspace_keys() const { return workspace_keys_; }
+  // The outer faces of the workspace voxels.
+  Box WorkspaceBounds() const;
   std::uint64_t scans_integrated() const { return scans_; }
   // True once any voxel has been measured (by a scan, a load or SetProbability).
   bool HasMeasurements() const;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/ray_walk.h"
 #include "vantage/sensor.h"
 #include "vantage/workspace_grid.h"
 
@@ -30,13 +31,6 @@ struct TracedRay {
 struct ViewTrace {
   std::vector<TracedVoxel> voxels;  // ray by ray, in the sensor's ray order
   std::vector<TracedRay> rays;
-
-  // The fast engine's staging: one buffer per SIMD lane plus one for the rays that do not walk,
-  // each ray's buffer, and the walk's log of finished rays. Kept here so that reusing a trace
-  // reuses them too; nothing to read.
-  std::vector<TracedVoxel> lane_staging[9];
-  std::vector<std::uint8_t> ray_lane;
-  std::vector<std::uint64_t> finished_rays;
 
   void Clear() {
     voxels.clear();
@@ -69,33 +63,25 @@ class ReferenceEngine final : public VisibilityEngine {
   Box workspace_bounds_;  // the workspace voxels' outer faces
 };
 
+namespace internal {
+class ViewWalker;
+}
+
 // The fast engine: the same traversal (OctoMap's DDA, step for step, in the same arithmetic) over
-// the grid's flat arrays instead of a tree search per voxel, with no allocation per ray. With
-// AVX-512 it walks eight rays at a time, one per vector lane (core/src/ray_walk.h).
+// the grid's flat arrays instead of a tree search per voxel, with no allocation per ray. The walk
+// (see ray_walk.h) is the scalar loop or eight rays at a time with AVX-512.
 class FastEngine final : public VisibilityEngine {
  public:
-  // `allow_simd` false keeps to the scalar loop (which the tests compare as well).
-  FastEngine(const WorkspaceGrid& grid, const Sensor& sensor, bool allow_simd = true);
+  // A walk this build or CPU cannot run falls back to the scalar one.
+  FastEngine(const WorkspaceGrid& grid, const Sensor& sensor, RayWalk walk = DefaultRayWalk());
+  ~FastEngine() override;
   void Trace(const Pose& sensor_pose, ViewTrace* trace) const override;
-  // Whether Trace walks eight rays at a time (AVX-512 on this CPU, and allowed).
-  bool uses_simd() const;
+  // The walk that runs.
+  RayWalk walk() const { return walk_; }
 
  private:
-  friend class WideViewTracer;
-  void TraceScalar(const Pose& sensor_pose, ViewTrace* trace) const;
-  void TraceWide(const Pose& sensor_pose, ViewTrace* trace) const;
-
-  const WorkspaceGrid& grid_;
-  const Sensor& sensor_;
-  Box workspace_bounds_;
-  VoxelKey workspace_min_;
-  VoxelKey workspace_max_;
-  std::int64_t index_offset_;  // grid index of key (x, y, z): x + y s1 + z s2 + index_offset_
-  double resolution_;
-  double resolution_factor_;
-  bool wide_;
-  std::uint32_t max_ray_voxels_ = 0;        // no ray records more (wide walk)
-  std::vector<std::uint8_t> wide_classes_;  // workspace classes; the ring marked, to be trimmed
+  RayWalk walk_;
+  std::unique_ptr<internal::ViewWalker> walker_;
 };
 
 // The segment a ray of direction `direction` from `origin` traverses: inside `bounds` and

@@ -21,7 +21,6 @@ class WorkspaceGrid {
   std::uint32_t size() const { return static_cast<std::uint32_t>(class_.size()); }
   int dim(int axis) const { return dims_[axis]; }
   // The padded grid covers keys [origin_key, origin_key + dim - 1] on each axis.
-  bool ContainsKey(const VoxelKey& key) const;
   std::uint32_t Index(const VoxelKey& key) const;  // key must be contained
   VoxelKey KeyAt(std::uint32_t index) const;
   bool InWorkspace(std::uint32_t index) const;
@@ -35,7 +34,6 @@ class WorkspaceGrid {
   VoxelClass Class(std::uint32_t index) const { return class_[index]; }
   // The class array, for the fast engine's inner loop.
   const VoxelClass& ClassData() const { return class_.front(); }
-  std::size_t palette_size() const { return palette_log_odds_.size(); }
 
   bool IsVisibleUnknown(std::uint32_t index) const;
   bool IsFrontierUnknown(std::uint32_t index) const;

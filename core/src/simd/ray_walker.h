@@ -1,0 +1,74 @@
+// The seam between the engines and the ray walks: what a walk needs of the grid, and the two
+// things every walk does (trace a view for the fast engine; mark a scan's ray keys for dense
+// integration). One implementation per walk: scalar_walk.cc and avx512_walk.cc.
+#pragma once
+
+#include <octomap/octomap_types.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+#include "vantage/ray_walk.h"
+#include "vantage/visibility.h"
+
+namespace vantage::internal {
+
+// A view walk's fixed inputs: the grid and the sensor, and the grid's geometry in keys and cells.
+struct ViewWalkSetUp {
+  ViewWalkSetUp(const WorkspaceGrid& grid, const Sensor& sensor);
+
+  const WorkspaceGrid& grid;
+  const Sensor& sensor;
+  Box bounds;  // the workspace voxels' outer faces
+  VoxelKey workspace_min;
+  VoxelKey workspace_max;
+  std::int64_t stride[3];     // grid index offsets of a step along each axis
+  std::int64_t index_offset;  // grid index of key k: sum of k[i] * stride[i], plus this
+  double resolution;
+  double resolution_factor;  // 1 / resolution, as OctoMap computes it
+};
+
+// Traces views for one grid and sensor: the voxels of every ray, as the reference engine lists
+// them. Safe to call from several threads at once with distinct traces.
+class ViewWalker {
+ public:
+  virtual ~ViewWalker() = default;
+  virtual void Trace(const Pose& sensor_pose, ViewTrace* trace) const = 0;
+};
+
+// A byte map over a box of keys, x fastest: cell of key k is sum of (k[i] - lo[i]) * stride[i].
+struct KeyMap {
+  std::uint8_t* cells;
+  int lo[3];
+  std::int64_t dims[3];
+  std::int64_t stride[3];  // 1, dims[0], dims[0] * dims[1]
+  std::size_t Cell(const int key[3]) const {
+    return std::size_t((key[0] - lo[0]) * stride[0] + (key[1] - lo[1]) * stride[1] +
+                       (key[2] - lo[2]) * stride[2]);
+  }
+};
+
+// Sets `bit` in the map's cell; threads only ever set bits, and the map is read after they join,
+// so relaxed atomics suffice.
+void MarkCell(std::uint8_t* cells, std::size_t cell, std::uint8_t bit);
+
+class RayWalker {
+ public:
+  virtual ~RayWalker() = default;
+  virtual RayWalk kind() const = 0;
+  virtual std::unique_ptr<ViewWalker> ForView(const ViewWalkSetUp& set_up) const = 0;
+  // Marks bit 1 of the cell of every key computeRayKeys lists for the rays origin -> ends[i],
+  // i < count (the end voxel is not listed). Every key must lie in the map's box.
+  virtual void MarkRayKeys(const octomap::point3d& origin, const octomap::point3d* ends,
+                           std::size_t count, double resolution, const KeyMap& map) const = 0;
+};
+
+// The walker of `walk`; the scalar one where this build or CPU cannot run it.
+const RayWalker& WalkerFor(RayWalk walk);
+
+const RayWalker& ScalarWalker();
+// Null unless this build has the AVX-512 walk (x86-64); the CPU is not checked.
+const RayWalker* Avx512Walker();
+
+}  // namespace vantage::internal
