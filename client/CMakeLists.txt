@@ -1,4 +1,3 @@
+# Clients of the service: they use the wire library, never server code.
 add_subdirectory(python)
-if(VANTAGE_BUILD_SERVER)
-  add_subdirectory(sim)
-endif()
+add_subdirectory(sim)

@@ -1,16 +1,9 @@
+include(VantageStrategies)
+vantage_strategy_sources(strategy_sources strategy_list_dir ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
 add_library(vantage_core
   src/geometry.cc
   src/metric.cc
-  src/metrics/average_entropy.cc
-  src/metrics/fig.cc
-  src/metrics/occlusion_aware.cc
-  src/metrics/proximity_count.cc
-  src/metrics/rear_side_entropy.cc
-  src/metrics/rsv.cc
-  src/metrics/sig.cc
-  src/metrics/unobserved_voxel.cc
-  src/metrics/voxel_amount_tradeoff.cc
-  src/metrics/vuv.cc
   src/parameters.cc
   src/partial_model.cc
   src/planner.cc
@@ -18,20 +11,21 @@ add_library(vantage_core
   src/registry.cc
   src/robot.cc
   src/sensor.cc
+  src/session.cc
   src/simd/ray_walker.cc
   src/simd/scalar_walk.cc
   src/status.cc
-  src/synthesis/frontier_normals.cc
-  src/synthesis/random.cc
-  src/synthesis/view_sphere.cc
+  src/stop_policy.cc
   src/thread_pool.cc
   src/visibility.cc
+  src/voxel_query.cc
   src/workspace_grid.cc
+  ${strategy_sources}
 )
 add_library(vantage::core ALIAS vantage_core)
 target_include_directories(vantage_core
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${strategy_list_dir})
 target_link_libraries(vantage_core
   PUBLIC Eigen3::Eigen octomap octomath Threads::Threads
   PRIVATE dynamicedt3d)

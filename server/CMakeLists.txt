@@ -1,16 +1,25 @@
 add_library(vantage_server_lib
-  src/conversions.cc
+  src/call.cc
+  src/handlers/create_session.cc
+  src/handlers/delete_session.cc
+  src/handlers/evaluate_views.cc
+  src/handlers/export_model.cc
+  src/handlers/get_session.cc
+  src/handlers/get_voxels.cc
+  src/handlers/integrate_scan.cc
+  src/handlers/list_methods.cc
+  src/handlers/list_sessions.cc
+  src/handlers/plan_views.cc
   src/planner_service.cc
   src/server.cc
   src/server_options.cc
   src/session_store.cc
-  src/status_mapping.cc
   src/work_queue.cc
 )
 add_library(vantage::server ALIAS vantage_server_lib)
 target_include_directories(vantage_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vantage_server_lib
-  PUBLIC vantage::core vantage::proto gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
+  PUBLIC vantage::core vantage::wire gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
          yaml-cpp)
 vantage_target_options(vantage_server_lib)
 

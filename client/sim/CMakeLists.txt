@@ -7,7 +7,7 @@ add_library(vantage_sim_client
 )
 target_include_directories(vantage_sim_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vantage_sim_client
-  PUBLIC vantage::core vantage::sim vantage::server nlohmann_json::nlohmann_json)
+  PUBLIC vantage::core vantage::sim vantage::wire nlohmann_json::nlohmann_json)
 vantage_target_options(vantage_sim_client)
 
 add_executable(vantage-sim main.cc)

@@ -1,5 +1,6 @@
 #include "compare.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +8,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "vantage/registry.h"
 #include "vantage/sim/objects.h"
 
 namespace vantage::sim_client {
@@ -33,6 +35,30 @@ std::string Fixed(double value, int digits) {
 }
 
 }  // namespace
+
+std::vector<std::string> DefaultComparisonMetrics() {
+  std::vector<std::string> metrics = {"fig",
+                                      "sig",
+                                      "vuv",
+                                      "rsv",
+                                      "occlusion_aware",
+                                      "unobserved_voxel",
+                                      "rear_side_entropy",
+                                      "proximity_count",
+                                      "average_entropy",
+                                      "voxel_amount_tradeoff"};
+  std::vector<std::string> listed;
+  for (const MetricInfo& info : RegisteredMetrics()) listed.push_back(info.name);
+  // The published order, for those registered; then whatever else is.
+  std::vector<std::string> result;
+  for (const std::string& name : metrics) {
+    if (std::find(listed.begin(), listed.end(), name) != listed.end()) result.push_back(name);
+  }
+  for (const std::string& name : listed) {
+    if (std::find(metrics.begin(), metrics.end(), name) == metrics.end()) result.push_back(name);
+  }
+  return result;
+}
 
 std::string MarkdownTable(const std::vector<MethodSummary>& rows, int max_views) {
   std::ostringstream table;

@@ -10,20 +10,15 @@
 
 namespace vantage::sim_client {
 
+// Every registered metric: the published ones first, in the order of the README's table, then the
+// others (a new metric file, or one a user registered) in name order.
+std::vector<std::string> DefaultComparisonMetrics();
+
 struct CompareConfig {
   std::vector<std::string> objects = {"bunny", "armadillo", "dragon"};
   std::vector<std::string> synthesis = {"view_sphere"};
   // Metrics; "random_views" (a random next view, the baseline) is always added.
-  std::vector<std::string> metrics = {"fig",
-                                      "sig",
-                                      "vuv",
-                                      "rsv",
-                                      "occlusion_aware",
-                                      "unobserved_voxel",
-                                      "rear_side_entropy",
-                                      "proximity_count",
-                                      "average_entropy",
-                                      "voxel_amount_tradeoff"};
+  std::vector<std::string> metrics = DefaultComparisonMetrics();
   std::vector<std::uint64_t> seeds = {1};
   SimConfig base;  // everything else (max_views, resolution, sensor, ...)
   std::string out_dir = "comparison";

@@ -30,20 +30,20 @@ bool Declares(const std::vector<ParamSpec>& specs, const std::string& key) {
   return false;
 }
 
+// The parameters a strategy declares (none for an unknown name: the planner reports it).
 template <typename Info>
-const std::vector<ParamSpec>* SpecsOf(const std::vector<Info>& infos, const std::string& name) {
+std::vector<ParamSpec> SpecsOf(const std::vector<Info>& infos, const std::string& name) {
   for (const Info& info : infos) {
-    if (info.name == name) return &info.params;
+    if (info.name == name) return info.params;
   }
-  return nullptr;
+  return {};
 }
 
 // k=v,... into the synthesis or the metric parameters: "synthesis.k" and "metric.k" say which;
 // a bare key goes to whichever declares it.
 Status RouteParams(const std::string& text, SimConfig* config) {
-  static const std::vector<ParamSpec> none;
-  const auto* synthesis = SpecsOf(RegisteredSynthesisMethods(), config->synthesis);
-  const auto* metric = SpecsOf(RegisteredMetrics(), config->metric);
+  const std::vector<ParamSpec> synthesis = SpecsOf(RegisteredSynthesisMethods(), config->synthesis);
+  const std::vector<ParamSpec> metric = SpecsOf(RegisteredMetrics(), config->metric);
   for (const std::string& pair : Split(text, ',')) {
     const auto equals = pair.find('=');
     if (equals == std::string::npos) {
@@ -55,9 +55,9 @@ Status RouteParams(const std::string& text, SimConfig* config) {
       config->synthesis_params[key.substr(10)] = value;
     } else if (key.rfind("metric.", 0) == 0) {
       config->metric_params[key.substr(7)] = value;
-    } else if (Declares(synthesis ? *synthesis : none, key)) {
+    } else if (Declares(synthesis, key)) {
       config->synthesis_params[key] = value;
-    } else if (Declares(metric ? *metric : none, key)) {
+    } else if (Declares(metric, key)) {
       config->metric_params[key] = value;
     } else {
       return Status::InvalidArgument("--params: neither synthesis '" + config->synthesis +

@@ -20,8 +20,8 @@ double MillisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-SessionSpec MakeSpec(const SimConfig& config, const sim::Mesh& mesh) {
-  SessionSpec spec;
+SessionConfig MakeSessionConfig(const SimConfig& config, const sim::Mesh& mesh) {
+  SessionConfig spec;
   spec.model.resolution = config.resolution;
   // The object's bounds with a margin, so the planner sees the space around the surface.
   const Box bounds = mesh.Bounds();
@@ -36,10 +36,10 @@ SessionSpec MakeSpec(const SimConfig& config, const sim::Mesh& mesh) {
   return spec;
 }
 
-PlanQuery MakeQuery(const SimConfig& config, int view) {
-  PlanQuery query;
+PlanRequest MakeRequest(const SimConfig& config, int view) {
+  PlanRequest query;
   query.engine = config.engine;
-  query.min_relative_information = config.min_relative_information;
+  query.top_k = 1;
   if (config.metric == "random_views") {
     // The baseline: one random view on the sphere, a new draw each time.
     query.synthesis = "random";
@@ -78,71 +78,77 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
                                       Backend& backend, const ProgressFn& progress) {
   if (config.max_views < 1) return Status::InvalidArgument("max-views must be >= 1");
   const Clock::time_point start = Clock::now();
-  const SessionSpec spec = MakeSpec(config, mesh);
-  VANTAGE_RETURN_IF_ERROR(backend.CreateSession(spec));
-  const Sensor sensor(spec.sensor);
+  const SessionConfig session = MakeSessionConfig(config, mesh);
+  VANTAGE_RETURN_IF_ERROR(backend.CreateSession(session));
+  const Sensor sensor(session.sensor);
+  const FreeFlyer robot(session.robot);
   const sim::RangeSimulator simulator(mesh);
   const std::vector<Vec3> samples = sim::SampleSurface(mesh, config.coverage_samples, config.seed);
   const double tolerance =
       config.coverage_tolerance > 0 ? config.coverage_tolerance : config.resolution;
   const sim::NoiseConfig noise{config.noise_stddev, config.seed};
+  const Box& workspace = session.model.workspace;
 
-  SimResult result;
-  const Vec3 centre = spec.model.workspace.Center();
-  Pose pose = LookAt(centre + config.view_radius * Vec3(1, 0, 0.3).normalized(), centre);
-  double score = 0;
-  for (int view = 1;; ++view) {
-    StepRecord step;
-    step.view = view;
-    step.sensor_pose = pose;
-    step.score = score;
-    Clock::time_point phase = Clock::now();
-    const sim::SimulatedScan scan = simulator.Scan(sensor, pose, noise, std::uint64_t(view));
-    step.scan_ms = MillisecondsSince(phase);
-    step.points = scan.points.size();
-    std::vector<Vec3> points = scan.points;
+  // Sensing: the simulated camera at the view. Rays without a return, sent as points beyond the
+  // range, clear free space only as far as the workspace's farthest corner (every hit lies on the
+  // object, inside it): nothing beyond matters to the planner.
+  int sensed = 0;  // views sensed so far: the seed of each view's noise
+  const Reconstructor::SenseFn sense = [&](const View& view) -> StatusOr<Scan> {
+    const Pose& pose = view.sensor_pose;
+    sim::SimulatedScan simulated = simulator.Scan(sensor, pose, noise, std::uint64_t(++sensed));
+    Scan scan;
+    scan.sensor_pose = pose;
+    scan.points = std::move(simulated.points);
     if (config.clear_misses) {
-      for (const Vec3& direction : scan.no_returns)
-        points.push_back(2 * config.max_depth * direction);
-    }
-    // Nothing beyond the workspace matters to the planner: clear free space only as far as its
-    // farthest corner (every hit lies on the object, inside it).
-    double max_range = 0;
-    for (int corner = 0; corner < 8; ++corner) {
-      const Box& box = spec.model.workspace;
-      const Vec3 c((corner & 1) ? box.max.x() : box.min.x(),
-                   (corner & 2) ? box.max.y() : box.min.y(),
-                   (corner & 4) ? box.max.z() : box.min.z());
-      max_range = std::max(max_range, (c - pose.translation()).norm());
-    }
-    max_range = std::min(max_range, config.max_depth);
-    phase = Clock::now();
-    if (!points.empty()) VANTAGE_RETURN_IF_ERROR(backend.Integrate(points, pose, max_range));
-    step.integrate_ms = MillisecondsSince(phase);
-    StatusOr<std::vector<Vec3>> occupied = backend.OccupiedCentres();
-    if (!occupied.ok()) return occupied.status();
-    step.coverage = sim::Coverage(samples, *occupied, tolerance);
-
-    bool done = false;
-    if (view >= config.max_views) {
-      result.stop_reason = "max_views";
-      done = true;
-    } else {
-      StatusOr<PlanAnswer> plan = backend.Plan(MakeQuery(config, view));
-      if (!plan.ok()) return plan.status();
-      step.plan_ms = plan->plan_ms;
-      if (plan->views.empty() || plan->stop) {
-        result.stop_reason = plan->views.empty() ? "no_feasible_candidate" : plan->stop_reason;
-        done = true;
-      } else {
-        pose = plan->views.front();
-        score = plan->best_score;
+      for (const Vec3& direction : simulated.no_returns) {
+        scan.points.push_back(2 * config.max_depth * direction);
       }
     }
-    if (progress) progress(step, config);
-    result.steps.push_back(step);
-    if (done) break;
-  }
+    double max_range = 0;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Vec3 c((corner & 1) ? workspace.max.x() : workspace.min.x(),
+                   (corner & 2) ? workspace.max.y() : workspace.min.y(),
+                   (corner & 4) ? workspace.max.z() : workspace.min.z());
+      max_range = std::max(max_range, (c - pose.translation()).norm());
+    }
+    scan.max_range = std::min(max_range, config.max_depth);
+    return scan;
+  };
+
+  SimResult result;
+  // After each view: the coverage of the model so far, and the progress line.
+  const Reconstructor::StepFn record_step = [&](const ReconstructionStep& step) -> Status {
+    StatusOr<std::vector<Vec3>> occupied = backend.OccupiedCentres();
+    if (!occupied.ok()) return occupied.status();
+    StepRecord record;
+    record.view = int(step.iteration) + 1;
+    record.sensor_pose = step.view.sensor_pose;
+    record.score = step.expected_score;
+    record.coverage = sim::Coverage(samples, *occupied, tolerance);
+    record.points = step.points;
+    record.scan_ms = step.sense_ms;
+    record.integrate_ms = step.integrate_ms;
+    record.plan_ms = step.plan_ms;
+    if (progress) progress(record, config);
+    result.steps.push_back(record);
+    return Status::Ok();
+  };
+
+  const Vec3 centre = workspace.Center();
+  const Pose first = LookAt(centre + config.view_radius * Vec3(1, 0, 0.3).normalized(), centre);
+  const View initial{first, robot.StateForSensorPose(first).value_or(RobotState{})};
+  StopCriteria criteria;
+  criteria.max_scans = std::uint64_t(config.max_views);
+  criteria.min_relative_information = config.min_relative_information;
+  // A free flyer is wherever it is asked to be.
+  Reconstructor reconstructor(
+      backend, [](const View&) { return Status::Ok(); }, sense);
+  StatusOr<ReconstructionResult> run = reconstructor.Run(
+      initial, [&](std::uint32_t iteration) { return MakeRequest(config, int(iteration) + 1); },
+      criteria, record_step);
+  if (!run.ok()) return run.status();
+  result.stop_reason =
+      run->stop.reason == StopReason::kMaxScans ? "max_views" : StopReasonName(run->stop.reason);
   result.total_s = MillisecondsSince(start) / 1000.0;
   return result;
 }

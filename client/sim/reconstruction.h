@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "backend.h"
+#include "vantage/reconstructor.h"
 #include "vantage/sim/mesh.h"
 
 namespace vantage::sim_client {

@@ -117,10 +117,10 @@ bool IsFeasibleView(const PartialModel& model, const Robot& robot, const View& v
   return !(origin_class == VoxelClass::kUnknown && model.InWorkspace(*key));
 }
 
-StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sensor,
-                                   const Robot& robot, const PlanRequest& request,
-                                   const StopCheck& stop) const {
-  const Clock::time_point start = Clock::now();
+namespace {
+
+// The request's own fields; the strategies are checked where they are made.
+Status ValidatePlanRequest(const PlanRequest& request, const Robot& robot) {
   if (request.top_k < 1 || request.top_k > 10000) {
     return Status::InvalidArgument("top_k must be in [1, 10000], got " +
                                    std::to_string(request.top_k));
@@ -136,11 +136,29 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   } else if (request.motion_cost_weight > 0) {
     return Status::InvalidArgument("motion_cost_weight > 0 needs current_state");
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sensor,
+                                   const Robot& robot, const PlanRequest& request,
+                                   const StopCheck& stop) const {
+  VANTAGE_RETURN_IF_ERROR(ValidatePlanRequest(request, robot));
   StatusOr<std::unique_ptr<SynthesisMethod>> synthesis =
       MakeSynthesisMethod(request.synthesis, request.synthesis_params);
   if (!synthesis.ok()) return synthesis.status();
   StatusOr<std::unique_ptr<Metric>> metric = MakeMetric(request.metric, request.metric_params);
   if (!metric.ok()) return metric.status();
+  return Plan(model, sensor, robot, request, **synthesis, **metric, stop);
+}
+
+StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sensor,
+                                   const Robot& robot, const PlanRequest& request,
+                                   const SynthesisMethod& synthesis, Metric& metric,
+                                   const StopCheck& stop) const {
+  const Clock::time_point start = Clock::now();
+  VANTAGE_RETURN_IF_ERROR(ValidatePlanRequest(request, robot));
   if (!model.HasMeasurements()) {
     return Status::FailedPrecondition("no scan integrated yet: integrate a scan before planning");
   }
@@ -151,13 +169,13 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   StatusOr<std::unique_ptr<VisibilityEngine>> engine = MakeEngine(request.engine, grid, sensor);
   if (!engine.ok()) return engine.status();
   VANTAGE_RETURN_IF_ERROR(
-      (*metric)->Prepare(EvaluationContext{grid, sensor, model.config().band}, stop));
+      metric.Prepare(EvaluationContext{grid, sensor, model.config().band}, stop));
   result.timings.snapshot_ms = MillisecondsSince(phase);
 
   phase = Clock::now();
   const SynthesisContext synthesis_context{model, grid, sensor, robot,
                                            model.config().workspace.Center()};
-  StatusOr<std::vector<Pose>> poses = (*synthesis)->Generate(synthesis_context, stop);
+  StatusOr<std::vector<Pose>> poses = synthesis.Generate(synthesis_context, stop);
   if (!poses.ok()) return poses.status();
   result.candidates = static_cast<std::uint32_t>(poses->size());
   std::vector<ScoredView> scored;
@@ -177,7 +195,7 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   // The distinct counts are wanted for the views returned only; when that is every view, they are
   // counted on the first pass instead of tracing the views again.
   const bool returns_all = std::size_t(request.top_k) >= scored.size();
-  VANTAGE_RETURN_IF_ERROR(ScoreViews(pool_, grid, sensor, **engine, **metric, request.min_overlap,
+  VANTAGE_RETURN_IF_ERROR(ScoreViews(pool_, grid, sensor, **engine, metric, request.min_overlap,
                                      /*distinct_counts=*/returns_all, stop, &scored));
   for (ScoredView& view : scored) {
     if (request.current_state) {
@@ -204,11 +222,19 @@ StatusOr<Planner::Evaluation> Planner::Evaluate(
     const ParamMap& metric_params, EngineKind engine_kind, const StopCheck& stop) const {
   StatusOr<std::unique_ptr<Metric>> metric = MakeMetric(metric_name, metric_params);
   if (!metric.ok()) return metric.status();
+  return Evaluate(model, sensor, robot, sensor_poses, **metric, engine_kind, stop);
+}
+
+StatusOr<Planner::Evaluation> Planner::Evaluate(const PartialModel& model, const Sensor& sensor,
+                                                const Robot& robot,
+                                                const std::vector<Pose>& sensor_poses,
+                                                Metric& metric, EngineKind engine_kind,
+                                                const StopCheck& stop) const {
   const WorkspaceGrid grid(model);
   StatusOr<std::unique_ptr<VisibilityEngine>> engine = MakeEngine(engine_kind, grid, sensor);
   if (!engine.ok()) return engine.status();
   VANTAGE_RETURN_IF_ERROR(
-      (*metric)->Prepare(EvaluationContext{grid, sensor, model.config().band}, stop));
+      metric.Prepare(EvaluationContext{grid, sensor, model.config().band}, stop));
   Evaluation evaluation;
   for (std::size_t i = 0; i < sensor_poses.size(); ++i) {
     ScoredView view;
@@ -219,7 +245,7 @@ StatusOr<Planner::Evaluation> Planner::Evaluate(
                                   IsFeasibleView(model, robot, view.view));
     evaluation.views.push_back(std::move(view));
   }
-  VANTAGE_RETURN_IF_ERROR(ScoreViews(pool_, grid, sensor, **engine, **metric, 0.0,
+  VANTAGE_RETURN_IF_ERROR(ScoreViews(pool_, grid, sensor, **engine, metric, 0.0,
                                      /*distinct_counts=*/true, stop, &evaluation.views));
   for (ScoredView& view : evaluation.views) {
     view.utility = view.score;

@@ -1,84 +1,77 @@
 #include "vantage/reconstructor.h"
 
+#include <chrono>
+
 namespace vantage {
+namespace {
 
-const char* StopReasonName(StopReason reason) {
-  switch (reason) {
-    case StopReason::kNone:
-      return "none";
-    case StopReason::kIterationBudget:
-      return "iteration_budget";
-    case StopReason::kLowInformation:
-      return "low_information";
-    case StopReason::kNoFeasibleCandidate:
-      return "no_feasible_candidate";
-  }
-  return "invalid";
+using Clock = std::chrono::steady_clock;
+
+double MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-StopReason SuggestStop(const PlanResult& plan, double first_best_score,
-                       const StopCriteria& criteria) {
-  if (plan.views.empty()) return StopReason::kNoFeasibleCandidate;
-  const double best = plan.views.front().score;
-  if (criteria.min_information > 0 && best < criteria.min_information) {
-    return StopReason::kLowInformation;
-  }
-  if (criteria.min_relative_information > 0 && first_best_score > 0 &&
-      best < criteria.min_relative_information * first_best_score) {
-    return StopReason::kLowInformation;
-  }
-  return StopReason::kNone;
-}
+}  // namespace
 
 StatusOr<ReconstructionResult> Reconstructor::Run(const View& initial_view,
-                                                  const PlanRequest& request,
+                                                  const RequestFn& request_for,
                                                   const StopCriteria& criteria,
                                                   const StepFn& on_step, const StopCheck& stop) {
-  if (criteria.max_iterations < 1) {
-    return Status::InvalidArgument("max_iterations must be >= 1");
+  if (criteria.max_scans < 1) {
+    return Status::InvalidArgument("max_scans must be >= 1: the loop needs a budget");
   }
+  VANTAGE_RETURN_IF_ERROR(ValidateStopCriteria(criteria));
   ReconstructionResult result;
   View view = initial_view;
   double expected_score = 0;
-  std::optional<double> first_best_score;
   for (std::uint32_t iteration = 0;; ++iteration) {
     VANTAGE_RETURN_IF_ERROR(PollStop(stop));
     VANTAGE_RETURN_IF_ERROR(position_(view));
-    StatusOr<Scan> scan = sense_(view);
-    if (!scan.ok()) return scan.status();
-    StatusOr<IntegrationStats> integrated =
-        model_.Integrate(scan->points, scan->origin, sensor_.config().max_depth);
-    if (!integrated.ok()) return integrated.status();
-
     ReconstructionStep step;
     step.iteration = iteration;
     step.view = view;
     step.expected_score = expected_score;
+    Clock::time_point phase = Clock::now();
+    StatusOr<Scan> scan = sense_(view);
+    if (!scan.ok()) return scan.status();
+    step.sense_ms = MillisecondsSince(phase);
     step.points = scan->points.size();
-    step.model = model_.Stats();
-
-    StopReason reason = StopReason::kNone;
-    std::optional<PlanResult> plan;
-    if (iteration + 1 >= criteria.max_iterations) {
-      reason = StopReason::kIterationBudget;
-    } else {
-      PlanRequest next = request;
-      next.current_state = view.state;
-      StatusOr<PlanResult> planned = planner_.Plan(model_, sensor_, robot_, next, stop);
-      if (!planned.ok()) return planned.status();
-      plan = std::move(*planned);
-      step.plan_ms = plan->timings.total_ms;
-      if (!plan->views.empty() && !first_best_score) first_best_score = plan->views[0].score;
-      reason = SuggestStop(*plan, first_best_score.value_or(0.0), criteria);
+    phase = Clock::now();
+    if (!scan->points.empty()) {
+      StatusOr<IntegrationStats> integrated = backend_.Integrate(*scan);
+      if (!integrated.ok()) return integrated.status();
+      step.integration = *integrated;
     }
-    if (on_step) on_step(step);
+    step.integrate_ms = MillisecondsSince(phase);
+
+    StopSuggestion suggestion;
+    std::optional<PlannedViews> planned;
+    if (StopTracker::BudgetSpent(iteration + 1, criteria)) {
+      suggestion.reason = StopReason::kMaxScans;
+      suggestion.detail = std::to_string(iteration + 1) + " views taken, the budget is " +
+                          std::to_string(criteria.max_scans);
+    } else {
+      PlanRequest request = request_for(iteration);
+      request.current_state = view.state;
+      phase = Clock::now();
+      // The backend's own count of scans is not the budget here: the loop counts its views.
+      StopCriteria plan_criteria = criteria;
+      plan_criteria.max_scans = 0;
+      StatusOr<PlannedViews> plan = backend_.Plan(request, plan_criteria);
+      if (!plan.ok()) return plan.status();
+      step.plan_wall_ms = MillisecondsSince(phase);
+      step.plan_ms = plan->plan.timings.total_ms;
+      suggestion = plan->stop;
+      planned = std::move(*plan);
+    }
+    if (on_step) VANTAGE_RETURN_IF_ERROR(on_step(step));
     result.steps.push_back(std::move(step));
-    if (reason != StopReason::kNone) {
-      result.stop_reason = reason;
+    if (suggestion.stop()) {
+      result.stop = std::move(suggestion);
       return result;
     }
-    view = plan->views.front().view;
-    expected_score = plan->views.front().score;
+    view = planned->plan.views.front().view;
+    expected_score = planned->plan.views.front().score;
   }
 }
 

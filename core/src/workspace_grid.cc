@@ -9,7 +9,8 @@
 
 namespace vantage {
 
-WorkspaceGrid::WorkspaceGrid(const PartialModel& model) : model_(&model) {
+WorkspaceGrid::WorkspaceGrid(const PartialModel& model)
+    : model_(&model), resolution_(model.resolution()) {
   const KeyBox& box = model.workspace_keys();
   const OccupancyBand& band = model.config().band;
   // One ring of padding on each side; the workspace is validated to stay clear of the key edges.
@@ -68,6 +69,16 @@ VoxelKey WorkspaceGrid::KeyAt(std::uint32_t index) const {
   return VoxelKey(static_cast<std::uint16_t>(origin_key_[0] + x),
                   static_cast<std::uint16_t>(origin_key_[1] + y),
                   static_cast<std::uint16_t>(origin_key_[2] + z));
+}
+
+Vec3 WorkspaceGrid::CenterAt(std::uint32_t index) const {
+  // OctoMap's keyToCoord, as PartialModel::CenterOf.
+  const VoxelKey key = KeyAt(index);
+  Vec3 centre;
+  for (int axis = 0; axis < 3; ++axis) {
+    centre[axis] = (double(int(key[axis]) - 32768) + 0.5) * resolution_;
+  }
+  return centre;
 }
 
 bool WorkspaceGrid::InWorkspace(std::uint32_t index) const {

@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "server.h"
+#include "vantage/ray_walk.h"
 
 namespace {
 
@@ -41,37 +42,31 @@ int Probe(const std::string& address) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  using vantage::server::ServerOption;
   using vantage::server::ServerOptions;
   CLI::App app{"vantage-server: next-best-view planning over gRPC"};
-  ServerOptions flags;
   std::string config_path;
-  std::string engine = "fast";
   std::string probe;
+  bool options_markdown = false;
   app.add_option("--config", config_path, "YAML file with the same keys as the flags");
   app.add_option("--probe", probe,
                  "check the health of the server at HOST:PORT and exit (0: SERVING)");
-  app.add_option("--listen", flags.listen, "HOST:PORT to listen on; port 0 picks a free one")
-      ->capture_default_str();
-  app.add_option("--max-sessions", flags.max_sessions, "most sessions held at once")
-      ->capture_default_str();
-  app.add_option("--session-ttl", flags.session_ttl_s,
-                 "seconds after which an idle session is evicted; 0 never")
-      ->capture_default_str();
-  app.add_option("--max-message-mb", flags.max_message_mb, "largest request or response (MiB)")
-      ->capture_default_str();
-  app.add_option("--threads", flags.threads, "worker threads; 0 is one per core")
-      ->capture_default_str();
-  app.add_option("--log-level", flags.log_level,
-                 "trace, debug, info, warning, error, critical or off")
-      ->capture_default_str();
-  app.add_option("--grace-period", flags.grace_period_s,
-                 "seconds in-flight calls get on SIGTERM/SIGINT")
-      ->capture_default_str();
-  app.add_option("--max-points", flags.max_points, "most points in one scan")
-      ->capture_default_str();
-  app.add_option("--engine", engine, "default visibility engine: reference or fast")
-      ->capture_default_str();
+  app.add_flag("--options-markdown", options_markdown,
+               "print the table of options (the README's) and exit");
+  // The options' flags come from their table; values stay text until they are read over the file.
+  const ServerOptions defaults;
+  const std::vector<ServerOption>& table = vantage::server::ServerOptionTable();
+  std::vector<std::string> texts(table.size());
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    app.add_option("--" + table[i].name, texts[i], table[i].help)
+        ->type_name(table[i].value_name)
+        ->default_str(table[i].get(defaults));
+  }
   CLI11_PARSE(app, argc, argv);
+  if (options_markdown) {
+    std::cout << vantage::server::ServerOptionsMarkdown();
+    return 0;
+  }
   if (!probe.empty()) return Probe(probe);
 
   // The file gives the base; flags given on the command line win.
@@ -83,27 +78,13 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const auto given = [&](const char* name) { return app.count(name) > 0; };
-  if (given("--listen")) options.listen = flags.listen;
-  if (given("--max-sessions")) options.max_sessions = flags.max_sessions;
-  if (given("--session-ttl")) options.session_ttl_s = flags.session_ttl_s;
-  if (given("--max-message-mb")) options.max_message_mb = flags.max_message_mb;
-  if (given("--threads")) options.threads = flags.threads;
-  if (given("--log-level")) options.log_level = flags.log_level;
-  if (given("--grace-period")) options.grace_period_s = flags.grace_period_s;
-  if (given("--max-points")) options.max_points = flags.max_points;
-  if (given("--engine")) {
-    const auto kind = vantage::EngineKindFromName(engine);
-    if (!kind.ok()) {
-      std::cerr << "vantage-server: " << kind.status().message() << "\n";
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    if (app.count("--" + table[i].name) == 0) continue;
+    const vantage::Status set = table[i].set(texts[i], &options);
+    if (!set.ok()) {
+      std::cerr << "vantage-server: " << set.message() << "\n";
       return 2;
     }
-    options.engine = *kind;
-  }
-  const vantage::Status valid = vantage::server::ValidateServerOptions(options);
-  if (!valid.ok()) {
-    std::cerr << "vantage-server: " << valid.message() << "\n";
-    return 2;
   }
   // Logs go to stderr; stdout carries only the line with the port.
   spdlog::set_default_logger(spdlog::stderr_color_mt("vantage"));
@@ -125,8 +106,9 @@ int main(int argc, char** argv) {
   // Scripts read this line to find the port.
   std::printf("vantage-server listening on %s:%d\n", host.c_str(), (*server)->port());
   std::fflush(stdout);
-  spdlog::info("serving on {}:{} ({} max sessions, session ttl {} s)", host, (*server)->port(),
-               options.max_sessions, options.session_ttl_s);
+  spdlog::info("serving on {}:{} ({} max sessions, session ttl {} s, ray walk {})", host,
+               (*server)->port(), options.max_sessions, options.session_ttl_s,
+               vantage::RayWalkName(vantage::DefaultRayWalk()));
 
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);

@@ -1,26 +1,13 @@
-// The ViewPlanner service: thin handlers (validate, convert, call core, convert back, finish)
-// whose work runs on a WorkQueue, never on gRPC's threads.
+// The ViewPlanner service: each RPC is registered here, in one place, as its handler
+// (handlers/<rpc>.cc) behind the one call wrapper (call.h).
 #pragma once
 
 #include <grpcpp/grpcpp.h>
 
-#include <functional>
-#include <string>
-
-#include "session_store.h"
-#include "vantage/planner.h"
-#include "vantage/thread_pool.h"
+#include "call.h"
 #include "vantage/v1/planner.grpc.pb.h"
-#include "work_queue.h"
 
 namespace vantage::server {
-
-struct ServiceLimits {
-  EngineKind default_engine = EngineKind::kFast;
-  std::size_t max_points = 5'000'000;       // per scan
-  std::size_t max_evaluated_views = 10000;  // per EvaluateViews call
-  std::size_t export_chunk_bytes = 1 << 20;
-};
 
 class PlannerService final : public v1::ViewPlanner::CallbackService {
  public:
@@ -56,20 +43,24 @@ class PlannerService final : public v1::ViewPlanner::CallbackService {
                                                       const v1::GetVoxelsRequest* request) override;
 
  private:
-  // Runs body on the work queue, then finishes the call with its status and logs one line
-  // naming the session (body may set it, as CreateSession does).
-  grpc::ServerUnaryReactor* RunUnary(grpc::CallbackServerContext* context, const char* method,
-                                     std::string session_id,
-                                     std::function<Status(std::string& log_session)> body);
+  template <typename Request, typename Response>
+  grpc::ServerUnaryReactor* Unary(grpc::CallbackServerContext* context, const char* method,
+                                  const std::string& session_id, const Request* request,
+                                  Response* response, UnaryHandler<Request, Response> handler) {
+    return RunUnary(services_, work_, context, method, session_id, request, response, handler);
+  }
+  template <typename Request, typename Message>
+  grpc::ServerWriteReactor<Message>* Stream(grpc::CallbackServerContext* context,
+                                            const char* method, const std::string& session_id,
+                                            const Request* request,
+                                            StreamHandler<Request, Message> handler) {
+    return StreamCall<Request, Message>::Start(services_, work_, context, method, session_id,
+                                               request, handler);
+  }
 
-  SessionStore& sessions_;
   WorkQueue& work_;
-  ThreadPool& pool_;
   Planner planner_;
-  ServiceLimits limits_;
+  Services services_;
 };
-
-// The client's deadline and cancellation as a stop predicate for core.
-StopCheck StopFor(grpc::CallbackServerContext* context);
 
 }  // namespace vantage::server

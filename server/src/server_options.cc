@@ -4,34 +4,156 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <sstream>
 
 namespace vantage::server {
+namespace {
 
-Status ValidateServerOptions(const ServerOptions& options) {
+std::string Text(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+// A whole-string number of type T.
+template <typename T>
+bool ParseNumber(const std::string& text, T* value) {
+  const char* end = text.data() + text.size();
+  const auto [last, error] = std::from_chars(text.data(), end, *value);
+  return error == std::errc() && last == end;
+}
+
+template <typename T>
+ServerOption Number(std::string name, std::string value_name, std::string help,
+                    T ServerOptions::*field, T min, T max, std::string range_text) {
+  ServerOption option;
+  option.name = name;
+  option.value_name = std::move(value_name);
+  option.help = std::move(help);
+  option.get = [field](const ServerOptions& options) { return Text(double(options.*field)); };
+  option.check = [name, field, min, max, range_text](const ServerOptions& options) {
+    const T value = options.*field;
+    if (!(value >= min && value <= max)) {  // NaN fails too
+      return Status::InvalidArgument(name + " must be " + range_text + ", got " +
+                                     Text(double(value)));
+    }
+    return Status::Ok();
+  };
+  option.set = [name, field, range_text, check = option.check](const std::string& text,
+                                                               ServerOptions* options) {
+    T value{};
+    if (!ParseNumber(text, &value)) {
+      return Status::InvalidArgument(name + " must be " + range_text + ", got '" + text + "'");
+    }
+    ServerOptions trial = *options;
+    trial.*field = value;
+    VANTAGE_RETURN_IF_ERROR(check(trial));
+    *options = trial;
+    return Status::Ok();
+  };
+  return option;
+}
+
+ServerOption Choice(std::string name, std::string value_name, std::string help,
+                    std::function<std::string(const ServerOptions&)> get,
+                    std::function<Status(const std::string&, ServerOptions*)> set,
+                    std::function<Status(const ServerOptions&)> check) {
+  return ServerOption{std::move(name), std::move(value_name), std::move(help),
+                      std::move(get),  std::move(set),        std::move(check)};
+}
+
+Status CheckListen(const ServerOptions& options) {
   if (options.listen.find(':') == std::string::npos) {
     return Status::InvalidArgument("listen must be HOST:PORT, got '" + options.listen + "'");
   }
-  if (options.max_sessions < 1) return Status::InvalidArgument("max-sessions must be >= 1");
-  if (!(options.session_ttl_s >= 0) || !std::isfinite(options.session_ttl_s)) {
-    return Status::InvalidArgument("session-ttl must be >= 0 seconds");
-  }
-  if (options.max_message_mb < 1 || options.max_message_mb > 2047) {
-    return Status::InvalidArgument("max-message-mb must be in [1, 2047]");
-  }
-  if (options.threads < 0 || options.threads > 1024) {
-    return Status::InvalidArgument("threads must be in [0, 1024]");
-  }
-  if (spdlog::level::from_str(options.log_level) == spdlog::level::off &&
-      options.log_level != "off") {
+  return Status::Ok();
+}
+
+bool IsLogLevel(const std::string& level) {
+  return level == "off" || spdlog::level::from_str(level) != spdlog::level::off;
+}
+
+Status CheckLogLevel(const ServerOptions& options) {
+  if (!IsLogLevel(options.log_level)) {
     return Status::InvalidArgument(
         "log-level must be one of: trace, debug, info, warning, error, critical, off; got '" +
         options.log_level + "'");
   }
-  if (!(options.grace_period_s >= 0) || !std::isfinite(options.grace_period_s)) {
-    return Status::InvalidArgument("grace-period must be >= 0 seconds");
+  return Status::Ok();
+}
+
+std::vector<ServerOption> MakeTable() {
+  constexpr double kInf = 1e300;
+  std::vector<ServerOption> table;
+  table.push_back(Choice(
+      "listen", "HOST:PORT",
+      "where to listen; port 0 picks a free port (the first line on stdout, `vantage-server "
+      "listening on HOST:PORT`, names it)",
+      [](const ServerOptions& o) { return o.listen; },
+      [](const std::string& text, ServerOptions* o) {
+        ServerOptions trial = *o;
+        trial.listen = text;
+        VANTAGE_RETURN_IF_ERROR(CheckListen(trial));
+        *o = trial;
+        return Status::Ok();
+      },
+      CheckListen));
+  table.push_back(Number<std::size_t>(
+      "max-sessions", "N", "live sessions at most; more is `RESOURCE_EXHAUSTED`",
+      &ServerOptions::max_sessions, 1, 1'000'000, "in [1, 1000000]"));
+  table.push_back(Number<double>(
+      "session-ttl", "S", "idle sessions are evicted after S seconds (with a log line); 0 never",
+      &ServerOptions::session_ttl_s, 0.0, kInf, ">= 0 seconds"));
+  table.push_back(Number<int>("max-message-mb", "N", "largest request or response (MiB)",
+                              &ServerOptions::max_message_mb, 1, 2047, "in [1, 2047]"));
+  table.push_back(Number<std::size_t>("max-points", "N", "points per scan at most",
+                                      &ServerOptions::max_points, 1, std::size_t(1) << 40, ">= 1"));
+  table.push_back(Number<int>("threads", "N",
+                              "worker threads for the RPCs and planning; 0 is one per core",
+                              &ServerOptions::threads, 0, 1024, "in [0, 1024]"));
+  table.push_back(Choice(
+      "engine", "NAME",
+      "visibility engine for requests that leave it unspecified: `fast`, or `reference` "
+      "(OctoMap's own ray keys and a tree search per voxel)",
+      [](const ServerOptions& o) { return std::string(EngineKindName(o.engine)); },
+      [](const std::string& text, ServerOptions* o) {
+        StatusOr<EngineKind> engine = EngineKindFromName(text);
+        if (!engine.ok()) return engine.status();
+        o->engine = *engine;
+        return Status::Ok();
+      },
+      [](const ServerOptions&) { return Status::Ok(); }));
+  table.push_back(Number<double>(
+      "grace-period", "S",
+      "on SIGTERM/SIGINT, health turns NOT_SERVING and in-flight calls get S seconds",
+      &ServerOptions::grace_period_s, 0.0, kInf, ">= 0 seconds"));
+  table.push_back(Choice(
+      "log-level", "L", "trace, debug, info, warning, error, critical, off",
+      [](const ServerOptions& o) { return o.log_level; },
+      [](const std::string& text, ServerOptions* o) {
+        ServerOptions trial = *o;
+        trial.log_level = text;
+        VANTAGE_RETURN_IF_ERROR(CheckLogLevel(trial));
+        *o = trial;
+        return Status::Ok();
+      },
+      CheckLogLevel));
+  return table;
+}
+
+}  // namespace
+
+const std::vector<ServerOption>& ServerOptionTable() {
+  static const std::vector<ServerOption> table = MakeTable();
+  return table;
+}
+
+Status ValidateServerOptions(const ServerOptions& options) {
+  for (const ServerOption& option : ServerOptionTable()) {
+    VANTAGE_RETURN_IF_ERROR(option.check(options));
   }
-  if (options.max_points < 1) return Status::InvalidArgument("max-points must be >= 1");
   return Status::Ok();
 }
 
@@ -44,44 +166,44 @@ Status LoadServerOptionsYaml(const std::string& path, ServerOptions* options) {
   }
   if (root.IsNull()) return Status::Ok();
   if (!root.IsMap()) return Status::InvalidArgument("config file " + path + " must be a mapping");
+  const std::vector<ServerOption>& table = ServerOptionTable();
   for (const auto& entry : root) {
-    std::string key = entry.first.as<std::string>();
-    std::replace(key.begin(), key.end(), '_', '-');
-    const YAML::Node& value = entry.second;
+    std::string key;
     try {
-      if (key == "listen") {
-        options->listen = value.as<std::string>();
-      } else if (key == "max-sessions") {
-        options->max_sessions = value.as<std::size_t>();
-      } else if (key == "session-ttl") {
-        options->session_ttl_s = value.as<double>();
-      } else if (key == "max-message-mb") {
-        options->max_message_mb = value.as<int>();
-      } else if (key == "threads") {
-        options->threads = value.as<int>();
-      } else if (key == "log-level") {
-        options->log_level = value.as<std::string>();
-      } else if (key == "grace-period") {
-        options->grace_period_s = value.as<double>();
-      } else if (key == "max-points") {
-        options->max_points = value.as<std::size_t>();
-      } else if (key == "engine") {
-        StatusOr<EngineKind> engine = EngineKindFromName(value.as<std::string>());
-        if (!engine.ok())
-          return Status::InvalidArgument("config file " + path + ": " + engine.status().message());
-        options->engine = *engine;
-      } else {
-        return Status::InvalidArgument(
-            "config file " + path + ": unknown key '" + key +
-            "'; known: listen, max-sessions, session-ttl, max-message-mb, threads, log-level, "
-            "grace-period, max-points, engine");
-      }
+      key = entry.first.as<std::string>();
     } catch (const YAML::Exception&) {
+      return Status::InvalidArgument("config file " + path + ": a key is not a string");
+    }
+    std::replace(key.begin(), key.end(), '_', '-');
+    const auto option = std::find_if(table.begin(), table.end(),
+                                     [&](const ServerOption& o) { return o.name == key; });
+    if (option == table.end()) {
+      std::string known;
+      for (const ServerOption& o : table) known += (known.empty() ? "" : ", ") + o.name;
+      return Status::InvalidArgument("config file " + path + ": unknown key '" + key +
+                                     "'; known: " + known);
+    }
+    if (!entry.second.IsScalar()) {
       return Status::InvalidArgument("config file " + path + ": key '" + key +
-                                     "' has a value of the wrong type");
+                                     "' must have a single value");
+    }
+    const Status set = option->set(entry.second.Scalar(), options);
+    if (!set.ok()) {
+      return Status::InvalidArgument("config file " + path + ": " + set.message());
     }
   }
   return ValidateServerOptions(*options);
+}
+
+std::string ServerOptionsMarkdown() {
+  const ServerOptions defaults;
+  std::string table = "| flag | default | meaning |\n| --- | --- | --- |\n";
+  for (const ServerOption& option : ServerOptionTable()) {
+    const std::string value = option.get(defaults);
+    table += "| `--" + option.name + " " + option.value_name + "` | " +
+             (value.empty() ? std::string() : "`" + value + "`") + " | " + option.help + " |\n";
+  }
+  return table;
 }
 
 }  // namespace vantage::server

@@ -1,8 +1,11 @@
-// vantage-server's options: flags, or a YAML file with the same keys.
+// vantage-server's options, declared once in a table (name, value, default, help, check): the
+// command line, the YAML reader and the README's table all follow from it.
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "vantage/status.h"
 #include "vantage/visibility.h"
@@ -21,11 +24,30 @@ struct ServerOptions {
   EngineKind engine = EngineKind::kFast;  // for requests that leave it unspecified
 };
 
+// One option: `--name VALUE` on the command line, `name: VALUE` (or name_with_underscores) in YAML.
+struct ServerOption {
+  std::string name;
+  std::string value_name;  // "N", "HOST:PORT", ...
+  std::string help;
+  // The option's value as text (the defaults, for the help and the README).
+  std::function<std::string(const ServerOptions&)> get;
+  // Parses and checks `text` into the options; invalid_argument naming the option.
+  std::function<Status(const std::string& text, ServerOptions*)> set;
+  // Checks the option's value in `options` (set does too).
+  std::function<Status(const ServerOptions& options)> check;
+};
+
+// Every option, in the order of the help.
+const std::vector<ServerOption>& ServerOptionTable();
+
+// Every option's check.
 Status ValidateServerOptions(const ServerOptions& options);
 
-// Reads a YAML mapping whose keys are the flag names (listen, max-sessions, session-ttl,
-// max-message-mb, threads, log-level, grace-period, max-points, engine; '_' may stand for '-')
-// over `options`. Unknown keys and bad values are invalid_argument naming the key.
+// Reads a YAML mapping of option names over `options`. Unknown keys and bad values are
+// invalid_argument naming the file and the key.
 Status LoadServerOptionsYaml(const std::string& path, ServerOptions* options);
+
+// The README's table of the options: flag, default, meaning.
+std::string ServerOptionsMarkdown();
 
 }  // namespace vantage::server

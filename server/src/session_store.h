@@ -1,8 +1,8 @@
-// Sessions: one partial model each, with its sensor and robot, behind its own lock.
+// The server's sessions: one planning session each, behind its own reader/writer lock, reached
+// through scoped accessors.
 #pragma once
 
 #include <atomic>
-#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -12,49 +12,54 @@
 #include <string>
 #include <vector>
 
-#include "vantage/partial_model.h"
-#include "vantage/robot.h"
-#include "vantage/sensor.h"
+#include "vantage/session.h"
 
 namespace vantage::server {
 
-// Everything a session is built from, validated.
-struct SessionSettings {
-  PartialModelConfig model;
-  SensorConfig sensor;
-  FreeFlyerConfig robot;
-};
-
-Status ValidateSessionSettings(const SessionSettings& settings);
-
-struct Session {
-  Session(std::string session_id, SessionSettings session_settings, PartialModel partial_model,
-          std::int64_t now_ms)
-      : id(std::move(session_id)),
-        settings(std::move(session_settings)),
-        model(std::move(partial_model)),
-        sensor(settings.sensor),
-        robot(settings.robot),
-        created_ms(now_ms),
-        last_used_ms(now_ms) {}
-
-  const std::string id;
-  const SessionSettings settings;
-  // Writers (integration) take it exclusively; readers (planning, export) share it and so see a
-  // consistent model.
-  mutable std::shared_mutex model_mutex;
-  PartialModel model;
-  const Sensor sensor;
-  const FreeFlyer robot;
-  const std::int64_t created_ms;
-  std::atomic<std::int64_t> last_used_ms;
-
-  // The best score of the session's first plan with each metric, for relative stop criteria.
-  double FirstBestScore(const std::string& metric, double current_best);
+// A value reached with a lock held for as long as the accessor lives.
+template <typename Lock, typename Value>
+class Locked {
+ public:
+  Locked(std::shared_mutex& mutex, Value* value) : lock_(mutex), value_(value) {}
+  Value* operator->() const { return value_; }
+  Value& operator*() const { return *value_; }
 
  private:
-  std::mutex first_best_mutex_;
-  std::map<std::string, double> first_best_score_;
+  Lock lock_;
+  Value* value_;
+};
+
+class Session {
+ public:
+  using ReadAccess = Locked<std::shared_lock<std::shared_mutex>, const PlanningSession>;
+  using WriteAccess = Locked<std::unique_lock<std::shared_mutex>, PlanningSession>;
+
+  Session(std::string id, PlanningSession planning, std::int64_t now_ms)
+      : id_(std::move(id)),
+        config_(planning.config()),
+        planning_(std::move(planning)),
+        created_ms_(now_ms),
+        last_used_ms_(now_ms) {}
+
+  const std::string& id() const { return id_; }
+  // Fixed at creation: read without the lock.
+  const SessionConfig& config() const { return config_; }
+  // Readers (planning, export, voxels) share the session and see a consistent model; a writer
+  // (integration) has it to itself.
+  ReadAccess Read() const { return ReadAccess(mutex_, &planning_); }
+  WriteAccess Write() { return WriteAccess(mutex_, &planning_); }
+
+  std::int64_t created_ms() const { return created_ms_; }
+  std::int64_t last_used_ms() const { return last_used_ms_.load(); }
+  void Touch(std::int64_t now_ms) { last_used_ms_ = now_ms; }
+
+ private:
+  const std::string id_;
+  const SessionConfig config_;
+  mutable std::shared_mutex mutex_;
+  PlanningSession planning_;
+  const std::int64_t created_ms_;
+  std::atomic<std::int64_t> last_used_ms_;
 };
 
 class SessionStore {
@@ -65,10 +70,10 @@ class SessionStore {
   // ttl_ms <= 0: sessions never expire.
   SessionStore(std::size_t max_sessions, std::int64_t ttl_ms, Clock clock = SystemNowMs);
 
-  // resource_exhausted when max_sessions are live; invalid_argument for bad settings or a
+  // resource_exhausted when max_sessions are live; invalid_argument for a bad config or a
   // requested id that is not 32 lower-case hex digits; already_exists for a taken one. An empty
   // requested id: a new random one.
-  StatusOr<std::shared_ptr<Session>> Create(const SessionSettings& settings,
+  StatusOr<std::shared_ptr<Session>> Create(const SessionConfig& config,
                                             const std::string& requested_id = "");
   // not_found for an unknown id; marks the session used.
   StatusOr<std::shared_ptr<Session>> Get(const std::string& id);
@@ -87,9 +92,5 @@ class SessionStore {
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Session>> sessions_;
 };
-
-// 128 random bits from the operating system, as 32 lower-case hex digits.
-std::string NewSessionId();
-bool IsSessionId(const std::string& text);
 
 }  // namespace vantage::server

@@ -1,5 +1,7 @@
 #include "work_queue.h"
 
+#include <spdlog/spdlog.h>
+
 namespace vantage::server {
 
 WorkQueue::WorkQueue(std::size_t threads) {
@@ -24,11 +26,6 @@ void WorkQueue::Submit(std::function<void()> task) {
   ready_.notify_one();
 }
 
-std::size_t WorkQueue::pending() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return tasks_.size();
-}
-
 void WorkQueue::Loop() {
   for (;;) {
     std::function<void()> task;
@@ -39,7 +36,14 @@ void WorkQueue::Loop() {
       task = std::move(tasks_.front());
       tasks_.pop_front();
     }
-    task();
+    try {
+      task();
+    } catch (const std::exception& error) {
+      // Calls guard their own handlers (call.h); this is the last line of defence for the rest.
+      spdlog::error("a worker task failed with an exception: {}", error.what());
+    } catch (...) {
+      spdlog::error("a worker task failed with an exception of unknown type");
+    }
   }
 }
 

@@ -20,13 +20,13 @@ class WorkQueue {
   WorkQueue(const WorkQueue&) = delete;
   WorkQueue& operator=(const WorkQueue&) = delete;
 
+  // Runs `task` on a worker. A task that throws is logged and dropped; the worker goes on.
   void Submit(std::function<void()> task);
-  std::size_t pending() const;
 
  private:
   void Loop();
 
-  mutable std::mutex mutex_;
+  std::mutex mutex_;
   std::condition_variable ready_;
   std::deque<std::function<void()>> tasks_;
   bool stopping_ = false;

@@ -1,5 +1,6 @@
 add_executable(vantage_client_tests reconstruction_test.cc)
-target_link_libraries(vantage_client_tests PRIVATE vantage_sim_client GTest::gtest GTest::gtest_main)
+# The test starts a server to compare both backends; the client library itself never links it.
+target_link_libraries(vantage_client_tests PRIVATE vantage_sim_client vantage::server GTest::gtest GTest::gtest_main)
 vantage_target_options(vantage_client_tests)
 gtest_discover_tests(vantage_client_tests DISCOVERY_TIMEOUT 60)
 

@@ -6,13 +6,14 @@ add_executable(vantage_core_tests
   partial_model_test.cc
   planner_test.cc
   reconstructor_test.cc
+  registration_test.cc
   sensor_robot_test.cc
   strategy_contract_test.cc
   synthesis_test.cc
   thread_pool_test.cc
   visibility_test.cc
 )
-target_link_libraries(vantage_core_tests PRIVATE vantage::core GTest::gtest GTest::gtest_main)
+target_link_libraries(vantage_core_tests PRIVATE vantage::core GTest::gmock GTest::gtest GTest::gtest_main)
 target_include_directories(vantage_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 vantage_target_options(vantage_core_tests)
 gtest_discover_tests(vantage_core_tests DISCOVERY_TIMEOUT 60)

@@ -40,7 +40,8 @@ PartialModel RandomScene(Random& random) {
   for (int s = 0; s < scans; ++s) {
     const Vec3 eye = centre + random(0.5, 1.2) *
                                   random.InBox(Vec3::Constant(-1), Vec3::Constant(1)).normalized();
-    const Scan scan = test::ScanSphere(sensor, LookAt(eye, centre), centre, radius, s % 2 == 0);
+    const test::WorldScan scan =
+        test::ScanSphere(sensor, LookAt(eye, centre), centre, radius, s % 2 == 0);
     EXPECT_TRUE(model.Integrate(scan.points, scan.origin, 2.0).ok());
   }
   // Scattered voxels of every class, including some hand-set probabilities.

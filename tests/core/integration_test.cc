@@ -39,7 +39,7 @@ TEST(DenseIntegration, MakesTheMapInsertPointCloudMakes) {
                        Vec3(0.7, 0.7, 0.1)};
   for (int i = 0; i < 4; ++i) {
     // Odd scans also clear along the misses, and a short max range cuts some rays.
-    const Scan scan =
+    const test::WorldScan scan =
         test::ScanSphere(sensor, LookAt(eyes[i], Vec3::Zero()), Vec3(0, 0, 0.02), 0.16, i % 2 == 1);
     const double max_range = i == 2 ? 0.9 : 1.6;
     IntegrationOptions parallel;

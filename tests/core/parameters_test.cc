@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "vantage/registry.h"
 
 namespace vantage {
@@ -98,15 +100,20 @@ TEST(Registry, ParameterErrorsNameTheStrategyAndKey) {
   EXPECT_THAT(status.message(), HasSubstr("synthesis method 'view_sphere': parameter 'radius'"));
 }
 
-TEST(Registry, ListsEveryStrategyOfTheIssue) {
+// The published strategies are there (others may be added: a file each, or registered by users),
+// and the lists are in name order.
+TEST(Registry, ListsEveryPublishedStrategyInNameOrder) {
   std::vector<std::string> metrics;
   for (const MetricInfo& info : RegisteredMetrics()) metrics.push_back(info.name);
-  EXPECT_THAT(metrics, ::testing::ElementsAre("average_entropy", "fig", "occlusion_aware",
-                                              "proximity_count", "rear_side_entropy", "rsv", "sig",
-                                              "unobserved_voxel", "voxel_amount_tradeoff", "vuv"));
+  EXPECT_THAT(metrics,
+              ::testing::IsSupersetOf({"average_entropy", "fig", "occlusion_aware",
+                                       "proximity_count", "rear_side_entropy", "rsv", "sig",
+                                       "unobserved_voxel", "voxel_amount_tradeoff", "vuv"}));
+  EXPECT_TRUE(std::is_sorted(metrics.begin(), metrics.end()));
   std::vector<std::string> methods;
   for (const SynthesisInfo& info : RegisteredSynthesisMethods()) methods.push_back(info.name);
-  EXPECT_THAT(methods, ::testing::ElementsAre("frontier_normals", "random", "view_sphere"));
+  EXPECT_THAT(methods, ::testing::IsSupersetOf({"frontier_normals", "random", "view_sphere"}));
+  EXPECT_TRUE(std::is_sorted(methods.begin(), methods.end()));
 }
 
 }  // namespace

@@ -195,7 +195,7 @@ TEST(WorkspaceGrid, SnapshotEqualsATreeSearchPerVoxelAfterPruning) {
   const Sensor sensor(SensorConfig{64, 48, 60, 45, 0.05, 3.0});
   for (const Vec3& eye : {Vec3(1, 0, 0.2), Vec3(-0.5, 0.8, -0.1)}) {
     const Pose pose = LookAt(eye, Vec3::Zero());
-    const Scan scan = test::ScanSphere(sensor, pose, Vec3::Zero(), 0.15);
+    const test::WorldScan scan = test::ScanSphere(sensor, pose, Vec3::Zero(), 0.15);
     ASSERT_FALSE(scan.points.empty());
     ASSERT_TRUE(model.Integrate(scan.points, scan.origin, 3.0).ok());
   }

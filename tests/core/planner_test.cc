@@ -20,7 +20,7 @@ class PlannerTest : public ::testing::Test {
         sensor_(SensorConfig{32, 24, 58, 45, 0.1, 3.0}),
         pool_(2),
         planner_(pool_) {
-    const Scan scan = test::ScanSphere(sensor_, first_view_, Vec3::Zero(), 0.15);
+    const test::WorldScan scan = test::ScanSphere(sensor_, first_view_, Vec3::Zero(), 0.15);
     EXPECT_TRUE(model_.Integrate(scan.points, scan.origin, 3.0).ok());
     request_.synthesis_params = {{"count", "24"}, {"radius", "1.0"}};
   }

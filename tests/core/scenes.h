@@ -5,7 +5,6 @@
 #include <optional>
 
 #include "vantage/partial_model.h"
-#include "vantage/reconstructor.h"
 #include "vantage/sensor.h"
 
 namespace vantage::test {
@@ -23,12 +22,18 @@ inline std::optional<double> RaySphere(const Vec3& origin, const Vec3& direction
   return std::nullopt;
 }
 
+// A scan as PartialModel::Integrate takes it: end points in the world frame, and the origin.
+struct WorldScan {
+  std::vector<Vec3> points;
+  Vec3 origin = Vec3::Zero();
+};
+
 // The exact scan of a sphere from `pose`: one point per ray that hits within the depth range.
 // With `clear_misses`, a ray without a return gives a point beyond max depth, which only clears
 // free space.
-inline Scan ScanSphere(const Sensor& sensor, const Pose& pose, const Vec3& centre, double radius,
-                       bool clear_misses = false) {
-  Scan scan;
+inline WorldScan ScanSphere(const Sensor& sensor, const Pose& pose, const Vec3& centre,
+                            double radius, bool clear_misses = false) {
+  WorldScan scan;
   scan.origin = pose.translation();
   for (const Vec3& ray : sensor.rays()) {
     const Vec3 direction = pose.linear() * ray;

@@ -31,7 +31,8 @@ std::vector<Scene> Scenes() {
   const Sensor sensor(SensorConfig{48, 36, 58, 45, 0.1, 3.0});
   PartialModel sphere = test::MakeModel(0.02, box);
   for (const Vec3& eye : {Vec3(1, 0, 0.3), Vec3(0, -1, -0.2)}) {
-    const Scan scan = test::ScanSphere(sensor, LookAt(eye, Vec3::Zero()), Vec3::Zero(), 0.15);
+    const test::WorldScan scan =
+        test::ScanSphere(sensor, LookAt(eye, Vec3::Zero()), Vec3::Zero(), 0.15);
     EXPECT_TRUE(sphere.Integrate(scan.points, scan.origin, 3.0).ok());
   }
   scenes.push_back({"sphere", std::move(sphere)});
@@ -79,8 +80,10 @@ TEST_P(EveryMetric, PlansWithEverySynthesisMethod) {
     PlanRequest request;
     request.metric = GetParam();
     request.synthesis = synthesis.name;
-    request.synthesis_params =
-        synthesis.name == "frontier_normals" ? ParamMap{} : ParamMap{{"count", "12"}};
+    // A few candidates where the method takes a count.
+    for (const ParamSpec& spec : synthesis.params) {
+      if (spec.name == "count") request.synthesis_params["count"] = "12";
+    }
     const StatusOr<PlanResult> result = planner.Plan(scenes[0].model, sensor, robot, request);
     ASSERT_TRUE(result.ok()) << synthesis.name << ": " << result.status().ToString();
     EXPECT_FALSE(result->views.empty()) << synthesis.name;

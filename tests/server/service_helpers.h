@@ -3,10 +3,22 @@
 
 #include <grpcpp/grpcpp.h>
 
-#include "conversions.h"
 #include "scenes.h"
 #include "server.h"
 #include "vantage/v1/planner.grpc.pb.h"
+#include "vantage/wire/conversions.h"
+#include "vantage/wire/session_id.h"
+
+namespace vantage::server {
+
+// The tests speak the wire's conversions as the server does.
+using wire::FromProto;
+using wire::NewSessionId;
+using wire::PointsFromBytes;
+using wire::PointsToBytes;
+using wire::ToProto;
+
+}  // namespace vantage::server
 
 namespace vantage::server::test {
 
@@ -26,7 +38,7 @@ inline v1::IntegrateScanRequest SphereScan(const std::string& session_id, const 
                                            int width = 32, int height = 24) {
   const Sensor sensor(SensorConfig{width, height, 58, 45, 0.1, 3.0});
   const Pose pose = LookAt(eye, Vec3::Zero());
-  Scan scan = vantage::test::ScanSphere(sensor, pose, Vec3::Zero(), 0.15);
+  vantage::test::WorldScan scan = vantage::test::ScanSphere(sensor, pose, Vec3::Zero(), 0.15);
   for (Vec3& point : scan.points) point = pose.inverse() * point;
   v1::IntegrateScanRequest request;
   request.set_session_id(session_id);

@@ -4,13 +4,15 @@
 
 #include <set>
 
+#include "vantage/wire/session_id.h"
+
 namespace vantage::server {
 namespace {
 
 TEST(SessionIds, Are32HexDigitsAndDistinct) {
   std::set<std::string> seen;
   for (int i = 0; i < 1000; ++i) {
-    const std::string id = NewSessionId();
+    const std::string id = wire::NewSessionId();
     ASSERT_EQ(id.size(), 32u);
     EXPECT_EQ(id.find_first_not_of("0123456789abcdef"), std::string::npos);
     seen.insert(id);
@@ -26,11 +28,11 @@ class SessionStoreTest : public ::testing::Test {
 
 TEST_F(SessionStoreTest, CreateGetDelete) {
   const auto session = store_.Create({}).value();
-  EXPECT_EQ(store_.Get(session->id).value(), session);
+  EXPECT_EQ(store_.Get(session->id()).value(), session);
   EXPECT_EQ(store_.size(), 1u);
-  EXPECT_TRUE(store_.Delete(session->id).ok());
-  EXPECT_EQ(store_.Get(session->id).status().code(), StatusCode::kNotFound);
-  EXPECT_EQ(store_.Delete(session->id).code(), StatusCode::kNotFound);
+  EXPECT_TRUE(store_.Delete(session->id()).ok());
+  EXPECT_EQ(store_.Get(session->id()).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_.Delete(session->id()).code(), StatusCode::kNotFound);
 }
 
 TEST_F(SessionStoreTest, RefusesMoreThanTheMaximum) {
@@ -42,7 +44,7 @@ TEST_F(SessionStoreTest, RefusesMoreThanTheMaximum) {
 
 TEST_F(SessionStoreTest, TakesARequestedIdOnce) {
   const std::string id(32, 'a');
-  EXPECT_EQ(store_.Create({}, id).value()->id, id);
+  EXPECT_EQ(store_.Create({}, id).value()->id(), id);
   EXPECT_EQ(store_.Create({}, id).status().code(), StatusCode::kAlreadyExists);
   for (const std::string& bad :
        std::vector<std::string>{"abc", std::string(32, 'A'), std::string(31, 'a') + "-"}) {
@@ -54,7 +56,7 @@ TEST_F(SessionStoreTest, TakesARequestedIdOnce) {
 }
 
 TEST_F(SessionStoreTest, RejectsBadSettings) {
-  SessionSettings settings;
+  SessionConfig settings;
   settings.model.resolution = -1;
   EXPECT_EQ(store_.Create(settings).status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(store_.size(), 0u);
@@ -64,13 +66,13 @@ TEST_F(SessionStoreTest, EvictsOnlyIdleSessions) {
   const auto idle = store_.Create({}).value();
   const auto busy = store_.Create({}).value();
   now_ += 400;
-  ASSERT_TRUE(store_.Get(busy->id).ok());  // touched at 1400
-  now_ += 200;                             // idle for 600, busy for 200
+  ASSERT_TRUE(store_.Get(busy->id()).ok());  // touched at 1400
+  now_ += 200;                               // idle for 600, busy for 200
   const std::vector<std::string> evicted = store_.EvictIdle();
   ASSERT_EQ(evicted.size(), 1u);
-  EXPECT_EQ(evicted[0], idle->id);
-  EXPECT_EQ(store_.Get(idle->id).status().code(), StatusCode::kNotFound);
-  EXPECT_TRUE(store_.Get(busy->id).ok());
+  EXPECT_EQ(evicted[0], idle->id());
+  EXPECT_EQ(store_.Get(idle->id()).status().code(), StatusCode::kNotFound);
+  EXPECT_TRUE(store_.Get(busy->id()).ok());
 }
 
 TEST(SessionStore, ZeroTtlNeverEvicts) {

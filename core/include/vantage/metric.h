@@ -90,6 +90,34 @@ double SumInFourChains(std::size_t n, Term&& term) {
   return (s0 + s1) + (s2 + s3);
 }
 
+// Calls fn(voxel, visibility) for the voxels [begin, end) of `trace` in ray order, visibility being
+// P_vis of the voxel: the product of (1 - p) over the voxels before it, from `begin` on.
+template <typename Fn>
+void ForEachWithVisibility(const ViewTrace& trace, const WorkspaceGrid& grid, std::uint32_t begin,
+                           std::uint32_t end, Fn&& fn) {
+  double visibility = 1.0;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const TracedVoxel& voxel = trace.voxels[i];
+    fn(voxel, visibility);
+    visibility *= 1.0 - grid.Probability(voxel.index);
+  }
+}
+
+// The visibility-weighted metrics' sum (Delmerico 2018): over rays, in order, of the sum over the
+// ray's voxels of P_vis(x) * term(x). A sum per ray, so that consecutive rays' chains overlap.
+template <typename Term>
+double VisibilityWeightedSum(const ViewTrace& trace, const WorkspaceGrid& grid, Term&& term) {
+  double sum = 0;
+  for (const TracedRay& ray : trace.rays) {
+    double ray_sum = 0;
+    ForEachWithVisibility(
+        trace, grid, ray.begin, ray.end,
+        [&](const TracedVoxel& voxel, double visibility) { ray_sum += visibility * term(voxel); });
+    sum += ray_sum;
+  }
+  return sum;
+}
+
 // H(p) = -p ln p - (1-p) ln(1-p), 0 at p = 0 and p = 1.
 double Entropy(double probability);
 

@@ -7,10 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "vantage/metric.h"
 #include "vantage/parameters.h"
 #include "vantage/partial_model.h"
 #include "vantage/robot.h"
 #include "vantage/sensor.h"
+#include "vantage/synthesis.h"
 #include "vantage/thread_pool.h"
 #include "vantage/view.h"
 #include "vantage/visibility.h"
@@ -66,6 +68,12 @@ class Planner {
   // fields (named); cancelled / deadline_exceeded when `stop` says so.
   StatusOr<PlanResult> Plan(const PartialModel& model, const Sensor& sensor, const Robot& robot,
                             const PlanRequest& request, const StopCheck& stop = {}) const;
+  // The same with strategy instances of the caller's (request.synthesis and request.metric and
+  // their parameters are not read): a metric or synthesis method that is not registered, or one
+  // set up by hand. The metric is prepared for this model first.
+  StatusOr<PlanResult> Plan(const PartialModel& model, const Sensor& sensor, const Robot& robot,
+                            const PlanRequest& request, const SynthesisMethod& synthesis,
+                            Metric& metric, const StopCheck& stop = {}) const;
 
   // Scores client-supplied views (sensor poses) with a metric, in the given order. Infeasible
   // views are scored too; `feasible` says which passed the filter.
@@ -78,6 +86,9 @@ class Planner {
                                 const std::vector<Pose>& sensor_poses, const std::string& metric,
                                 const ParamMap& metric_params, EngineKind engine,
                                 const StopCheck& stop = {}) const;
+  StatusOr<Evaluation> Evaluate(const PartialModel& model, const Sensor& sensor, const Robot& robot,
+                                const std::vector<Pose>& sensor_poses, Metric& metric,
+                                EngineKind engine, const StopCheck& stop = {}) const;
 
  private:
   ThreadPool& pool_;

@@ -23,6 +23,8 @@ class WorkspaceGrid {
   // The padded grid covers keys [origin_key, origin_key + dim - 1] on each axis.
   std::uint32_t Index(const VoxelKey& key) const;  // key must be contained
   VoxelKey KeyAt(std::uint32_t index) const;
+  // The cell's centre (from the grid alone: the model is not read).
+  Vec3 CenterAt(std::uint32_t index) const;
   bool InWorkspace(std::uint32_t index) const;
 
   float LogOdds(std::uint32_t index) const { return palette_log_odds_[palette_index_[index]]; }
@@ -44,10 +46,12 @@ class WorkspaceGrid {
   // Indices of the workspace voxels (ring excluded), in x-fastest order.
   std::vector<std::uint32_t> WorkspaceIndices() const;
 
+  // The model the snapshot was taken of; it must outlive the calls of this.
   const PartialModel& model() const { return *model_; }
 
  private:
   const PartialModel* model_;
+  double resolution_;
   VoxelKey origin_key_;
   int dims_[3];
   std::int64_t strides_[3];

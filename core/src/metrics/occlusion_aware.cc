@@ -9,18 +9,8 @@ class OcclusionAwareImpl final : public Metric {
   double Score(const ViewTrace& trace, const EvaluationContext& context,
                VoxelMarks&) const override {
     const WorkspaceGrid& grid = context.grid;
-    double sum = 0;
-    for (const TracedRay& ray : trace.rays) {
-      double visibility = 1.0;  // product of (1 - p) over the voxels before
-      double ray_sum = 0;       // a sum per ray, so that consecutive rays' chains overlap
-      for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
-        const TracedVoxel& voxel = trace.voxels[i];
-        ray_sum += visibility * grid.Entropy(voxel.index);
-        visibility *= 1.0 - grid.Probability(voxel.index);
-      }
-      sum += ray_sum;
-    }
-    return sum;
+    return VisibilityWeightedSum(
+        trace, grid, [&](const TracedVoxel& voxel) { return grid.Entropy(voxel.index); });
   }
 };
 

@@ -53,21 +53,10 @@ class ProximityCountImpl final : public Metric {
 
   double Score(const ViewTrace& trace, const EvaluationContext& context,
                VoxelMarks&) const override {
-    const WorkspaceGrid& grid = context.grid;
-    double sum = 0;
-    for (const TracedRay& ray : trace.rays) {
-      // A sum per ray, without branches, so that consecutive rays' chains overlap.
-      double visibility = 1.0;
-      double ray_sum = 0;
-      for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
-        const TracedVoxel& voxel = trace.voxels[i];
-        ray_sum += visibility * proximity_[voxel.index] *
-                   (voxel.voxel_class == VoxelClass::kUnknown ? 1.0 : 0.0);
-        visibility *= 1.0 - grid.Probability(voxel.index);
-      }
-      sum += ray_sum;
-    }
-    return sum;
+    // Without a branch on the class.
+    return VisibilityWeightedSum(trace, context.grid, [&](const TracedVoxel& voxel) {
+      return proximity_[voxel.index] * (voxel.voxel_class == VoxelClass::kUnknown ? 1.0 : 0.0);
+    });
   }
 
  private:

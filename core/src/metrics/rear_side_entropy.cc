@@ -13,17 +13,16 @@ class RearSideEntropyImpl final : public Metric {
     double sum = 0;
     for (const TracedRay& ray : trace.rays) {
       if (!ray.hit_occupied) continue;
-      double visibility = 1.0;
       double run = 0;  // restarts at every known voxel
-      for (std::uint32_t i = ray.begin; i + 1 < ray.end; ++i) {
-        const TracedVoxel& voxel = trace.voxels[i];
-        if (voxel.voxel_class == VoxelClass::kUnknown) {
-          run += visibility * grid.Entropy(voxel.index);
-        } else {
-          run = 0;
-        }
-        visibility *= 1.0 - grid.Probability(voxel.index);
-      }
+      // The voxels before the hit, which is the ray's last voxel.
+      ForEachWithVisibility(trace, grid, ray.begin, ray.end - 1,
+                            [&](const TracedVoxel& voxel, double visibility) {
+                              if (voxel.voxel_class == VoxelClass::kUnknown) {
+                                run += visibility * grid.Entropy(voxel.index);
+                              } else {
+                                run = 0;
+                              }
+                            });
       sum += run;
     }
     return sum;

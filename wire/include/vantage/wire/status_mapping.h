@@ -7,10 +7,10 @@
 
 #include "vantage/status.h"
 
-namespace vantage::server {
+namespace vantage::wire {
 
 grpc::Status ToGrpcStatus(const Status& status);
 // For clients: a call's gRPC status as a core status, its message prefixed with `what`.
 Status FromGrpcStatus(const grpc::Status& status, const std::string& what);
 
-}  // namespace vantage::server
+}  // namespace vantage::wire

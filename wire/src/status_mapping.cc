@@ -1,6 +1,6 @@
-#include "status_mapping.h"
+#include "vantage/wire/status_mapping.h"
 
-namespace vantage::server {
+namespace vantage::wire {
 
 grpc::Status ToGrpcStatus(const Status& status) {
   grpc::StatusCode code = grpc::StatusCode::UNKNOWN;
@@ -58,4 +58,4 @@ Status FromGrpcStatus(const grpc::Status& status, const std::string& what) {
   }
 }
 
-}  // namespace vantage::server
+}  // namespace vantage::wire

@@ -1,0 +1,107 @@
+// A planning session: one partial model with its sensor, robot and stop policy, and the scans
+// that feed it. The server holds one per client session; the reconstruction loop runs over one in
+// this process or behind the service alike (ReconstructionBackend).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/partial_model.h"
+#include "vantage/planner.h"
+#include "vantage/robot.h"
+#include "vantage/sensor.h"
+#include "vantage/stop_policy.h"
+
+namespace vantage {
+
+// Everything a session is made of.
+struct SessionConfig {
+  PartialModelConfig model;
+  SensorConfig sensor;
+  FreeFlyerConfig robot;
+};
+
+// OK or the first invalid_argument, naming the field ("model.resolution ...").
+Status ValidateSessionConfig(const SessionConfig& config);
+
+enum class ScanFrame {
+  kSensor,  // relative to the sensor pose (optical frame)
+  kWorld,   // already in the world frame
+};
+
+// A range scan as a sensor gives it.
+struct Scan {
+  Pose sensor_pose = Pose::Identity();  // sensor-to-world, when the points were taken
+  std::vector<Vec3> points;             // end points, in `frame`
+  ScanFrame frame = ScanFrame::kSensor;
+  // Points farther than this from the sensor only clear free space (a ray without a return may be
+  // sent as a point beyond it); <= 0: unlimited. Empty: the sensor's max depth.
+  std::optional<double> max_range;
+};
+
+// A plan, and what the stop policy makes of it.
+struct PlannedViews {
+  PlanResult plan;
+  StopSuggestion stop;
+};
+
+// Where a reconstruction's scans go and its plans come from: a session in this process, or one
+// behind the service.
+class ReconstructionBackend {
+ public:
+  virtual ~ReconstructionBackend() = default;
+  virtual StatusOr<IntegrationStats> Integrate(const Scan& scan) = 0;
+  virtual StatusOr<PlannedViews> Plan(const PlanRequest& request, const StopCriteria& criteria) = 0;
+};
+
+class PlanningSession {
+ public:
+  static StatusOr<PlanningSession> Create(const SessionConfig& config);
+
+  const SessionConfig& config() const { return config_; }
+  const PartialModel& model() const { return model_; }
+  const Sensor& sensor() const { return sensor_; }
+  const FreeFlyer& robot() const { return robot_; }
+  StopTracker& stop_tracker() const { return stop_tracker_; }
+
+  // The scan into the model; invalid input (named) leaves the model unchanged. Not to overlap any
+  // other call on the session.
+  StatusOr<IntegrationStats> Integrate(const Scan& scan, const IntegrationOptions& options = {});
+
+  // A plan with the stop policy's suggestion (the budget counts the model's scans). May run
+  // concurrently with other plans and readers.
+  StatusOr<PlannedViews> Plan(const Planner& planner, const PlanRequest& request,
+                              const StopCriteria& criteria, const StopCheck& stop = {}) const;
+
+ private:
+  PlanningSession(SessionConfig config, PartialModel model);
+
+  SessionConfig config_;
+  PartialModel model_;
+  Sensor sensor_;
+  FreeFlyer robot_;
+  mutable StopTracker stop_tracker_;
+};
+
+// A planning session in this process as a reconstruction backend.
+class LocalBackend final : public ReconstructionBackend {
+ public:
+  // Both must outlive the backend; integration runs with `options` (its pool, say).
+  LocalBackend(PlanningSession& session, const Planner& planner, IntegrationOptions options = {})
+      : session_(session), planner_(planner), options_(options) {}
+
+  StatusOr<IntegrationStats> Integrate(const Scan& scan) override {
+    return session_.Integrate(scan, options_);
+  }
+  StatusOr<PlannedViews> Plan(const PlanRequest& request, const StopCriteria& criteria) override {
+    return session_.Plan(planner_, request, criteria);
+  }
+
+ private:
+  PlanningSession& session_;
+  const Planner& planner_;
+  IntegrationOptions options_;
+};
+
+}  // namespace vantage

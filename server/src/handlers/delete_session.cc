@@ -1,0 +1,10 @@
+#include "handlers/handlers.h"
+
+namespace vantage::server::handlers {
+
+Status DeleteSession(Call& call, const v1::DeleteSessionRequest& request,
+                     v1::DeleteSessionResponse*) {
+  return call.sessions().Delete(request.session_id());
+}
+
+}  // namespace vantage::server::handlers

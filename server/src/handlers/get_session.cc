@@ -1,0 +1,19 @@
+#include "handlers/handlers.h"
+#include "vantage/wire/conversions.h"
+
+namespace vantage::server::handlers {
+
+void Describe(const Session& session, v1::Session* proto) {
+  const Session::ReadAccess planning = session.Read();
+  wire::ToProto(session.id(), session.config(), planning->model().Stats(), session.created_ms(),
+                session.last_used_ms(), proto);
+}
+
+Status GetSession(Call& call, const v1::GetSessionRequest& request, v1::Session* response) {
+  StatusOr<std::shared_ptr<Session>> session = call.sessions().Get(request.session_id());
+  if (!session.ok()) return session.status();
+  Describe(**session, response);
+  return Status::Ok();
+}
+
+}  // namespace vantage::server::handlers

@@ -1,0 +1,532 @@
+#include "vantage/wire/conversions.h"
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+
+namespace vantage::wire {
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "the point layout on the wire is little-endian; add byte swapping for this host");
+
+template <typename Info>
+void MethodToProto(const Info& info, v1::MethodInfo* proto) {
+  proto->set_name(info.name);
+  proto->set_description(info.description);
+  for (const ParamSpec& spec : info.params) {
+    v1::ParameterInfo* parameter = proto->add_parameters();
+    parameter->set_name(spec.name);
+    switch (spec.type) {
+      case ParamType::kInt:
+        parameter->set_type(v1::PARAMETER_TYPE_INT);
+        break;
+      case ParamType::kDouble:
+        parameter->set_type(v1::PARAMETER_TYPE_DOUBLE);
+        break;
+      case ParamType::kBool:
+        parameter->set_type(v1::PARAMETER_TYPE_BOOL);
+        break;
+      case ParamType::kChoice:
+        parameter->set_type(v1::PARAMETER_TYPE_CHOICE);
+        break;
+    }
+    parameter->set_default_value(spec.default_value);
+    parameter->set_min(spec.min);
+    parameter->set_max(spec.max);
+    for (const std::string& choice : spec.choices) parameter->add_choices(choice);
+    parameter->set_description(spec.description);
+  }
+}
+
+void StrategyToProto(const std::string& name, const ParamMap& params, v1::Strategy* proto) {
+  proto->set_name(name);
+  proto->mutable_params()->insert(params.begin(), params.end());
+}
+
+}  // namespace
+
+Status FromProto(const v1::Vec3& proto, const std::string& field, Vec3* value) {
+  *value = Vec3(proto.x(), proto.y(), proto.z());
+  return ValidateFinite(*value, field);
+}
+
+Status FromProto(const v1::Pose& proto, const std::string& field, Pose* pose) {
+  Vec3 position;
+  VANTAGE_RETURN_IF_ERROR(FromProto(proto.position(), field + ".position", &position));
+  const v1::Quaternion& q = proto.orientation();
+  const Eigen::Vector4d coefficients(q.w(), q.x(), q.y(), q.z());
+  if (!coefficients.allFinite()) {
+    return Status::InvalidArgument(field + ".orientation must be finite");
+  }
+  const double norm = coefficients.norm();
+  if (std::abs(norm - 1.0) > 1e-3) {
+    return Status::InvalidArgument(field + ".orientation must be a unit quaternion, its norm is " +
+                                   std::to_string(norm));
+  }
+  *pose = MakePose(position, Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()));
+  return Status::Ok();
+}
+
+Status FromProto(const v1::Box& proto, const std::string& field, Box* box) {
+  VANTAGE_RETURN_IF_ERROR(FromProto(proto.min(), field + ".min", &box->min));
+  VANTAGE_RETURN_IF_ERROR(FromProto(proto.max(), field + ".max", &box->max));
+  return ValidateBox(*box, field);
+}
+
+void ToProto(const Vec3& value, v1::Vec3* proto) {
+  proto->set_x(value.x());
+  proto->set_y(value.y());
+  proto->set_z(value.z());
+}
+
+void ToProto(const Pose& pose, v1::Pose* proto) {
+  ToProto(Vec3(pose.translation()), proto->mutable_position());
+  Eigen::Quaterniond q(pose.linear());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1.0;
+  v1::Quaternion* orientation = proto->mutable_orientation();
+  orientation->set_w(q.w());
+  orientation->set_x(q.x());
+  orientation->set_y(q.y());
+  orientation->set_z(q.z());
+}
+
+void ToProto(const Box& box, v1::Box* proto) {
+  ToProto(box.min, proto->mutable_min());
+  ToProto(box.max, proto->mutable_max());
+}
+
+Status FromProto(const v1::SessionConfig& proto, SessionConfig* config) {
+  *config = SessionConfig{};
+  const v1::ModelConfig& model = proto.model();
+  PartialModelConfig& m = config->model;
+  if (model.has_resolution()) m.resolution = model.resolution();
+  if (model.has_workspace()) {
+    VANTAGE_RETURN_IF_ERROR(FromProto(model.workspace(), "model.workspace", &m.workspace));
+  }
+  if (model.has_prob_hit()) m.prob_hit = model.prob_hit();
+  if (model.has_prob_miss()) m.prob_miss = model.prob_miss();
+  if (model.has_clamp_min()) m.clamp_min = model.clamp_min();
+  if (model.has_clamp_max()) m.clamp_max = model.clamp_max();
+  if (model.has_unknown_min()) m.band.unknown_min = model.unknown_min();
+  if (model.has_unknown_max()) m.band.unknown_max = model.unknown_max();
+
+  const v1::SensorConfig& sensor = proto.sensor();
+  SensorConfig& s = config->sensor;
+  if (sensor.has_width()) s.width = sensor.width();
+  if (sensor.has_height()) s.height = sensor.height();
+  if (sensor.has_horizontal_fov_deg()) s.horizontal_fov_deg = sensor.horizontal_fov_deg();
+  if (sensor.has_vertical_fov_deg()) s.vertical_fov_deg = sensor.vertical_fov_deg();
+  if (sensor.has_min_depth()) s.min_depth = sensor.min_depth();
+  if (sensor.has_max_depth()) s.max_depth = sensor.max_depth();
+
+  const v1::RobotConfig& robot = proto.robot();
+  FreeFlyerConfig& r = config->robot;
+  if (robot.has_position_limits()) {
+    VANTAGE_RETURN_IF_ERROR(
+        FromProto(robot.position_limits(), "robot.position_limits", &r.position_limits));
+  }
+  if (robot.has_sensor_mount()) {
+    VANTAGE_RETURN_IF_ERROR(FromProto(robot.sensor_mount(), "robot.sensor_mount", &r.sensor_mount));
+  }
+  if (robot.has_rotation_weight()) r.rotation_weight = robot.rotation_weight();
+  return ValidateSessionConfig(*config);
+}
+
+void ToProto(const SessionConfig& config, v1::SessionConfig* proto) {
+  v1::ModelConfig* model = proto->mutable_model();
+  const PartialModelConfig& m = config.model;
+  model->set_resolution(m.resolution);
+  ToProto(m.workspace, model->mutable_workspace());
+  model->set_prob_hit(m.prob_hit);
+  model->set_prob_miss(m.prob_miss);
+  model->set_clamp_min(m.clamp_min);
+  model->set_clamp_max(m.clamp_max);
+  model->set_unknown_min(m.band.unknown_min);
+  model->set_unknown_max(m.band.unknown_max);
+
+  v1::SensorConfig* sensor = proto->mutable_sensor();
+  const SensorConfig& s = config.sensor;
+  sensor->set_width(s.width);
+  sensor->set_height(s.height);
+  sensor->set_horizontal_fov_deg(s.horizontal_fov_deg);
+  sensor->set_vertical_fov_deg(s.vertical_fov_deg);
+  sensor->set_min_depth(s.min_depth);
+  sensor->set_max_depth(s.max_depth);
+
+  v1::RobotConfig* robot = proto->mutable_robot();
+  ToProto(config.robot.position_limits, robot->mutable_position_limits());
+  ToProto(config.robot.sensor_mount, robot->mutable_sensor_mount());
+  robot->set_rotation_weight(config.robot.rotation_weight);
+}
+
+Status PointsFromBytes(const std::string& bytes, const std::string& field, std::size_t max_points,
+                       std::vector<Vec3>* points) {
+  if (bytes.empty()) return Status::InvalidArgument(field + " is empty");
+  if (bytes.size() % 12 != 0) {
+    return Status::InvalidArgument(field + " holds " + std::to_string(bytes.size()) +
+                                   " bytes, not a multiple of 12 (float32 x, y, z per point)");
+  }
+  const std::size_t count = bytes.size() / 12;
+  if (count > max_points) {
+    return Status::ResourceExhausted(field + " holds " + std::to_string(count) +
+                                     " points; the limit is " + std::to_string(max_points));
+  }
+  points->resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    float xyz[3];
+    std::memcpy(xyz, bytes.data() + 12 * i, sizeof(xyz));
+    (*points)[i] = Vec3(xyz[0], xyz[1], xyz[2]);
+  }
+  return Status::Ok();
+}
+
+std::string PointsToBytes(const std::vector<Vec3>& points) {
+  std::string bytes(points.size() * 12, '\0');
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const float xyz[3] = {float(points[i].x()), float(points[i].y()), float(points[i].z())};
+    std::memcpy(bytes.data() + 12 * i, xyz, sizeof(xyz));
+  }
+  return bytes;
+}
+
+Status FromProto(const v1::IntegrateScanRequest& proto, const Pose& sensor_mount,
+                 std::size_t max_points, Scan* scan) {
+  *scan = Scan{};
+  if (proto.frame() == v1::FRAME_SENSOR) {
+    scan->frame = ScanFrame::kSensor;
+  } else if (proto.frame() == v1::FRAME_WORLD) {
+    scan->frame = ScanFrame::kWorld;
+  } else {
+    return Status::InvalidArgument("frame must be FRAME_SENSOR or FRAME_WORLD");
+  }
+  if (proto.has_sensor_pose()) {
+    VANTAGE_RETURN_IF_ERROR(FromProto(proto.sensor_pose(), "sensor_pose", &scan->sensor_pose));
+  } else if (proto.has_robot_pose()) {
+    Pose body;
+    VANTAGE_RETURN_IF_ERROR(FromProto(proto.robot_pose(), "robot_pose", &body));
+    scan->sensor_pose = body * sensor_mount;
+  } else {
+    return Status::InvalidArgument("one of sensor_pose or robot_pose is required");
+  }
+  if (proto.has_max_range()) {
+    if (std::isnan(proto.max_range())) return Status::InvalidArgument("max_range must not be NaN");
+    scan->max_range = proto.max_range();
+  }
+  return PointsFromBytes(proto.points(), "points", max_points, &scan->points);
+}
+
+void ToProto(const Scan& scan, v1::IntegrateScanRequest* proto) {
+  proto->set_points(PointsToBytes(scan.points));
+  proto->set_frame(scan.frame == ScanFrame::kSensor ? v1::FRAME_SENSOR : v1::FRAME_WORLD);
+  ToProto(scan.sensor_pose, proto->mutable_sensor_pose());
+  if (scan.max_range) proto->set_max_range(*scan.max_range);
+}
+
+void ToProto(const IntegrationStats& stats, v1::IntegrateScanResponse* proto) {
+  proto->set_points(stats.points);
+  proto->set_points_beyond_range(stats.points_beyond_range);
+}
+
+void FromProto(const v1::IntegrateScanResponse& proto, IntegrationStats* stats) {
+  *stats = IntegrationStats{};
+  stats->points = proto.points();
+  stats->points_beyond_range = proto.points_beyond_range();
+}
+
+void ToProto(const std::string& session_id, const SessionConfig& config, const ModelStats& stats,
+             std::int64_t created_unix_ms, std::int64_t last_used_unix_ms, v1::Session* proto) {
+  proto->set_session_id(session_id);
+  ToProto(config, proto->mutable_config());
+  ToProto(stats, proto->mutable_stats());
+  proto->set_created_unix_ms(created_unix_ms);
+  proto->set_last_used_unix_ms(last_used_unix_ms);
+}
+
+void ToProto(const ModelStats& stats, v1::ModelStats* proto) {
+  proto->set_occupied(stats.occupied);
+  proto->set_free(stats.free);
+  proto->set_unknown(stats.unknown);
+  proto->set_visible_unknown(stats.visible_unknown);
+  proto->set_frontier_unknown(stats.frontier_unknown);
+  proto->set_workspace_voxels(stats.workspace_voxels);
+  proto->set_tree_nodes(stats.tree_nodes);
+  proto->set_memory_bytes(stats.memory_bytes);
+  proto->set_scans(stats.scans);
+}
+
+void FromProto(const v1::ModelStats& proto, ModelStats* stats) {
+  *stats = ModelStats{};
+  stats->occupied = proto.occupied();
+  stats->free = proto.free();
+  stats->unknown = proto.unknown();
+  stats->visible_unknown = proto.visible_unknown();
+  stats->frontier_unknown = proto.frontier_unknown();
+  stats->workspace_voxels = proto.workspace_voxels();
+  stats->tree_nodes = proto.tree_nodes();
+  stats->memory_bytes = proto.memory_bytes();
+  stats->scans = proto.scans();
+}
+
+StatusOr<EngineKind> FromProto(v1::Engine engine, EngineKind default_engine) {
+  switch (engine) {
+    case v1::ENGINE_UNSPECIFIED:
+      return default_engine;
+    case v1::ENGINE_REFERENCE:
+      return EngineKind::kReference;
+    case v1::ENGINE_FAST:
+      return EngineKind::kFast;
+    default:
+      return Status::InvalidArgument("engine " + std::to_string(int(engine)) + " is not known");
+  }
+}
+
+v1::Engine ToProto(EngineKind engine) {
+  return engine == EngineKind::kFast ? v1::ENGINE_FAST : v1::ENGINE_REFERENCE;
+}
+
+StatusOr<ModelFormat> FromProto(v1::ModelFormat format) {
+  switch (format) {
+    case v1::MODEL_FORMAT_UNSPECIFIED:
+    case v1::MODEL_FORMAT_BT:
+      return ModelFormat::kBinary;
+    case v1::MODEL_FORMAT_OT:
+      return ModelFormat::kFull;
+    default:
+      return Status::InvalidArgument("format " + std::to_string(int(format)) + " is not known");
+  }
+}
+
+Status FromProto(const v1::PlanViewsRequest& proto, EngineKind default_engine, PlanRequest* request,
+                 StopCriteria* criteria) {
+  *request = PlanRequest{};
+  if (!proto.synthesis().name().empty()) request->synthesis = proto.synthesis().name();
+  request->synthesis_params =
+      ParamMap(proto.synthesis().params().begin(), proto.synthesis().params().end());
+  if (!proto.metric().name().empty()) request->metric = proto.metric().name();
+  request->metric_params = ParamMap(proto.metric().params().begin(), proto.metric().params().end());
+  if (proto.has_top_k()) request->top_k = proto.top_k();
+  StatusOr<EngineKind> engine = FromProto(proto.engine(), default_engine);
+  if (!engine.ok()) return engine.status();
+  request->engine = *engine;
+  if (proto.has_current_robot_pose()) {
+    Pose body;
+    VANTAGE_RETURN_IF_ERROR(FromProto(proto.current_robot_pose(), "current_robot_pose", &body));
+    request->current_state = FreeFlyer::StateOfBodyPose(body);
+  }
+  request->motion_cost_weight = proto.motion_cost_weight();
+  request->min_overlap = proto.min_overlap();
+  *criteria = StopCriteria{};
+  const v1::StopCriteria& stop = proto.stop_criteria();
+  criteria->max_scans = stop.max_scans();
+  criteria->min_information = stop.min_information();
+  criteria->min_relative_information = stop.min_relative_information();
+  return ValidateStopCriteria(*criteria);
+}
+
+void ToProto(const PlanRequest& request, const StopCriteria& criteria,
+             v1::PlanViewsRequest* proto) {
+  StrategyToProto(request.synthesis, request.synthesis_params, proto->mutable_synthesis());
+  StrategyToProto(request.metric, request.metric_params, proto->mutable_metric());
+  proto->set_top_k(request.top_k);
+  proto->set_engine(ToProto(request.engine));
+  if (request.current_state && request.current_state->size() == 7) {
+    ToProto(FreeFlyer::BodyPose(*request.current_state), proto->mutable_current_robot_pose());
+  }
+  proto->set_motion_cost_weight(request.motion_cost_weight);
+  proto->set_min_overlap(request.min_overlap);
+  v1::StopCriteria* stop = proto->mutable_stop_criteria();
+  stop->set_max_scans(std::uint32_t(criteria.max_scans));
+  stop->set_min_information(criteria.min_information);
+  stop->set_min_relative_information(criteria.min_relative_information);
+}
+
+void ToProto(const PlannedViews& planned, v1::PlanViewsResponse* proto) {
+  const PlanResult& plan = planned.plan;
+  for (const ScoredView& view : plan.views) ToProto(view, true, proto->add_views());
+  proto->set_candidates(plan.candidates);
+  proto->set_feasible(plan.feasible);
+  proto->set_voxel_visits(plan.voxel_visits);
+  ToProto(plan.timings, proto->mutable_timings());
+  v1::StopSuggestion* stop = proto->mutable_stop();
+  stop->set_stop(planned.stop.stop());
+  stop->set_reason(ToProto(planned.stop.reason));
+  stop->set_detail(planned.stop.detail);
+}
+
+Status FromProto(const v1::PlanViewsResponse& proto, PlannedViews* planned) {
+  *planned = PlannedViews{};
+  PlanResult& plan = planned->plan;
+  for (int i = 0; i < proto.views_size(); ++i) {
+    VANTAGE_RETURN_IF_ERROR(
+        FromProto(proto.views(i), "views[" + std::to_string(i) + "]", &plan.views.emplace_back()));
+  }
+  plan.candidates = proto.candidates();
+  plan.feasible = proto.feasible();
+  plan.voxel_visits = proto.voxel_visits();
+  FromProto(proto.timings(), &plan.timings);
+  planned->stop.reason = FromProto(proto.stop().reason());
+  planned->stop.detail = proto.stop().detail();
+  return Status::Ok();
+}
+
+void ToProto(const ScoredView& view, bool feasible, v1::ScoredView* proto) {
+  ToProto(view.view.sensor_pose, proto->mutable_sensor_pose());
+  if (view.view.state.size() == 7) {
+    ToProto(FreeFlyer::BodyPose(view.view.state), proto->mutable_robot_pose());
+  }
+  proto->set_score(view.score);
+  proto->set_utility(view.utility);
+  proto->set_motion_cost(view.motion_cost);
+  proto->set_overlap_rejected(view.overlap_rejected);
+  proto->set_candidate_index(view.candidate_index);
+  proto->set_feasible(feasible);
+  v1::ViewStats* stats = proto->mutable_stats();
+  stats->set_occupied(view.stats.occupied);
+  stats->set_free(view.stats.free);
+  stats->set_unknown(view.stats.unknown);
+  stats->set_rays(view.stats.rays);
+  stats->set_rays_hit_occupied(view.stats.rays_hit_occupied);
+  stats->set_voxel_visits(view.stats.voxel_visits);
+}
+
+Status FromProto(const v1::ScoredView& proto, const std::string& field, ScoredView* view) {
+  *view = ScoredView{};
+  VANTAGE_RETURN_IF_ERROR(
+      FromProto(proto.sensor_pose(), field + ".sensor_pose", &view->view.sensor_pose));
+  if (proto.has_robot_pose()) {
+    Pose body;
+    VANTAGE_RETURN_IF_ERROR(FromProto(proto.robot_pose(), field + ".robot_pose", &body));
+    view->view.state = FreeFlyer::StateOfBodyPose(body);
+  }
+  view->score = proto.score();
+  view->utility = proto.utility();
+  view->motion_cost = proto.motion_cost();
+  view->overlap_rejected = proto.overlap_rejected();
+  view->candidate_index = proto.candidate_index();
+  const v1::ViewStats& stats = proto.stats();
+  view->stats.occupied = stats.occupied();
+  view->stats.free = stats.free();
+  view->stats.unknown = stats.unknown();
+  view->stats.rays = stats.rays();
+  view->stats.rays_hit_occupied = stats.rays_hit_occupied();
+  view->stats.voxel_visits = stats.voxel_visits();
+  return Status::Ok();
+}
+
+void ToProto(const PlanTimings& timings, v1::PlanTimings* proto) {
+  proto->set_snapshot_ms(timings.snapshot_ms);
+  proto->set_synthesis_ms(timings.synthesis_ms);
+  proto->set_evaluation_ms(timings.evaluation_ms);
+  proto->set_total_ms(timings.total_ms);
+}
+
+void FromProto(const v1::PlanTimings& proto, PlanTimings* timings) {
+  timings->snapshot_ms = proto.snapshot_ms();
+  timings->synthesis_ms = proto.synthesis_ms();
+  timings->evaluation_ms = proto.evaluation_ms();
+  timings->total_ms = proto.total_ms();
+}
+
+void ToProto(const MetricInfo& info, v1::MethodInfo* proto) { MethodToProto(info, proto); }
+void ToProto(const SynthesisInfo& info, v1::MethodInfo* proto) { MethodToProto(info, proto); }
+
+Status FromProto(const v1::GetVoxelsRequest& proto, VoxelQuery* query) {
+  *query = VoxelQuery{};
+  for (const int value : proto.classes()) {
+    switch (value) {
+      case v1::VOXEL_CLASS_FREE:
+        query->classes.push_back(VoxelFilter::kFree);
+        break;
+      case v1::VOXEL_CLASS_UNKNOWN:
+        query->classes.push_back(VoxelFilter::kUnknown);
+        break;
+      case v1::VOXEL_CLASS_OCCUPIED:
+        query->classes.push_back(VoxelFilter::kOccupied);
+        break;
+      case v1::VOXEL_CLASS_VISIBLE_UNKNOWN:
+        query->classes.push_back(VoxelFilter::kVisibleUnknown);
+        break;
+      case v1::VOXEL_CLASS_FRONTIER_UNKNOWN:
+        query->classes.push_back(VoxelFilter::kFrontierUnknown);
+        break;
+      default:
+        return Status::InvalidArgument("classes: " + std::to_string(value) +
+                                       " is not a voxel class");
+    }
+  }
+  if (proto.has_box()) {
+    Box box;
+    VANTAGE_RETURN_IF_ERROR(FromProto(proto.box(), "box", &box));
+    query->box = box;
+  }
+  return ValidateVoxelQuery(*query);
+}
+
+v1::VoxelClass ToProto(VoxelClass voxel_class) {
+  switch (voxel_class) {
+    case VoxelClass::kFree:
+      return v1::VOXEL_CLASS_FREE;
+    case VoxelClass::kUnknown:
+      return v1::VOXEL_CLASS_UNKNOWN;
+    case VoxelClass::kOccupied:
+      return v1::VOXEL_CLASS_OCCUPIED;
+  }
+  return v1::VOXEL_CLASS_UNSPECIFIED;
+}
+
+StatusOr<VoxelClass> FromProto(v1::VoxelClass voxel_class) {
+  switch (voxel_class) {
+    case v1::VOXEL_CLASS_FREE:
+      return VoxelClass::kFree;
+    case v1::VOXEL_CLASS_UNKNOWN:
+      return VoxelClass::kUnknown;
+    case v1::VOXEL_CLASS_OCCUPIED:
+      return VoxelClass::kOccupied;
+    default:
+      return Status::InvalidArgument("voxel class " + std::to_string(int(voxel_class)) +
+                                     " is not a class a voxel has");
+  }
+}
+
+void ToProto(const std::vector<VoxelRecord>& voxels, double resolution, v1::VoxelBatch* proto) {
+  proto->set_resolution(resolution);
+  std::vector<Vec3> centres;
+  centres.reserve(voxels.size());
+  for (const VoxelRecord& voxel : voxels) {
+    centres.push_back(voxel.centre);
+    proto->add_probabilities(voxel.probability);
+    proto->add_classes(ToProto(voxel.voxel_class));
+  }
+  proto->mutable_centers()->append(PointsToBytes(centres));
+}
+
+v1::StopReason ToProto(StopReason reason) {
+  switch (reason) {
+    case StopReason::kNone:
+      return v1::STOP_REASON_NONE;
+    case StopReason::kMaxScans:
+      return v1::STOP_REASON_MAX_SCANS;
+    case StopReason::kLowInformation:
+      return v1::STOP_REASON_LOW_INFORMATION;
+    case StopReason::kNoFeasibleCandidate:
+      return v1::STOP_REASON_NO_FEASIBLE_CANDIDATE;
+  }
+  return v1::STOP_REASON_UNSPECIFIED;
+}
+
+StopReason FromProto(v1::StopReason reason) {
+  switch (reason) {
+    case v1::STOP_REASON_MAX_SCANS:
+      return StopReason::kMaxScans;
+    case v1::STOP_REASON_LOW_INFORMATION:
+      return StopReason::kLowInformation;
+    case v1::STOP_REASON_NO_FEASIBLE_CANDIDATE:
+      return StopReason::kNoFeasibleCandidate;
+    default:
+      return StopReason::kNone;
+  }
+}
+
+}  // namespace vantage::wire
