@@ -18,6 +18,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(VantageCompilerOptions)
 
 find_package(Threads REQUIRED)
@@ -55,7 +56,8 @@ if(VANTAGE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-if(VANTAGE_BUILD_BENCH)
+# The bench measures the server too (its streams).
+if(VANTAGE_BUILD_BENCH AND VANTAGE_BUILD_SERVER)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()

@@ -1,5 +1,5 @@
 add_executable(vantage-bench vantage_bench.cc)
-target_link_libraries(vantage-bench PRIVATE vantage::core vantage::sim benchmark::benchmark)
+target_link_libraries(vantage-bench PRIVATE vantage::core vantage::sim vantage::server benchmark::benchmark)
 vantage_target_options(vantage-bench)
 
 # A smoke run on a small scene: the fast paths must give the plain paths' results. Speed is

@@ -8,6 +8,7 @@
 // --quick shrinks everything (the ctest smoke run checks the equalities, not the speed);
 // --metrics=a,b keeps those metrics; VANTAGE_BENCH_PHASES=1 prints each plan's phase timings.
 #include <benchmark/benchmark.h>
+#include <grpcpp/grpcpp.h>
 #include <malloc.h>
 
 #include <atomic>
@@ -20,12 +21,14 @@
 #include <string>
 #include <vector>
 
+#include "server.h"
 #include "vantage/planner.h"
 #include "vantage/registry.h"
 #include "vantage/sim/objects.h"
 #include "vantage/sim/range_simulator.h"
 #include "vantage/synthesis.h"
 #include "vantage/visibility.h"
+#include "vantage/wire/conversions.h"
 
 // Heap accounting for the peak-memory figures: every operator new/delete of the process.
 namespace {
@@ -124,6 +127,64 @@ bool SameLeaves(const PartialModel& a, const PartialModel& b) {
   return same;
 }
 
+struct VoxelStreamFigures {
+  int edge = 0;
+  unsigned long long voxels = 0, batches = 0, bytes = 0;
+  long long peak_heap = 0, snapshot_heap = 0;
+};
+
+VoxelStreamFigures MeasureVoxelStream(const sim::RangeSimulator& simulator, int edge) {
+  namespace v1 = ::vantage::v1;
+  VoxelStreamFigures figures;
+  figures.edge = edge;
+  server::ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.threads = 2;
+  auto server = server::VantageServer::Start(options).value();
+  auto stub = v1::ViewPlanner::NewStub(server->InProcessChannel());
+  SessionConfig config;
+  config.model.resolution = 0.01;
+  const double half = 0.5 * (edge - 1) * config.model.resolution;
+  config.model.workspace = Box{Vec3::Constant(-half), Vec3::Constant(half)};
+  config.sensor = SensorConfig{160, 120, 58, 45, 0.1, 3.0};
+  v1::CreateSessionRequest create;
+  wire::ToProto(config, create.mutable_config());
+  v1::Session session;
+  {
+    grpc::ClientContext context;
+    if (!stub->CreateSession(&context, create, &session).ok()) return figures;
+  }
+  const Pose pose = LookAt(Vec3(1.5, 0, 0.3), Vec3::Zero());
+  Scan scan;
+  scan.sensor_pose = pose;
+  scan.points = simulator.Scan(Sensor(config.sensor), pose).points;
+  v1::IntegrateScanRequest integrate;
+  wire::ToProto(scan, &integrate);
+  integrate.set_session_id(session.session_id());
+  {
+    grpc::ClientContext context;
+    v1::IntegrateScanResponse response;
+    if (!stub->IntegrateScan(&context, integrate, &response).ok()) return figures;
+  }
+  const PartialModel model = PartialModel::Create(config.model).value();
+  figures.snapshot_heap = PeakHeap([&] { const WorkspaceGrid grid(model); });
+  v1::GetVoxelsRequest request;
+  request.set_session_id(session.session_id());
+  request.add_classes(v1::VOXEL_CLASS_UNKNOWN);
+  figures.peak_heap = PeakHeap([&] {
+    grpc::ClientContext context;
+    auto reader = stub->GetVoxels(&context, request);
+    v1::VoxelBatch batch;
+    while (reader->Read(&batch)) {
+      ++figures.batches;
+      figures.voxels += std::uint64_t(batch.classes_size());
+      figures.bytes += batch.ByteSizeLong();
+    }
+    (void)reader->Finish();
+  });
+  return figures;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -141,6 +202,8 @@ int main(int argc, char** argv) {
   }
   int bench_argc = int(args.size());
   benchmark::Initialize(&bench_argc, args.data());
+  std::printf("ray walk: %s (VANTAGE_RAY_WALK=scalar forces the portable one)\n",
+              RayWalkName(DefaultRayWalk()));
 
   StatusOr<sim::Mesh> mesh = sim::LoadObject(quick ? "torus" : "bunny", 0.4);
   if (!mesh.ok()) {
@@ -307,6 +370,11 @@ int main(int argc, char** argv) {
   Recorder recorder;
   benchmark::RunSpecifiedBenchmarks(&recorder);
 
+  // 4. A GetVoxels stream of every unknown voxel of a full 256^3 workspace (64^3 with --quick)
+  // through the server: its batches are made as the client takes them, so the heap holds the
+  // snapshot and a batch, not the answer.
+  const VoxelStreamFigures voxels = MeasureVoxelStream(simulator, quick ? 64 : 256);
+
   std::printf("\n%s, one thread, ns per voxel visit:\n", stage_scene.name.c_str());
   for (const auto& [name, count] : stage_visits) {
     std::printf("  %-34s %8.2f ns  (%.3g visits)\n", name.c_str(), recorder.ms[name] * 1e6 / count,
@@ -341,9 +409,16 @@ int main(int argc, char** argv) {
       plain_ms, dense_ms, plain_ms / dense_ms, double(plain_heap) / 1e6, double(dense_heap) / 1e6,
       maps_identical ? "yes" : "no");
   std::printf(
+      "getvoxels %d^3 workspace: %llu voxels in %llu batches, %.1f MB streamed, peak heap growth "
+      "%.1f MB (the snapshot alone %.1f MB)\n",
+      voxels.edge, voxels.voxels, voxels.batches, double(voxels.bytes) / 1e6,
+      double(voxels.peak_heap) / 1e6, double(voxels.snapshot_heap) / 1e6);
+  std::printf(
       "{\"plan_speedup_min\": %.2f, \"integrate_speedup\": %.2f, \"scores_identical\": %s, "
-      "\"maps_identical\": %s, \"threads\": %zu}\n",
+      "\"maps_identical\": %s, \"threads\": %zu, \"ray_walk\": \"%s\", "
+      "\"getvoxels_peak_heap_mb\": %.1f, \"getvoxels_streamed_mb\": %.1f}\n",
       plan_speedup_min, plain_ms / dense_ms, scores_identical ? "true" : "false",
-      maps_identical ? "true" : "false", pool.slots());
+      maps_identical ? "true" : "false", pool.slots(), RayWalkName(DefaultRayWalk()),
+      double(voxels.peak_heap) / 1e6, double(voxels.bytes) / 1e6);
   return scores_identical && maps_identical ? 0 : 1;
 }

@@ -24,12 +24,14 @@ add_library(vantage_core
 )
 add_library(vantage::core ALIAS vantage_core)
 target_include_directories(vantage_core
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${strategy_list_dir})
+# The public headers need Eigen only; OctoMap and dynamicEDT3D stay inside.
 target_link_libraries(vantage_core
-  PUBLIC Eigen3::Eigen octomap octomath Threads::Threads
-  PRIVATE dynamicedt3d)
-set_target_properties(vantage_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE octomap octomath dynamicedt3d)
+set_target_properties(vantage_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 # The AVX-512 walk exists for x86-64 only; robot computers are often ARM boards, where the scalar
 # walk runs alone. VANTAGE_AVX512_WALK=OFF leaves it out on x86-64 too (the portable build's test).
 if(VANTAGE_AVX512_WALK AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
@@ -42,3 +44,20 @@ vantage_target_options(vantage_core)
 # The fast engine and dense integration replicate OctoMap's ray arithmetic rounding for rounding;
 # a fused multiply-add would round differently.
 target_compile_options(vantage_core PRIVATE -ffp-contract=off)
+
+# An installable library: find_package(vantage) and vantage::core for other projects.
+include(CMakePackageConfigHelpers)
+install(TARGETS vantage_core EXPORT vantageTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/vantage DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT vantageTargets NAMESPACE vantage::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/vantageConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/vantageConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vantageConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vantageConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/vantageConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)

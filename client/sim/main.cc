@@ -5,6 +5,7 @@
 
 #include "compare.h"
 #include "reconstruction.h"
+#include "vantage/ray_walk.h"
 #include "vantage/registry.h"
 #include "vantage/sim/objects.h"
 
@@ -180,7 +181,9 @@ int main(int argc, char** argv) {
   std::cout << "vantage-sim: " << config.object << " (" << mesh->triangles.size() << " triangles, "
             << config.size << " m), " << config.synthesis << " + " << config.metric << ", up to "
             << config.max_views << " views, "
-            << (in_process ? std::string("in process") : "server " + server) << "\n";
+            << (in_process ? std::string("in process, ray walk ") + RayWalkName(DefaultRayWalk())
+                           : "server " + server)
+            << "\n";
   StatusOr<SimResult> result =
       RunReconstruction(config, *mesh, *backend, [](const StepRecord& step, const SimConfig& c) {
         std::cout << ProgressLine(step, c) << "\n" << std::flush;

@@ -36,20 +36,6 @@ bool ParseWhole(const std::string& text, T* value) {
 
 }  // namespace
 
-const char* ParamTypeName(ParamType type) {
-  switch (type) {
-    case ParamType::kInt:
-      return "int";
-    case ParamType::kDouble:
-      return "double";
-    case ParamType::kBool:
-      return "bool";
-    case ParamType::kChoice:
-      return "choice";
-  }
-  return "invalid";
-}
-
 ParamSpec ParamSpec::Int(std::string name, std::int64_t default_value, std::int64_t min,
                          std::int64_t max, std::string description) {
   return {std::move(name),       ParamType::kInt, std::to_string(default_value),

@@ -48,11 +48,15 @@ int main(int argc, char** argv) {
   std::string config_path;
   std::string probe;
   bool options_markdown = false;
-  app.add_option("--config", config_path, "YAML file with the same keys as the flags");
-  app.add_option("--probe", probe,
-                 "check the health of the server at HOST:PORT and exit (0: SERVING)");
-  app.add_flag("--options-markdown", options_markdown,
-               "print the table of options (the README's) and exit");
+  const auto help = [](const std::string& name) {
+    for (const vantage::server::CommandLineFlag& flag : vantage::server::CommandLineOnlyFlags()) {
+      if (flag.name == name) return flag.help;
+    }
+    return std::string();
+  };
+  app.add_option("--config", config_path, help("config"))->type_name("FILE");
+  app.add_option("--probe", probe, help("probe"))->type_name("HOST:PORT");
+  app.add_flag("--options-markdown", options_markdown, help("options-markdown"));
   // The options' flags come from their table; values stay text until they are read over the file.
   const ServerOptions defaults;
   const std::vector<ServerOption>& table = vantage::server::ServerOptionTable();

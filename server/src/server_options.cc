@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 namespace vantage::server {
 namespace {
@@ -32,7 +33,13 @@ ServerOption Number(std::string name, std::string value_name, std::string help,
   option.name = name;
   option.value_name = std::move(value_name);
   option.help = std::move(help);
-  option.get = [field](const ServerOptions& options) { return Text(double(options.*field)); };
+  option.get = [field](const ServerOptions& options) {
+    if constexpr (std::is_integral_v<T>) {
+      return std::to_string(options.*field);
+    } else {
+      return Text(options.*field);
+    }
+  };
   option.check = [name, field, min, max, range_text](const ServerOptions& options) {
     const T value = options.*field;
     if (!(value >= min && value <= max)) {  // NaN fails too
@@ -195,6 +202,19 @@ Status LoadServerOptionsYaml(const std::string& path, ServerOptions* options) {
   return ValidateServerOptions(*options);
 }
 
+const std::vector<CommandLineFlag>& CommandLineOnlyFlags() {
+  static const std::vector<CommandLineFlag> flags = {
+      {"config", "FILE",
+       "a YAML mapping with the same keys (`max-sessions: 8` or `max_sessions: 8`); flags given "
+       "on the command line win"},
+      {"probe", "HOST:PORT",
+       "asks the server there for its gRPC health and exits 0 only for SERVING (the container's "
+       "health check)"},
+      {"options-markdown", "", "prints this table and exits"},
+  };
+  return flags;
+}
+
 std::string ServerOptionsMarkdown() {
   const ServerOptions defaults;
   std::string table = "| flag | default | meaning |\n| --- | --- | --- |\n";
@@ -202,6 +222,10 @@ std::string ServerOptionsMarkdown() {
     const std::string value = option.get(defaults);
     table += "| `--" + option.name + " " + option.value_name + "` | " +
              (value.empty() ? std::string() : "`" + value + "`") + " | " + option.help + " |\n";
+  }
+  for (const CommandLineFlag& flag : CommandLineOnlyFlags()) {
+    table += "| `--" + flag.name + (flag.value_name.empty() ? "" : " " + flag.value_name) +
+             "` | | " + flag.help + " |\n";
   }
   return table;
 }

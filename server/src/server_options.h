@@ -47,7 +47,15 @@ Status ValidateServerOptions(const ServerOptions& options);
 // invalid_argument naming the file and the key.
 Status LoadServerOptionsYaml(const std::string& path, ServerOptions* options);
 
-// The README's table of the options: flag, default, meaning.
+// The flags that are not options of a running server (the command line's own).
+struct CommandLineFlag {
+  std::string name;
+  std::string value_name;  // empty: a switch
+  std::string help;
+};
+const std::vector<CommandLineFlag>& CommandLineOnlyFlags();
+
+// The README's table of the options and flags: flag, default, meaning.
 std::string ServerOptionsMarkdown();
 
 }  // namespace vantage::server

@@ -13,12 +13,25 @@ add_executable(vantage_core_tests
   thread_pool_test.cc
   visibility_test.cc
 )
-target_link_libraries(vantage_core_tests PRIVATE vantage::core GTest::gmock GTest::gtest GTest::gtest_main)
+target_link_libraries(vantage_core_tests PRIVATE vantage::core octomap octomath GTest::gmock GTest::gtest GTest::gtest_main)
 target_include_directories(vantage_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 vantage_target_options(vantage_core_tests)
 gtest_discover_tests(vantage_core_tests DISCOVERY_TIMEOUT 60)
 
 # core/ must know nothing of gRPC or protobuf.
 add_test(NAME core_has_no_grpc_includes
-  COMMAND ${CMAKE_COMMAND} -DCORE_DIR=${PROJECT_SOURCE_DIR}/core
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_core_includes.cmake)
+  COMMAND ${CMAKE_COMMAND} -DMODE=core -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/core
+          -P ${PROJECT_SOURCE_DIR}/tests/check_layering.cmake)
+# Clients and the wire library never reach into the server.
+foreach(layer IN ITEMS client wire)
+  add_test(NAME ${layer}_does_not_reach_into_the_server
+    COMMAND ${CMAKE_COMMAND} -DMODE=${layer} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/${layer}
+            -DSERVER_DIR=${PROJECT_SOURCE_DIR}/server -P ${PROJECT_SOURCE_DIR}/tests/check_layering.cmake)
+endforeach()
+
+# The walk-sensitive tests once more on the portable scalar walk, so that on an AVX-512 machine both
+# walks run against the reference engine and OctoMap's insertPointCloud.
+add_test(NAME engine_and_integration_tests_on_the_scalar_walk
+  COMMAND vantage_core_tests --gtest_filter=EngineEquivalence.*:DenseIntegration.*:RayWalks.*:Planner*)
+set_tests_properties(engine_and_integration_tests_on_the_scalar_walk PROPERTIES
+  ENVIRONMENT VANTAGE_RAY_WALK=scalar)

@@ -14,7 +14,6 @@ namespace vantage {
 using ParamMap = std::map<std::string, std::string>;
 
 enum class ParamType { kInt, kDouble, kBool, kChoice };
-const char* ParamTypeName(ParamType type);
 
 struct ParamSpec {
   std::string name;

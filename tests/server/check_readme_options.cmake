@@ -1,0 +1,20 @@
+# The README's table of server options is the one vantage-server prints from its option table
+# (between the markers <!-- server-options --> and <!-- /server-options -->).
+execute_process(COMMAND ${SERVER} --options-markdown OUTPUT_VARIABLE generated RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "vantage-server --options-markdown failed")
+endif()
+file(READ ${README} readme)
+string(FIND "${readme}" "<!-- server-options -->\n" begin)
+string(FIND "${readme}" "<!-- /server-options -->" end)
+if(begin EQUAL -1 OR end EQUAL -1)
+  message(FATAL_ERROR "README.md lacks the <!-- server-options --> markers")
+endif()
+math(EXPR begin "${begin} + 24")
+math(EXPR length "${end} - ${begin}")
+string(SUBSTRING "${readme}" ${begin} ${length} documented)
+if(NOT documented STREQUAL generated)
+  message(FATAL_ERROR "README.md's option table is stale; replace it with the output of "
+                      "vantage-server --options-markdown:\n${generated}")
+endif()
+message(STATUS "README.md's option table matches the server's")
