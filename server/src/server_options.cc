@@ -63,6 +63,26 @@ ServerOption Number(std::string name, std::string value_name, std::string help,
   return option;
 }
 
+// A text option, checked as a whole.
+ServerOption TextOption(std::string name, std::string value_name, std::string help,
+                        std::string ServerOptions::*field,
+                        std::function<Status(const ServerOptions&)> check) {
+  ServerOption option;
+  option.name = std::move(name);
+  option.value_name = std::move(value_name);
+  option.help = std::move(help);
+  option.get = [field](const ServerOptions& options) { return options.*field; };
+  option.set = [field, check](const std::string& text, ServerOptions* options) {
+    ServerOptions trial = *options;
+    trial.*field = text;
+    VANTAGE_RETURN_IF_ERROR(check(trial));
+    *options = trial;
+    return Status::Ok();
+  };
+  option.check = std::move(check);
+  return option;
+}
+
 ServerOption Choice(std::string name, std::string value_name, std::string help,
                     std::function<std::string(const ServerOptions&)> get,
                     std::function<Status(const std::string&, ServerOptions*)> set,
@@ -94,19 +114,11 @@ Status CheckLogLevel(const ServerOptions& options) {
 std::vector<ServerOption> MakeTable() {
   constexpr double kInf = 1e300;
   std::vector<ServerOption> table;
-  table.push_back(Choice(
+  table.push_back(TextOption(
       "listen", "HOST:PORT",
       "where to listen; port 0 picks a free port (the first line on stdout, `vantage-server "
       "listening on HOST:PORT`, names it)",
-      [](const ServerOptions& o) { return o.listen; },
-      [](const std::string& text, ServerOptions* o) {
-        ServerOptions trial = *o;
-        trial.listen = text;
-        VANTAGE_RETURN_IF_ERROR(CheckListen(trial));
-        *o = trial;
-        return Status::Ok();
-      },
-      CheckListen));
+      &ServerOptions::listen, CheckListen));
   table.push_back(Number<std::size_t>(
       "max-sessions", "N", "live sessions at most; more is `RESOURCE_EXHAUSTED`",
       &ServerOptions::max_sessions, 1, 1'000'000, "in [1, 1000000]"));
@@ -136,17 +148,8 @@ std::vector<ServerOption> MakeTable() {
       "grace-period", "S",
       "on SIGTERM/SIGINT, health turns NOT_SERVING and in-flight calls get S seconds",
       &ServerOptions::grace_period_s, 0.0, kInf, ">= 0 seconds"));
-  table.push_back(Choice(
-      "log-level", "L", "trace, debug, info, warning, error, critical, off",
-      [](const ServerOptions& o) { return o.log_level; },
-      [](const std::string& text, ServerOptions* o) {
-        ServerOptions trial = *o;
-        trial.log_level = text;
-        VANTAGE_RETURN_IF_ERROR(CheckLogLevel(trial));
-        *o = trial;
-        return Status::Ok();
-      },
-      CheckLogLevel));
+  table.push_back(TextOption("log-level", "L", "trace, debug, info, warning, error, critical, off",
+                             &ServerOptions::log_level, CheckLogLevel));
   return table;
 }
 
