@@ -56,8 +56,8 @@ if(VANTAGE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# The bench measures the server too (its streams).
-if(VANTAGE_BUILD_BENCH AND VANTAGE_BUILD_SERVER)
+# The bench measures the server (its streams) and vantage-sim's loop too.
+if(VANTAGE_BUILD_BENCH AND VANTAGE_BUILD_SERVER AND VANTAGE_BUILD_CLIENT)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()

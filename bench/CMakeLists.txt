@@ -1,5 +1,5 @@
-add_executable(vantage-bench vantage_bench.cc)
-target_link_libraries(vantage-bench PRIVATE vantage::core vantage::sim vantage::server benchmark::benchmark)
+add_executable(vantage-bench vantage_bench.cc heap.cc scaling.cc)
+target_link_libraries(vantage-bench PRIVATE vantage::core vantage::sim vantage::server vantage_sim_client benchmark::benchmark)
 vantage_target_options(vantage-bench)
 
 # A smoke run on a small scene: the fast paths must give the plain paths' results. Speed is
@@ -7,4 +7,7 @@ vantage_target_options(vantage-bench)
 if(VANTAGE_BUILD_TESTS)
   add_test(NAME vantage_bench_quick COMMAND vantage-bench --quick --benchmark_min_time=0)
   set_tests_properties(vantage_bench_quick PROPERTIES TIMEOUT 300)
+  add_test(NAME vantage_bench_scaling_quick
+    COMMAND vantage-bench --scaling --quick --out=${CMAKE_CURRENT_BINARY_DIR}/scaling-quick)
+  set_tests_properties(vantage_bench_scaling_quick PROPERTIES TIMEOUT 300)
 endif()

@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 #include <grpcpp/grpcpp.h>
 #include <malloc.h>
+#include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <cstdio>
@@ -19,8 +20,12 @@
 #include <memory>
 #include <new>
 #include <string>
+#include <tuple>
 #include <vector>
 
+#include "heap.h"
+#include "reconstruction.h"
+#include "scaling.h"
 #include "server.h"
 #include "vantage/planner.h"
 #include "vantage/registry.h"
@@ -30,53 +35,16 @@
 #include "vantage/visibility.h"
 #include "vantage/wire/conversions.h"
 
-// Heap accounting for the peak-memory figures: every operator new/delete of the process.
-namespace {
-std::atomic<long long> g_heap_now{0};
-std::atomic<long long> g_heap_peak{0};
-void CountAlloc(void* p) {
-  const long long now = g_heap_now += (long long)malloc_usable_size(p);
-  long long peak = g_heap_peak.load();
-  while (now > peak && !g_heap_peak.compare_exchange_weak(peak, now)) {
-  }
-}
-}  // namespace
-
-// These are the replaceable global allocation functions: malloc and free are what they wrap.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  void* p = std::malloc(size ? size : 1);
-  if (p == nullptr) throw std::bad_alloc();
-  CountAlloc(p);
-  return p;
-}
-void operator delete(void* p) noexcept {
-  if (p == nullptr) return;
-  g_heap_now -= (long long)malloc_usable_size(p);
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
-#pragma GCC diagnostic pop
-
 namespace {
 
 using namespace vantage;
+using bench::PeakHeap;
 
 struct Scene {
   std::string name;
   PartialModel model;
   Sensor sensor;
 };
-
-// The peak heap growth (bytes) while `work` runs.
-template <typename Work>
-long long PeakHeap(const Work& work) {
-  const long long base = g_heap_now.load();
-  g_heap_peak = base;
-  work();
-  return g_heap_peak.load() - base;
-}
 
 // Captures each benchmark's mean time per iteration (ms) while printing as usual.
 class Recorder : public benchmark::ConsoleReporter {
@@ -125,6 +93,62 @@ bool SameLeaves(const PartialModel& a, const PartialModel& b) {
   check(a, b);
   check(b, a);
   return same;
+}
+
+// The loop users wait for: vantage-sim's reconstruction of the bunny in process (view sphere of 64
+// at 1 m, fig, 12 views, misses cleared), per view: the wall time of integration and of planning.
+struct LoopFigures {
+  std::string name;
+  double integrate_ms = 0, plan_ms = 0;  // per view (plans: the 11 that have one)
+  double final_coverage = 0;
+  double loop_ms() const { return integrate_ms + plan_ms; }
+};
+
+LoopFigures MeasureLoop(const sim::Mesh& mesh, sim_client::SimConfig config,
+                        const std::string& name) {
+  LoopFigures figures;
+  figures.name = name;
+  std::unique_ptr<sim_client::Backend> backend = sim_client::MakeInProcessBackend();
+  const sim_client::SimResult result =
+      sim_client::RunReconstruction(config, mesh, *backend).value();
+  int plans = 0;
+  for (const sim_client::StepRecord& step : result.steps) {
+    figures.integrate_ms += step.integrate_ms / double(result.steps.size());
+    if (step.plan_wall_ms > 0) figures.plan_ms += step.plan_wall_ms, ++plans;
+  }
+  if (plans > 0) figures.plan_ms /= plans;
+  figures.final_coverage = result.steps.back().coverage;
+  return figures;
+}
+
+std::vector<LoopFigures> MeasureLoops(const sim::Mesh& mesh, bool quick) {
+  sim_client::SimConfig demo;  // the demo's settings
+  demo.coverage_samples = quick ? 2000 : 20000;
+  if (quick) {
+    demo.max_views = 3;
+    demo.resolution = 0.02;
+    demo.width = 48;
+    demo.height = 36;
+  }
+  std::vector<LoopFigures> loops;
+  sim_client::SimConfig today = demo;  // as the loop ran before: misses as far points, no clip
+  today.misses_as_points = true;
+  today.region = IntegrationRegion::kEverywhere;
+  const std::string settings = quick ? "quick (48x36, 2 cm, 3 views)" : "demo (160x120, 1 cm)";
+  loops.push_back(MeasureLoop(mesh, today, settings + ", as before"));
+  loops.push_back(MeasureLoop(mesh, demo, settings));
+  if (quick) return loops;
+  for (const auto& [width, height, resolution] : std::vector<std::tuple<int, int, double>>{
+           {640, 480, 0.01}, {160, 120, 0.005}, {640, 480, 0.005}}) {
+    sim_client::SimConfig config = demo;
+    config.width = width;
+    config.height = height;
+    config.resolution = resolution;
+    char name[64];
+    std::snprintf(name, sizeof(name), "%dx%d, %g mm", width, height, resolution * 1000);
+    loops.push_back(MeasureLoop(mesh, config, name));
+  }
+  return loops;
 }
 
 struct VoxelStreamFigures {
@@ -189,11 +213,17 @@ VoxelStreamFigures MeasureVoxelStream(const sim::RangeSimulator& simulator, int 
 
 int main(int argc, char** argv) {
   bool quick = false;
+  bool scaling = false;
+  std::string scaling_out = "bench-scaling";
   std::string only_metrics;  // --metrics=a,b: those metrics only (for profiling one)
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) {
       quick = true;
+    } else if (std::strcmp(argv[i], "--scaling") == 0) {
+      scaling = true;
+    } else if (std::strncmp(argv[i], "--out=", 6) == 0) {
+      scaling_out = argv[i] + 6;
     } else if (std::strncmp(argv[i], "--metrics=", 10) == 0) {
       only_metrics = "," + std::string(argv[i] + 10) + ",";
     } else {
@@ -204,6 +234,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&bench_argc, args.data());
   std::printf("ray walk: %s (VANTAGE_RAY_WALK=scalar forces the portable one)\n",
               RayWalkName(DefaultRayWalk()));
+  if (scaling) return bench::RunScaling({scaling_out, quick});
 
   StatusOr<sim::Mesh> mesh = sim::LoadObject(quick ? "torus" : "bunny", 0.4);
   if (!mesh.ok()) {
@@ -285,9 +316,31 @@ int main(int argc, char** argv) {
     IntegrationOptions options;
     options.dense = dense;
     options.pool = &pool;
+    options.region = IntegrationRegion::kEverywhere;  // the whole OctoMap, as insertPointCloud
     (void)model.Integrate(cloud, pose.translation(), 3.0, options).value();
     return model;
   };
+  // The same scan with its rays without a return, as misses, clipped to the workspace (a session's
+  // default): the loop's integration.
+  std::vector<Vec3> misses;
+  for (const Vec3& d : simulator.Scan(camera, pose).no_returns) misses.push_back(pose.linear() * d);
+  PartialModelConfig session_model = config;
+  session_model.workspace = Box{Vec3::Constant(-0.25), Vec3::Constant(0.25)};
+  const auto integrate_with_misses = [&] {
+    PartialModel model = PartialModel::Create(session_model).value();
+    IntegrationOptions options;
+    options.pool = &pool;
+    (void)model.Integrate(cloud, misses, pose.translation(), 3.0, options).value();
+    return model;
+  };
+  benchmark::RegisterBenchmark("integrate/clipped_with_misses",
+                               [&integrate_with_misses](benchmark::State& state) {
+                                 for (auto _ : state)
+                                   benchmark::DoNotOptimize(integrate_with_misses());
+                               })
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(quick ? 1 : 3)
+      ->UseRealTime();
   const PartialModel plain_map = integrate(false);
   const PartialModel dense_map = integrate(true);
   const bool maps_identical = SameLeaves(plain_map, dense_map);
@@ -373,7 +426,11 @@ int main(int argc, char** argv) {
   // 4. A GetVoxels stream of every unknown voxel of a full 256^3 workspace (64^3 with --quick)
   // through the server: its batches are made as the client takes them, so the heap holds the
   // snapshot and a batch, not the answer.
+  spdlog::set_level(spdlog::level::warn);  // the servers' call lines would drown the tables
   const VoxelStreamFigures voxels = MeasureVoxelStream(simulator, quick ? 64 : 256);
+  // 5. The loop, and 6. a plan through the server against the same plan in process.
+  const std::vector<LoopFigures> loops = MeasureLoops(*mesh, quick);
+  const bench::ServerOverhead overhead = bench::MeasureServerOverhead(quick ? 2 : 9);
 
   std::printf("\n%s, one thread, ns per voxel visit:\n", stage_scene.name.c_str());
   for (const auto& [name, count] : stage_visits) {
@@ -408,6 +465,24 @@ int main(int argc, char** argv) {
       cloud.size(), camera.config().width, camera.config().height, config.resolution * 100,
       plain_ms, dense_ms, plain_ms / dense_ms, double(plain_heap) / 1e6, double(dense_heap) / 1e6,
       maps_identical ? "yes" : "no");
+  const double misses_ms = recorder.ms["integrate/clipped_with_misses"];
+  std::printf(
+      "integrate the same scan with its %zu misses, clipped to the workspace: %.1f ms, %.2fx the "
+      "hits-only dense path\n",
+      misses.size(), misses_ms, misses_ms / dense_ms);
+  std::printf("\n%-46s %14s %10s %10s %9s\n", "loop per view (bunny, view sphere 64, fig)",
+              "integrate ms", "plan ms", "total ms", "coverage");
+  for (const LoopFigures& loop : loops) {
+    std::printf("%-46s %14.1f %10.1f %10.1f %8.1f%%\n", loop.name.c_str(), loop.integrate_ms,
+                loop.plan_ms, loop.loop_ms(), 100 * loop.final_coverage);
+  }
+  std::printf("loop speedup at the demo's settings: %.1fx\n",
+              loops[0].loop_ms() / loops[1].loop_ms());
+  std::printf(
+      "plan of the demo (64 candidates, 160x120, 1 cm): in process %.1f ms, through the server "
+      "over loopback TCP %.1f ms, %.2fx\n\n",
+      overhead.in_process_ms, overhead.through_server_ms,
+      overhead.through_server_ms / overhead.in_process_ms);
   std::printf(
       "getvoxels %d^3 workspace: %llu voxels in %llu batches, %.1f MB streamed, peak heap growth "
       "%.1f MB (the snapshot alone %.1f MB)\n",
@@ -416,9 +491,12 @@ int main(int argc, char** argv) {
   std::printf(
       "{\"plan_speedup_min\": %.2f, \"integrate_speedup\": %.2f, \"scores_identical\": %s, "
       "\"maps_identical\": %s, \"threads\": %zu, \"ray_walk\": \"%s\", "
-      "\"getvoxels_peak_heap_mb\": %.1f, \"getvoxels_streamed_mb\": %.1f}\n",
+      "\"getvoxels_peak_heap_mb\": %.1f, \"getvoxels_streamed_mb\": %.1f, "
+      "\"loop_ms_per_view\": %.1f, \"loop_ms_per_view_before\": %.1f, "
+      "\"integrate_ms_per_scan\": %.2f, \"server_plan_ratio\": %.2f}\n",
       plan_speedup_min, plain_ms / dense_ms, scores_identical ? "true" : "false",
       maps_identical ? "true" : "false", pool.slots(), RayWalkName(DefaultRayWalk()),
-      double(voxels.peak_heap) / 1e6, double(voxels.bytes) / 1e6);
+      double(voxels.peak_heap) / 1e6, double(voxels.bytes) / 1e6, loops[1].loop_ms(),
+      loops[0].loop_ms(), misses_ms, overhead.through_server_ms / overhead.in_process_ms);
   return scores_identical && maps_identical ? 0 : 1;
 }

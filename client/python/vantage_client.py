@@ -124,12 +124,20 @@ class VantageClient:
                                 timeout=self.timeout, metadata=self._meta(session_id))
 
     def integrate_scan(self, session_id, points, sensor_pose=None, robot_pose=None,
-                       frame=pb.FRAME_SENSOR, max_range=None):
-        """points: (x, y, z) triples (or packed bytes); poses as (position, (w, x, y, z))."""
+                       frame=pb.FRAME_SENSOR, max_range=None, miss_directions=None,
+                       integration_region=None):
+        """points: (x, y, z) triples (or packed bytes); poses as (position, (w, x, y, z)).
+        miss_directions: unit directions (in `frame`) of rays without a return, which clear free
+        space out to max_range (default the sensor's max depth). integration_region: a
+        pb.INTEGRATION_REGION_* value (default the session's: the workspace only)."""
+        def packed(values):
+            return values if isinstance(values, (bytes, bytearray)) else pack_points(values)
         request = pb.IntegrateScanRequest(
-            session_id=session_id,
-            points=points if isinstance(points, (bytes, bytearray)) else pack_points(points),
-            frame=frame)
+            session_id=session_id, points=packed(points or b""), frame=frame)
+        if miss_directions:
+            request.miss_directions = packed(miss_directions)
+        if integration_region is not None:
+            request.integration_region = integration_region
         if sensor_pose is not None:
             request.sensor_pose.CopyFrom(pose(*sensor_pose))
         if robot_pose is not None:

@@ -68,7 +68,8 @@ Status RouteParams(const std::string& text, SimConfig* config) {
   return Status::Ok();
 }
 
-void AddCommonOptions(CLI::App& app, SimConfig& config, std::string& sensor, std::string& engine) {
+void AddCommonOptions(CLI::App& app, SimConfig& config, std::string& sensor, std::string& engine,
+                      std::string& region) {
   app.add_option("--size", config.size, "longest side of the object (m)")->capture_default_str();
   app.add_option("--synthesis", config.synthesis, "synthesis method")->capture_default_str();
   app.add_option("--max-views", config.max_views, "views at most, the first included")
@@ -88,12 +89,25 @@ void AddCommonOptions(CLI::App& app, SimConfig& config, std::string& sensor, std
       ->capture_default_str();
   app.add_flag("!--keep-misses", config.clear_misses,
                "do not clear free space along rays without a return");
+  app.add_flag("--misses-as-points", config.misses_as_points,
+               "send misses as points beyond the range (clearing to the workspace's far corner)");
+  app.add_option("--region", region,
+                 "where scans update the model: workspace (its box and ring) or everywhere")
+      ->capture_default_str();
   app.add_option("--engine", engine, "reference or fast")->capture_default_str();
   app.add_option("--samples", config.coverage_samples, "ground-truth surface samples")
       ->capture_default_str();
 }
 
-Status FinishConfig(const std::string& sensor, const std::string& engine, SimConfig* config) {
+Status FinishConfig(const std::string& sensor, const std::string& engine, const std::string& region,
+                    SimConfig* config) {
+  if (region == "workspace") {
+    config->region = IntegrationRegion::kWorkspace;
+  } else if (region == "everywhere") {
+    config->region = IntegrationRegion::kEverywhere;
+  } else {
+    return Status::InvalidArgument("--region must be workspace or everywhere, got " + region);
+  }
   const std::vector<std::string> size = Split(sensor, 'x');
   if (size.size() != 2) return Status::InvalidArgument("--sensor must be WxH, got " + sensor);
   try {
@@ -120,6 +134,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   SimConfig config;
   std::string server, params, sensor = "160x120", engine = "fast", out = "vantage-sim-out";
+  std::string region = "workspace";
   bool in_process = false;
   app.add_option("--server", server, "HOST:PORT of a running vantage-server");
   app.add_flag("--in-process", in_process, "run the planner in this process instead");
@@ -133,7 +148,7 @@ int main(int argc, char** argv) {
   app.add_option("--stop-relative", config.min_relative_information,
                  "stop when the NBV's score falls below this share of the first (0: never)")
       ->capture_default_str();
-  AddCommonOptions(app, config, sensor, engine);
+  AddCommonOptions(app, config, sensor, engine, region);
 
   CompareConfig compare;
   std::string objects = "bunny,armadillo,dragon", synthesis = "view_sphere", seeds = "1";
@@ -150,12 +165,12 @@ int main(int argc, char** argv) {
   compare_app->add_option("--seeds", seeds, "comma-separated")->capture_default_str();
   compare_app->add_option("--out", compare.out_dir, "folder for comparison.md/.csv/.svg")
       ->capture_default_str();
-  AddCommonOptions(*compare_app, compare.base, sensor, engine);
+  AddCommonOptions(*compare_app, compare.base, sensor, engine, region);
 
   CLI11_PARSE(app, argc, argv);
 
   if (compare_app->parsed()) {
-    if (Status status = FinishConfig(sensor, engine, &compare.base); !status.ok()) {
+    if (Status status = FinishConfig(sensor, engine, region, &compare.base); !status.ok()) {
       return Fail(status);
     }
     compare.objects = Split(objects, ',');
@@ -173,7 +188,8 @@ int main(int argc, char** argv) {
 
   if (server.empty() == !in_process)
     return Fail(Status::InvalidArgument("give exactly one of --server HOST:PORT or --in-process"));
-  if (Status status = FinishConfig(sensor, engine, &config); !status.ok()) return Fail(status);
+  if (Status status = FinishConfig(sensor, engine, region, &config); !status.ok())
+    return Fail(status);
   if (Status status = RouteParams(params, &config); !status.ok()) return Fail(status);
   StatusOr<sim::Mesh> mesh = sim::LoadObject(config.object, config.size);
   if (!mesh.ok()) return Fail(mesh.status());

@@ -87,29 +87,33 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
   const double tolerance =
       config.coverage_tolerance > 0 ? config.coverage_tolerance : config.resolution;
   const sim::NoiseConfig noise{config.noise_stddev, config.seed};
-  const Box& workspace = session.model.workspace;
 
-  // Sensing: the simulated camera at the view. Rays without a return, sent as points beyond the
-  // range, clear free space only as far as the workspace's farthest corner (every hit lies on the
-  // object, inside it): nothing beyond matters to the planner.
+  // Sensing: the simulated camera at the view. Rays without a return go as misses, which clear
+  // free space out to the sensor's max depth (the session updates only the workspace).
   int sensed = 0;  // views sensed so far: the seed of each view's noise
   const Reconstructor::SenseFn sense = [&](const View& view) -> StatusOr<Scan> {
-    const Pose& pose = view.sensor_pose;
-    sim::SimulatedScan simulated = simulator.Scan(sensor, pose, noise, std::uint64_t(++sensed));
+    sim::SimulatedScan simulated =
+        simulator.Scan(sensor, view.sensor_pose, noise, std::uint64_t(++sensed));
     Scan scan;
-    scan.sensor_pose = pose;
+    scan.sensor_pose = view.sensor_pose;
     scan.points = std::move(simulated.points);
-    if (config.clear_misses) {
-      for (const Vec3& direction : simulated.no_returns) {
-        scan.points.push_back(2 * config.max_depth * direction);
-      }
+    scan.region = config.region;
+    if (!config.clear_misses) return scan;
+    if (!config.misses_as_points) {
+      scan.misses = std::move(simulated.no_returns);
+      return scan;
     }
+    for (const Vec3& direction : simulated.no_returns) {
+      scan.points.push_back(2 * config.max_depth * direction);
+    }
+    // Nothing beyond the workspace's farthest corner matters to the planner.
+    const Box& box = session.model.workspace;
     double max_range = 0;
     for (int corner = 0; corner < 8; ++corner) {
-      const Vec3 c((corner & 1) ? workspace.max.x() : workspace.min.x(),
-                   (corner & 2) ? workspace.max.y() : workspace.min.y(),
-                   (corner & 4) ? workspace.max.z() : workspace.min.z());
-      max_range = std::max(max_range, (c - pose.translation()).norm());
+      const Vec3 c((corner & 1) ? box.max.x() : box.min.x(),
+                   (corner & 2) ? box.max.y() : box.min.y(),
+                   (corner & 4) ? box.max.z() : box.min.z());
+      max_range = std::max(max_range, (c - view.sensor_pose.translation()).norm());
     }
     scan.max_range = std::min(max_range, config.max_depth);
     return scan;
@@ -129,12 +133,13 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
     record.scan_ms = step.sense_ms;
     record.integrate_ms = step.integrate_ms;
     record.plan_ms = step.plan_ms;
+    record.plan_wall_ms = step.plan_wall_ms;
     if (progress) progress(record, config);
     result.steps.push_back(record);
     return Status::Ok();
   };
 
-  const Vec3 centre = workspace.Center();
+  const Vec3 centre = session.model.workspace.Center();
   const Pose first = LookAt(centre + config.view_radius * Vec3(1, 0, 0.3).normalized(), centre);
   const View initial{first, robot.StateForSensorPose(first).value_or(RobotState{})};
   StopCriteria criteria;
@@ -198,6 +203,9 @@ Status WriteReports(const std::string& dir, const SimConfig& config, const SimRe
       {"view_radius", config.view_radius},
       {"noise_stddev", config.noise_stddev},
       {"clear_misses", config.clear_misses},
+      {"misses_as_points", config.misses_as_points},
+      {"integration_region",
+       config.region == IntegrationRegion::kWorkspace ? "workspace" : "everywhere"},
       {"engine", EngineKindName(config.engine)},
       {"coverage_samples", config.coverage_samples},
       {"coverage_tolerance",

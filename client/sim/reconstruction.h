@@ -30,8 +30,13 @@ struct SimConfig {
   double max_depth = 3.0;
   double view_radius = 1.0;  // of the initial view and the default view sphere
   double noise_stddev = 0.0;
-  // Rays without a return clear free space up to max depth (sent as points beyond it).
+  // Rays without a return clear free space up to max depth (sent as misses).
   bool clear_misses = true;
+  // Misses sent the old way instead: as points beyond the range, which clear out to the
+  // workspace's farthest corner (for comparisons with the loop as it was).
+  bool misses_as_points = false;
+  // Where scans update the model: the workspace (the default), or the whole OctoMap.
+  IntegrationRegion region = IntegrationRegion::kWorkspace;
   double min_relative_information = 0.0;  // stop when the NBV's score falls below this share
   EngineKind engine = EngineKind::kFast;
   std::size_t coverage_samples = 20000;
@@ -46,7 +51,8 @@ struct StepRecord {
   std::size_t points = 0;
   double scan_ms = 0;
   double integrate_ms = 0;
-  double plan_ms = 0;  // planning that followed (0 after the last view)
+  double plan_ms = 0;       // the planner's own time for the plan that followed (0 after the last)
+  double plan_wall_ms = 0;  // that plan's wall time through the backend
 };
 
 struct SimResult {

@@ -6,6 +6,8 @@
 #include <atomic>
 #include <cmath>
 #include <istream>
+#include <limits>
+#include <mutex>
 #include <ostream>
 #include <sstream>
 
@@ -16,6 +18,34 @@
 
 namespace vantage {
 namespace {
+
+// The dense integration's byte maps, kept from scan to scan (of any model) so that a scan touches
+// no fresh pages: as many as scans run at once, each kept while it is at most 64 MB.
+class MarkBuffers {
+ public:
+  static std::unique_ptr<std::vector<std::uint8_t>> Take() {
+    std::lock_guard<std::mutex> lock(Mutex());
+    if (Free().empty()) return std::make_unique<std::vector<std::uint8_t>>();
+    std::unique_ptr<std::vector<std::uint8_t>> buffer = std::move(Free().back());
+    Free().pop_back();
+    return buffer;
+  }
+  static void GiveBack(std::unique_ptr<std::vector<std::uint8_t>> buffer) {
+    if (buffer->capacity() > (64u << 20)) return;
+    std::lock_guard<std::mutex> lock(Mutex());
+    Free().push_back(std::move(buffer));
+  }
+
+ private:
+  static std::mutex& Mutex() {
+    static std::mutex mutex;
+    return mutex;
+  }
+  static std::vector<std::unique_ptr<std::vector<std::uint8_t>>>& Free() {
+    static std::vector<std::unique_ptr<std::vector<std::uint8_t>>> free;
+    return free;
+  }
+};
 
 // Keys cross to and from OctoMap here and nowhere else.
 octomap::OcTreeKey ToOctomap(const VoxelKey& key) { return {key[0], key[1], key[2]}; }
@@ -150,74 +180,189 @@ PartialModel::~PartialModel() = default;
 
 namespace {
 
-// The dense path of Integrate; false when the scan's box is too large for it.
-bool IntegrateDense(octomap::OcTree* tree, const std::vector<octomap::point3d>& ends,
-                    const std::vector<bool>& hits, const octomap::point3d& origin,
-                    const IntegrationOptions& options) {
-  // The key box of every ray (a ray's keys lie between its end keys), one voxel of slack for the
-  // DDA's rounding.
-  int lo[3], hi[3];
-  for (int axis = 0; axis < 3; ++axis) lo[axis] = hi[axis] = tree->coordToKey(origin(axis));
-  for (const octomap::point3d& end : ends) {
+// A scan's rays, as OctoMap's computeUpdate ends them in its float arithmetic: the point, or for a
+// point beyond max range the point at max range along its ray, which only clears; a ray without a
+// return ends at max range along its direction and only clears.
+struct ScanRays {
+  const octomap::Pointcloud& cloud;
+  const std::vector<octomap::point3d>& miss_ends;
+  octomap::point3d origin;
+  double octomap_range;  // < 0: unlimited
+
+  std::size_t size() const { return cloud.size() + miss_ends.size(); }
+  // The end of ray i, and whether it marks its voxel occupied.
+  octomap::point3d End(std::size_t i, bool* hit) const {
+    if (i >= cloud.size()) {
+      *hit = false;
+      return miss_ends[i - cloud.size()];
+    }
+    const octomap::point3d& p = cloud[i];
+    *hit = octomap_range < 0.0 || (p - origin).norm() <= octomap_range;
+    if (*hit) return p;
+    return origin + (p - origin).normalized() * float(octomap_range);
+  }
+};
+
+// The dense path of Integrate; false when the scan's byte map would be too large. With `clip_to`,
+// only the voxels of that key box are updated: each ray is walked exactly as computeRayKeys walks
+// it from the origin, but is advanced (exactly, AdvanceTo) to two voxels before it comes near the
+// box, records keys from a voxel before and stops a voxel after; an end point outside the box
+// updates nothing, and a ray that does not come within a voxel and a half is not walked.
+bool IntegrateDense(octomap::OcTree* tree, const ScanRays& scan, const IntegrationOptions& options,
+                    const std::optional<KeyBox>& clip_to) {
+  const double resolution = tree->getResolution();
+  // The box the byte map covers: every key a ray records, with slack for the DDA's rounding; and
+  // the box whose cells are updated.
+  int lo[3], hi[3], update_lo[3], update_hi[3];
+  if (clip_to) {
     for (int axis = 0; axis < 3; ++axis) {
-      const int key = tree->coordToKey(end(axis));
-      lo[axis] = std::min(lo[axis], key);
-      hi[axis] = std::max(hi[axis], key);
+      update_lo[axis] = clip_to->min[axis];
+      update_hi[axis] = clip_to->max[axis];
+      lo[axis] = update_lo[axis] - 2;
+      hi[axis] = update_hi[axis] + 2;
+    }
+  } else {
+    // A ray's keys lie between its end keys.
+    for (int axis = 0; axis < 3; ++axis) lo[axis] = hi[axis] = tree->coordToKey(scan.origin(axis));
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      bool hit = false;
+      const octomap::point3d end = scan.End(i, &hit);
+      for (int axis = 0; axis < 3; ++axis) {
+        const int key = tree->coordToKey(end(axis));
+        lo[axis] = std::min(lo[axis], key);
+        hi[axis] = std::max(hi[axis], key);
+      }
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      update_lo[axis] = lo[axis] -= 1;
+      update_hi[axis] = hi[axis] += 1;
     }
   }
   std::int64_t dims[3];
   std::uint64_t cells = 1;
   for (int axis = 0; axis < 3; ++axis) {
-    lo[axis] -= 1;
-    hi[axis] += 1;
     dims[axis] = hi[axis] - lo[axis] + 1;
     cells *= std::uint64_t(dims[axis]);
   }
   if (cells > options.max_dense_voxels) return false;
-  // 1 = traversed (free), 2 = end point (occupied). Bytes set with relaxed atomic stores: each
-  // thread only ever sets bits, and the reading happens after the loop's join.
-  std::vector<std::uint8_t> marks(cells, 0);
-  internal::KeyMap map{marks.data(),
-                       {lo[0], lo[1], lo[2]},
-                       {dims[0], dims[1], dims[2]},
-                       {1, dims[0], dims[0] * dims[1]}};
-  constexpr std::size_t kChunk = 1024;
-  const std::size_t chunks = (ends.size() + kChunk - 1) / kChunk;
-  const internal::RayWalker& walker = internal::WalkerFor(options.walk);
-  const auto run_chunk = [&](std::size_t chunk, std::size_t) {
-    const std::size_t begin = chunk * kChunk;
-    const std::size_t end = std::min(ends.size(), begin + kChunk);
-    walker.MarkRayKeys(origin, ends.data() + begin, end - begin, tree->getResolution(), map);
-    for (std::size_t i = begin; i < end; ++i) {
-      octomap::OcTreeKey key;
-      if (hits[i] && tree->coordToKeyChecked(ends[i], key)) {
-        const int end_key[3] = {key[0], key[1], key[2]};
-        internal::MarkCell(marks.data(), map.Cell(end_key), 2);
-      }
+  // A byte map per thread slot while they fit in kPrivateMapBytes (no atomics, no cache lines
+  // passed between cores), merged after the walk; one shared map otherwise. 1 = traversed (free),
+  // 2 = end point (occupied).
+  constexpr std::uint64_t kPrivateMapBytes = 48ull << 20;
+  const std::size_t slots = options.pool ? options.pool->slots() : 1;
+  const bool private_maps = slots > 1 && cells * slots <= kPrivateMapBytes;
+  const std::size_t maps = private_maps ? slots : 1;
+  std::unique_ptr<std::vector<std::uint8_t>> buffer = MarkBuffers::Take();
+  std::vector<std::uint8_t>& marks = *buffer;
+  marks.assign(cells * maps, 0);
+  const internal::KeyMap shared_map{marks.data(),
+                                    !private_maps && slots > 1,
+                                    {lo[0], lo[1], lo[2]},
+                                    {dims[0], dims[1], dims[2]},
+                                    {1, dims[0], dims[0] * dims[1]}};
+  Box reach;
+  if (clip_to) {
+    for (int axis = 0; axis < 3; ++axis) {
+      reach.min[axis] = tree->keyToCoord(clip_to->min[axis]) - 1.5 * resolution;
+      reach.max[axis] = tree->keyToCoord(clip_to->max[axis]) + 1.5 * resolution;
     }
+  }
+  const auto in_update_box = [&](const int key[3]) {
+    for (int axis = 0; axis < 3; ++axis) {
+      if (key[axis] < update_lo[axis] || key[axis] > update_hi[axis]) return false;
+    }
+    return true;
   };
+  const internal::RayWalker& walker = internal::WalkerFor(options.walk);
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  constexpr std::size_t kChunk = 1024;
+  const Vec3 from(scan.origin.x(), scan.origin.y(), scan.origin.z());
+  const auto run_chunk = [&](std::size_t chunk, std::size_t slot) {
+    internal::KeyMap map = shared_map;
+    if (private_maps) map.cells += slot * cells;
+    internal::MarkedRay rays[kChunk];
+    std::size_t count = 0;
+    const std::size_t end_of_chunk = std::min(scan.size(), (chunk + 1) * kChunk);
+    for (std::size_t i = chunk * kChunk; i < end_of_chunk; ++i) {
+      bool hit = false;
+      const octomap::point3d end = scan.End(i, &hit);
+      if (hit) {
+        octomap::OcTreeKey key;
+        if (tree->coordToKeyChecked(end, key)) {
+          const int end_key[3] = {key[0], key[1], key[2]};
+          if (in_update_box(end_key)) internal::MarkCell(map, map.Cell(end_key), 2);
+        }
+      }
+      if (!clip_to) {
+        rays[count++] = {end, -kInfinity, kInfinity, 0.0};
+        continue;
+      }
+      Vec3 direction = Vec3(end.x(), end.y(), end.z()) - from;
+      const double length = direction.norm();
+      if (!(length > 0)) continue;
+      direction /= length;
+      double t_near = 0, t_far = length;
+      if (!reach.ClipRay(from, direction, &t_near, &t_far)) continue;
+      rays[count++] = {end, t_near - resolution, t_far + resolution, t_near - 2 * resolution};
+    }
+    walker.MarkRayKeys(scan.origin, rays, count, resolution, map);
+  };
+  const std::size_t chunks = (scan.size() + kChunk - 1) / kChunk;
   if (options.pool != nullptr) {
     options.pool->ParallelFor(chunks, run_chunk);
   } else {
     for (std::size_t chunk = 0; chunk < chunks; ++chunk) run_chunk(chunk, 0);
   }
-  // One update per voxel, occupied winning over free; inner nodes once at the end.
+  // The slots' maps into the first.
+  for (std::size_t map = 1; map < maps; ++map) {
+    const std::uint8_t* other = marks.data() + map * cells;
+    std::uint8_t* first = marks.data();
+    for (std::uint64_t cell = 0; cell < cells; ++cell) first[cell] |= other[cell];
+  }
+  // One update per voxel of the update box, occupied winning over free; inner nodes once at the
+  // end.
   octomap::OcTreeKey key;
-  std::size_t cell = 0;
-  for (int z = lo[2]; z <= hi[2]; ++z) {
+  for (int z = update_lo[2]; z <= update_hi[2]; ++z) {
     key[2] = octomap::key_type(z);
-    for (int y = lo[1]; y <= hi[1]; ++y) {
+    for (int y = update_lo[1]; y <= update_hi[1]; ++y) {
       key[1] = octomap::key_type(y);
-      for (int x = lo[0]; x <= hi[0]; ++x, ++cell) {
+      const int row_key[3] = {update_lo[0], y, z};
+      std::size_t cell = shared_map.Cell(row_key);
+      for (int x = update_lo[0]; x <= update_hi[0]; ++x, ++cell) {
         if (marks[cell] == 0) continue;
         key[0] = octomap::key_type(x);
         tree->updateNode(key, (marks[cell] & 2) != 0, /*lazy_eval=*/true);
       }
     }
   }
+  MarkBuffers::GiveBack(std::move(buffer));
   tree->updateInnerOccupancy();
   tree->prune();
   return true;
+}
+
+// OctoMap's own path with rays without a return: its computeUpdate for the points, the misses'
+// keys added to the free set, each key updated once (occupied winning), as insertPointCloud does.
+void IntegratePlain(octomap::OcTree* tree, const octomap::Pointcloud& cloud,
+                    const std::vector<octomap::point3d>& miss_ends, const octomap::point3d& origin,
+                    double octomap_range) {
+  if (miss_ends.empty()) {
+    tree->insertPointCloud(cloud, origin, octomap_range, /*lazy_eval=*/false,
+                           /*discretize=*/false);
+    return;
+  }
+  octomap::KeySet free_cells, occupied_cells;
+  tree->computeUpdate(cloud, origin, free_cells, occupied_cells, octomap_range);
+  octomap::KeyRay ray;
+  for (const octomap::point3d& end : miss_ends) {
+    if (!tree->computeRayKeys(origin, end, ray)) continue;
+    for (const octomap::OcTreeKey& key : ray) {
+      if (occupied_cells.count(key) == 0) free_cells.insert(key);
+    }
+  }
+  for (const octomap::OcTreeKey& key : free_cells) tree->updateNode(key, false, true);
+  for (const octomap::OcTreeKey& key : occupied_cells) tree->updateNode(key, true, true);
+  tree->updateInnerOccupancy();
 }
 
 }  // namespace
@@ -225,16 +370,32 @@ bool IntegrateDense(octomap::OcTree* tree, const std::vector<octomap::point3d>& 
 StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& points_world,
                                                    const Vec3& sensor_origin, double max_range,
                                                    const IntegrationOptions& options) {
+  return Integrate(points_world, {}, sensor_origin, max_range, options);
+}
+
+StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& points_world,
+                                                   const std::vector<Vec3>& miss_directions,
+                                                   const Vec3& sensor_origin, double max_range,
+                                                   const IntegrationOptions& options) {
   VANTAGE_RETURN_IF_ERROR(ValidateFinite(sensor_origin, "sensor_origin"));
   if (std::isnan(max_range)) return Status::InvalidArgument("max_range must not be NaN");
+  if (!miss_directions.empty() && !(max_range > 0 && std::isfinite(max_range))) {
+    return Status::InvalidArgument(
+        "miss_directions clear free space up to max_range, which must then be > 0 and finite");
+  }
   // Stay clear of the addressable range's edge so every ray's keys exist.
   const double limit = config_.resolution * 32000.0;
   if ((sensor_origin.array().abs() >= limit).any()) {
     return Status::InvalidArgument("sensor_origin lies outside the map's range of +-" +
                                    Describe(limit) + " m");
   }
+  if (!miss_directions.empty() && ((sensor_origin.array().abs() + max_range) >= limit).any()) {
+    return Status::InvalidArgument("max_range reaches beyond the map's range of +-" +
+                                   Describe(limit) + " m");
+  }
   IntegrationStats stats;
   stats.points = points_world.size();
+  stats.misses = miss_directions.size();
   octomap::Pointcloud cloud;
   cloud.reserve(points_world.size());
   for (std::size_t i = 0; i < points_world.size(); ++i) {
@@ -250,30 +411,43 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
     cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
                     static_cast<float>(p.z()));
   }
+  for (std::size_t i = 0; i < miss_directions.size(); ++i) {
+    const Vec3& d = miss_directions[i];
+    if (!d.allFinite() || std::abs(d.norm() - 1.0) > 1e-3) {
+      return Status::InvalidArgument("miss_directions[" + std::to_string(i) +
+                                     "] must be a finite unit vector");
+    }
+  }
   const octomap::point3d origin(static_cast<float>(sensor_origin.x()),
                                 static_cast<float>(sensor_origin.y()),
                                 static_cast<float>(sensor_origin.z()));
   const double octomap_range = max_range > 0 ? max_range : -1.0;
-  // Each ray's end as OctoMap's computeUpdate finds it, in its float arithmetic: the point, or
-  // for a point beyond max range the point at max range along its ray, which only clears.
-  std::vector<octomap::point3d> ends(cloud.size());
-  std::vector<bool> hits(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const octomap::point3d& p = cloud[i];
-    hits[i] = octomap_range < 0.0 || (p - origin).norm() <= octomap_range;
-    if (hits[i]) {
-      ends[i] = p;
-    } else {
-      ++stats.points_beyond_range;
-      const octomap::point3d direction = (p - origin).normalized();
-      ends[i] = origin + direction * float(octomap_range);
+  // A ray without a return ends at max range along its direction, in OctoMap's float arithmetic.
+  std::vector<octomap::point3d> miss_ends(miss_directions.size());
+  for (std::size_t i = 0; i < miss_directions.size(); ++i) {
+    const Vec3& d = miss_directions[i];
+    const octomap::point3d direction(float(d.x()), float(d.y()), float(d.z()));
+    miss_ends[i] = origin + direction * float(octomap_range);
+  }
+  if (octomap_range > 0) {
+    for (const octomap::point3d& p : cloud) {
+      stats.points_beyond_range += (p - origin).norm() <= octomap_range ? 0 : 1;
     }
   }
-  stats.dense = options.dense && IntegrateDense(tree_.get(), ends, hits, origin, options);
-  if (!stats.dense) {
-    tree_->insertPointCloud(cloud, origin, octomap_range, /*lazy_eval=*/false,
-                            /*discretize=*/false);
+  const IntegrationRegion region = options.region.value_or(config_.integration_region);
+  std::optional<KeyBox> clip_to;
+  if (region == IntegrationRegion::kWorkspace) {
+    KeyBox ring = workspace_keys_;
+    for (int axis = 0; axis < 3; ++axis) {
+      ring.min[axis] = std::uint16_t(ring.min[axis] - 1);
+      ring.max[axis] = std::uint16_t(ring.max[axis] + 1);
+    }
+    clip_to = ring;
   }
+  const ScanRays rays{cloud, miss_ends, origin, octomap_range};
+  stats.dense = options.dense && IntegrateDense(tree_.get(), rays, options, clip_to);
+  stats.clipped = stats.dense && clip_to.has_value();
+  if (!stats.dense) IntegratePlain(tree_.get(), cloud, miss_ends, origin, octomap_range);
   ++scans_;
   return stats;
 }

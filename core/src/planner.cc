@@ -42,18 +42,27 @@ ViewStats ComputeStats(const ViewTrace& trace, bool distinct, VoxelMarks& marks)
   return stats;
 }
 
+}  // namespace
+
+namespace internal {
+
+struct PlanScratch {
+  ViewTrace trace;
+  VoxelMarks metric_marks;
+  VoxelMarks stats_marks;
+};
+
+}  // namespace internal
+
+namespace {
+
 // Traces and scores every view on the pool. The views' slots are filled in place; the first stop
 // status seen ends the loop early.
 Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sensor,
                   const VisibilityEngine& engine, const Metric& metric, double min_overlap,
-                  bool distinct_counts, const StopCheck& stop, std::vector<ScoredView>* views) {
+                  bool distinct_counts, const StopCheck& stop,
+                  std::vector<internal::PlanScratch>& scratch, std::vector<ScoredView>* views) {
   const EvaluationContext context{grid, sensor, grid.model().config().band};
-  struct Scratch {
-    ViewTrace trace;
-    VoxelMarks metric_marks;
-    VoxelMarks stats_marks;
-  };
-  std::vector<Scratch> scratch(pool.slots());
   std::atomic<bool> stopped{false};
   std::mutex stop_mutex;
   Status stop_status;
@@ -64,10 +73,10 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
       if (!stopped.exchange(true)) stop_status = status;
       return;
     }
-    Scratch& mine = scratch[slot];
-    if (mine.metric_marks.size() != grid.size()) {  // first item on this slot
-      mine.metric_marks.Resize(grid.size());
-      if (distinct_counts) mine.stats_marks.Resize(grid.size());
+    internal::PlanScratch& mine = scratch[slot];
+    if (mine.metric_marks.size() != grid.size()) mine.metric_marks.Resize(grid.size());
+    if (distinct_counts && mine.stats_marks.size() != grid.size()) {
+      mine.stats_marks.Resize(grid.size());
     }
     ScoredView& scored = (*views)[i];
     engine.Trace(scored.view.sensor_pose, &mine.trace);
@@ -91,22 +100,50 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
 
 // The distinct voxel counts of the views a plan returns, traced again on the pool.
 void CountDistinctVoxels(ThreadPool& pool, const WorkspaceGrid& grid,
-                         const VisibilityEngine& engine, std::vector<ScoredView>* views) {
-  struct Scratch {
-    ViewTrace trace;
-    VoxelMarks marks;
-  };
-  std::vector<Scratch> scratch(pool.slots());  // marks sized on a slot's first item only
+                         const VisibilityEngine& engine,
+                         std::vector<internal::PlanScratch>& scratch,
+                         std::vector<ScoredView>* views) {
   pool.ParallelFor(views->size(), [&](std::size_t i, std::size_t slot) {
-    Scratch& mine = scratch[slot];
-    if (mine.marks.size() != grid.size()) mine.marks.Resize(grid.size());
+    internal::PlanScratch& mine = scratch[slot];
+    if (mine.stats_marks.size() != grid.size()) mine.stats_marks.Resize(grid.size());
     ScoredView& view = (*views)[i];
     engine.Trace(view.view.sensor_pose, &mine.trace);
-    view.stats = ComputeStats(mine.trace, /*distinct=*/true, mine.marks);
+    view.stats = ComputeStats(mine.trace, /*distinct=*/true, mine.stats_marks);
   });
 }
 
 }  // namespace
+
+Planner::Planner(ThreadPool& pool) : pool_(pool) {}
+Planner::~Planner() = default;
+
+std::unique_ptr<Planner::Scratch> Planner::TakeScratch() const {
+  std::unique_ptr<Scratch> scratch;
+  {
+    std::lock_guard<std::mutex> lock(scratch_mutex_);
+    if (!free_scratch_.empty()) {
+      scratch = std::move(free_scratch_.back());
+      free_scratch_.pop_back();
+    }
+  }
+  if (!scratch) scratch = std::make_unique<Scratch>();
+  if (scratch->size() < pool_.slots()) scratch->resize(pool_.slots());
+  return scratch;
+}
+
+void Planner::GiveBack(std::unique_ptr<Scratch> scratch) const {
+  // Kept only while small: a plan of a huge sensor must not hold its traces' memory for good.
+  constexpr std::size_t kRetainedBytes = 128u << 20;
+  std::size_t bytes = 0;
+  for (const internal::PlanScratch& slot : *scratch) {
+    bytes += slot.trace.voxels.capacity() * sizeof(TracedVoxel) +
+             slot.trace.rays.capacity() * sizeof(TracedRay) + slot.metric_marks.size() +
+             slot.stats_marks.size();
+  }
+  if (bytes > kRetainedBytes) return;
+  std::lock_guard<std::mutex> lock(scratch_mutex_);
+  free_scratch_.push_back(std::move(scratch));
+}
 
 bool IsFeasibleView(const PartialModel& model, const Robot& robot, const View& view) {
   if (!robot.IsFeasible(view.state)) return false;
@@ -195,8 +232,13 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   // The distinct counts are wanted for the views returned only; when that is every view, they are
   // counted on the first pass instead of tracing the views again.
   const bool returns_all = std::size_t(request.top_k) >= scored.size();
-  VANTAGE_RETURN_IF_ERROR(ScoreViews(pool_, grid, sensor, **engine, metric, request.min_overlap,
-                                     /*distinct_counts=*/returns_all, stop, &scored));
+  std::unique_ptr<Scratch> scratch = TakeScratch();
+  const Status scored_all = ScoreViews(pool_, grid, sensor, **engine, metric, request.min_overlap,
+                                       /*distinct_counts=*/returns_all, stop, *scratch, &scored);
+  if (!scored_all.ok()) {
+    GiveBack(std::move(scratch));
+    return scored_all;
+  }
   for (ScoredView& view : scored) {
     if (request.current_state) {
       view.motion_cost = robot.MotionCost(*request.current_state, view.view.state);
@@ -209,7 +251,8 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
     return a.candidate_index < b.candidate_index;
   });
   if (scored.size() > std::size_t(request.top_k)) scored.resize(std::size_t(request.top_k));
-  if (!returns_all) CountDistinctVoxels(pool_, grid, **engine, &scored);
+  if (!returns_all) CountDistinctVoxels(pool_, grid, **engine, *scratch, &scored);
+  GiveBack(std::move(scratch));
   result.views = std::move(scored);
   result.timings.evaluation_ms = MillisecondsSince(phase);
   result.timings.total_ms = MillisecondsSince(start);
@@ -245,8 +288,11 @@ StatusOr<Planner::Evaluation> Planner::Evaluate(const PartialModel& model, const
                                   IsFeasibleView(model, robot, view.view));
     evaluation.views.push_back(std::move(view));
   }
-  VANTAGE_RETURN_IF_ERROR(ScoreViews(pool_, grid, sensor, **engine, metric, 0.0,
-                                     /*distinct_counts=*/true, stop, &evaluation.views));
+  std::unique_ptr<Scratch> scratch = TakeScratch();
+  const Status scored = ScoreViews(pool_, grid, sensor, **engine, metric, 0.0,
+                                   /*distinct_counts=*/true, stop, *scratch, &evaluation.views);
+  GiveBack(std::move(scratch));
+  VANTAGE_RETURN_IF_ERROR(scored);
   for (ScoredView& view : evaluation.views) {
     view.utility = view.score;
     evaluation.voxel_visits += view.stats.voxel_visits;

@@ -37,7 +37,7 @@ StatusOr<ReconstructionResult> Reconstructor::Run(const View& initial_view,
     step.sense_ms = MillisecondsSince(phase);
     step.points = scan->points.size();
     phase = Clock::now();
-    if (!scan->points.empty()) {
+    if (!scan->points.empty() || !scan->misses.empty()) {
       StatusOr<IntegrationStats> integrated = backend_.Integrate(*scan);
       if (!integrated.ok()) return integrated.status();
       step.integration = *integrated;

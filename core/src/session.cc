@@ -27,12 +27,19 @@ StatusOr<IntegrationStats> PlanningSession::Integrate(const Scan& scan,
     return Status::InvalidArgument("sensor_pose must be finite");
   }
   const double max_range = scan.max_range.value_or(config_.sensor.max_depth);
+  IntegrationOptions scan_options = options;
+  if (scan.region) scan_options.region = scan.region;
+  const Vec3 origin = scan.sensor_pose.translation();
   if (scan.frame == ScanFrame::kWorld) {
-    return model_.Integrate(scan.points, scan.sensor_pose.translation(), max_range, options);
+    return model_.Integrate(scan.points, scan.misses, origin, max_range, scan_options);
   }
-  std::vector<Vec3> world(scan.points.size());
-  for (std::size_t i = 0; i < scan.points.size(); ++i) world[i] = scan.sensor_pose * scan.points[i];
-  return model_.Integrate(world, scan.sensor_pose.translation(), max_range, options);
+  std::vector<Vec3> points(scan.points.size()), misses(scan.misses.size());
+  for (std::size_t i = 0; i < scan.points.size(); ++i)
+    points[i] = scan.sensor_pose * scan.points[i];
+  for (std::size_t i = 0; i < scan.misses.size(); ++i) {
+    misses[i] = scan.sensor_pose.linear() * scan.misses[i];
+  }
+  return model_.Integrate(points, misses, origin, max_range, scan_options);
 }
 
 StatusOr<PlannedViews> PlanningSession::Plan(const Planner& planner, const PlanRequest& request,

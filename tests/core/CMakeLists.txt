@@ -1,4 +1,5 @@
 add_executable(vantage_core_tests
+  dda_test.cc
   engine_equivalence_test.cc
   integration_test.cc
   metrics_test.cc
@@ -14,7 +15,9 @@ add_executable(vantage_core_tests
   visibility_test.cc
 )
 target_link_libraries(vantage_core_tests PRIVATE vantage::core octomap octomath GTest::gmock GTest::gtest GTest::gtest_main)
-target_include_directories(vantage_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# White-box tests (dda_test.cc) read core's internal headers too.
+target_include_directories(vantage_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                                      ${PROJECT_SOURCE_DIR}/core/src)
 vantage_target_options(vantage_core_tests)
 gtest_discover_tests(vantage_core_tests DISCOVERY_TIMEOUT 60)
 

@@ -1,5 +1,8 @@
 // The dense integration path against OctoMap's insertPointCloud: leaf for leaf the same map.
 #include <gtest/gtest.h>
+#include <octomap/octomap_types.h>
+
+#include <random>
 
 #include "scenes.h"
 #include "vantage/thread_pool.h"
@@ -44,9 +47,13 @@ TEST(DenseIntegration, MakesTheMapInsertPointCloudMakes) {
     const double max_range = i == 2 ? 0.9 : 1.6;
     IntegrationOptions parallel;
     parallel.pool = &pool;
+    parallel.region = IntegrationRegion::kEverywhere;
     const IntegrationStats a =
         dense.Integrate(scan.points, scan.origin, max_range, parallel).value();
-    const IntegrationStats b = serial.Integrate(scan.points, scan.origin, max_range).value();
+    IntegrationOptions one_thread;
+    one_thread.region = IntegrationRegion::kEverywhere;
+    const IntegrationStats b =
+        serial.Integrate(scan.points, scan.origin, max_range, one_thread).value();
     IntegrationOptions scalar_walk = parallel;
     scalar_walk.walk = RayWalk::kScalar;
     EXPECT_TRUE(scalar.Integrate(scan.points, scan.origin, max_range, scalar_walk).value().dense);
@@ -94,6 +101,7 @@ TEST(DenseIntegration, TiesBetweenAxesGoTheWayOctoMapGoes) {
   PartialModel plain = test::MakeModel(0.01, workspace);
   IntegrationOptions options;
   options.pool = &pool;
+  options.region = IntegrationRegion::kEverywhere;
   EXPECT_TRUE(wide.Integrate(points, origin, -1, options).value().dense);
   options.walk = RayWalk::kScalar;
   EXPECT_TRUE(scalar.Integrate(points, origin, -1, options).value().dense);
@@ -114,6 +122,173 @@ TEST(DenseIntegration, HugeScansFallBackToInsertPointCloud) {
       model.Integrate({Vec3(1, 0, 0), Vec3(0, 1, 0)}, Vec3(0, 0, 0.05), -1, options).value();
   EXPECT_FALSE(stats.dense);
   EXPECT_EQ(model.Classify(*model.KeyOf(Vec3(1, 0, 0))), VoxelClass::kOccupied);
+}
+
+// The voxels measured in `model` outside `box`.
+std::uint64_t MeasuredOutside(const PartialModel& model, const KeyBox& box) {
+  const KeyBox everything{*model.KeyOf(Vec3::Constant(-20)), *model.KeyOf(Vec3::Constant(20))};
+  std::uint64_t outside = 0;
+  model.ForEachLeaf(everything, [&](const KeyBox& extent, float) {
+    for (int z = extent.min[2]; z <= extent.max[2]; ++z) {
+      for (int y = extent.min[1]; y <= extent.max[1]; ++y) {
+        for (int x = extent.min[0]; x <= extent.max[0]; ++x) {
+          outside +=
+              box.Contains(VoxelKey{std::uint16_t(x), std::uint16_t(y), std::uint16_t(z)}) ? 0 : 1;
+        }
+      }
+    }
+  });
+  return outside;
+}
+
+// The workspace box and its one-voxel ring.
+KeyBox WorkspaceAndRing(const PartialModel& model) {
+  KeyBox ring = model.workspace_keys();
+  for (int axis = 0; axis < 3; ++axis) {
+    ring.min[axis] = std::uint16_t(ring.min[axis] - 1);
+    ring.max[axis] = std::uint16_t(ring.max[axis] + 1);
+  }
+  return ring;
+}
+
+// Integrates `points` (and `misses`) clipped, with each walk, and with insertPointCloud (the misses
+// as the far points that give them as directions); inside the box and ring the maps are leaf for
+// leaf the same, outside the clipped ones hold nothing. Returns the voxels compared.
+std::uint64_t ExpectClippedEqualsInsertPointCloud(const Box& workspace, double resolution,
+                                                  const Vec3& origin,
+                                                  const std::vector<Vec3>& points,
+                                                  const std::vector<Vec3>& far_points,
+                                                  double max_range) {
+  // The misses as OctoMap finds the direction of a far point: normalised in float.
+  const octomap::point3d origin_f(float(origin.x()), float(origin.y()), float(origin.z()));
+  std::vector<Vec3> misses;
+  for (const Vec3& p : far_points) {
+    const octomap::point3d d =
+        (octomap::point3d(float(p.x()), float(p.y()), float(p.z())) - origin_f).normalized();
+    misses.emplace_back(d.x(), d.y(), d.z());
+  }
+  std::vector<Vec3> all = points;
+  all.insert(all.end(), far_points.begin(), far_points.end());
+  PartialModel plain = test::MakeModel(resolution, workspace);
+  IntegrationOptions octomap_path;
+  octomap_path.dense = false;
+  EXPECT_FALSE(plain.Integrate(all, origin, max_range, octomap_path).value().dense);
+  const KeyBox ring = WorkspaceAndRing(plain);
+  ThreadPool pool(2);
+  std::uint64_t compared = 0;
+  for (const RayWalk walk : {RayWalk::kScalar, RayWalk::kAvx512}) {
+    SCOPED_TRACE(RayWalkName(walk));
+    for (const bool as_directions : {false, true}) {
+      PartialModel clipped = test::MakeModel(resolution, workspace);
+      IntegrationOptions options;
+      options.pool = &pool;
+      options.walk = walk;
+      const IntegrationStats stats =
+          as_directions ? clipped.Integrate(points, misses, origin, max_range, options).value()
+                        : clipped.Integrate(all, origin, max_range, options).value();
+      EXPECT_TRUE(stats.clipped);
+      EXPECT_EQ(stats.misses, as_directions ? misses.size() : 0u);
+      compared = ExpectSameLeaves(plain, clipped, ring);
+      EXPECT_EQ(ExpectSameLeaves(clipped, plain, ring), compared);
+      EXPECT_EQ(MeasuredOutside(clipped, ring), 0u);
+    }
+  }
+  return compared;
+}
+
+// A scan of a sphere from outside the workspace: hits on the sphere (inside the box), hits on a
+// wall behind it (outside), misses, and points beyond the range.
+TEST(ClippedIntegration, EqualsInsertPointCloudInsideTheBoxAndWritesNothingOutside) {
+  const Box workspace{Vec3::Constant(-0.25), Vec3::Constant(0.25)};
+  const Sensor sensor(SensorConfig{64, 48, 70, 55, 0.1, 3.0});
+  for (const Vec3& eye : {Vec3(1, 0.1, 0.3), Vec3(-0.7, -0.8, 0.2), Vec3(0.05, 0.02, 0.9)}) {
+    const Pose pose = LookAt(eye, Vec3::Zero());
+    std::vector<Vec3> points, far_points;
+    for (const Vec3& ray : sensor.rays()) {
+      const Vec3 direction = pose.linear() * ray;
+      if (const auto t = test::RaySphere(eye, direction, Vec3(0.02, 0, 0), 0.17)) {
+        points.push_back(eye + *t * direction);
+      } else if (direction.x() * -eye.x() > 0.45 * eye.norm() * direction.norm()) {
+        points.push_back(eye + 2.2 * direction);  // a hit beyond the box, within range
+      } else if (ray.y() > 0.2) {
+        points.push_back(eye + 4.0 * direction);  // beyond max range: clears only
+      } else {
+        far_points.push_back(eye + 7.0 * direction);  // a miss
+      }
+    }
+    SCOPED_TRACE("eye " + std::to_string(eye.x()));
+    EXPECT_GT(ExpectClippedEqualsInsertPointCloud(workspace, 0.01, eye, points, far_points, 2.5),
+              20000u);
+  }
+}
+
+// Rays that start inside the box, rays along its faces, edges and corners (direction components of
+// zero, ties between axes), and rays that only graze the ring.
+TEST(ClippedIntegration, HandlesRaysFromInsideAndAlongFacesEdgesAndCorners) {
+  const Box workspace{Vec3(-0.2, -0.15, -0.1), Vec3(0.2, 0.15, 0.1)};
+  const double resolution = 0.02;
+  std::vector<Vec3> origins = {Vec3(0.001, 0.003, 0.002), Vec3(0.19, 0.149, -0.099),
+                               Vec3(0.5, 0.0013, 0.0013), Vec3(0.21, 0.16, 0.11)};
+  for (const Vec3& origin : origins) {
+    std::vector<Vec3> points, far_points;
+    for (const double a : {0.17, -0.23, 0.301, -0.417, 0.6}) {
+      for (const double b : {0.0, 0.11, -0.29}) {
+        points.push_back(origin + Vec3(a, a, b));
+        points.push_back(origin + Vec3(a, b, a));
+        points.push_back(origin + Vec3(b, a, -a));
+        far_points.push_back(origin + 9 * Vec3(a, -a, b));
+        far_points.push_back(origin + 9 * Vec3(b, 0, a));
+      }
+      points.push_back(origin + Vec3(a, a, a));
+      far_points.push_back(origin + 9 * Vec3(a, -a, a));
+    }
+    // Along the box's faces and edges, and just outside the ring.
+    for (const double y : {-0.15, 0.15, 0.17, 0.19}) {
+      points.push_back(Vec3(-0.2, y, 0.1));
+      far_points.push_back(Vec3(-5, y, 0.1 + (origin.z() - 0.1) * 0.0));
+    }
+    SCOPED_TRACE("origin " + std::to_string(origin.x()));
+    EXPECT_GT(
+        ExpectClippedEqualsInsertPointCloud(workspace, resolution, origin, points, far_points, 1.5),
+        50u);
+  }
+}
+
+// Random origins inside, on and outside the box and random rays: the property test of the clip.
+TEST(ClippedIntegration, RandomScansGiveTheSameMapInsideTheBox) {
+  std::mt19937_64 random(20261215);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const Box workspace{Vec3(-0.3, -0.2, -0.25), Vec3(0.25, 0.3, 0.2)};
+  for (int scene = 0; scene < 8; ++scene) {
+    const double scale = scene % 3 == 0 ? 0.25 : 1.2;  // inside the box, or around it
+    const Vec3 origin(scale * unit(random), scale * unit(random), scale * unit(random));
+    std::vector<Vec3> points, far_points;
+    for (int i = 0; i < 1500; ++i) {
+      const Vec3 target(0.5 * unit(random), 0.5 * unit(random), 0.5 * unit(random));
+      const Vec3 direction = (target - origin).normalized();
+      const double reach = 2.0 * (1.0 + unit(random));
+      (i % 4 == 0 ? far_points : points).push_back(origin + (i % 4 == 0 ? 6.0 : reach) * direction);
+    }
+    SCOPED_TRACE("scene " + std::to_string(scene));
+    ExpectClippedEqualsInsertPointCloud(workspace, 0.015, origin, points, far_points, 1.8);
+  }
+}
+
+TEST(ClippedIntegration, MissesNeedAFiniteRangeAndUnitDirections) {
+  PartialModel model = test::MakeModel(0.02, Box{Vec3::Constant(-0.3), Vec3::Constant(0.3)});
+  const Vec3 origin(1, 0, 0);
+  EXPECT_EQ(model.Integrate({}, {Vec3(-1, 0, 0)}, origin, -1).status().code(),
+            StatusCode::kInvalidArgument);
+  const Status status = model.Integrate({}, {Vec3(-1, 0, 0), Vec3(-2, 0, 0)}, origin, 3).status();
+  EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(status.message().find("miss_directions[1]"), std::string::npos);
+  EXPECT_FALSE(model.HasMeasurements());  // nothing was written
+  // A miss clears the voxels it passes in the workspace (p = prob_miss = 0.4), nothing outside.
+  ASSERT_TRUE(model.Integrate({}, {Vec3(-1, 0, 0)}, origin, 3).ok());
+  EXPECT_NEAR(model.Probability(*model.KeyOf(Vec3(0.1, 0, 0))), 0.4, 1e-6);
+  EXPECT_EQ(model.Classify(*model.KeyOf(Vec3(-0.29, 0, 0))), VoxelClass::kFree);
+  EXPECT_FALSE(model.IsMeasured(*model.KeyOf(Vec3(0.7, 0, 0))));
+  EXPECT_FALSE(model.IsMeasured(*model.KeyOf(Vec3(-0.7, 0, 0))));
 }
 
 }  // namespace

@@ -83,6 +83,24 @@ class ServerTest(unittest.TestCase):
             self.assertIn("available: average_entropy", raised.exception.details())
             client.delete_session(sid)
 
+    def test_misses_clear_free_space_in_the_workspace(self):
+        with VantageClient(self.address) as client:
+            config = pb.SessionConfig()
+            config.model.resolution = 0.02
+            sid = client.create_session(config).session_id
+            pose = look_at((1.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+            # Straight through the 0.6 m workspace: 30 voxels of 2 cm, and nothing beyond it.
+            response = client.integrate_scan(sid, [], sensor_pose=pose,
+                                             miss_directions=[(0.0, 0.0, 1.0)])
+            self.assertEqual(response.misses, 1)
+            self.assertTrue(response.clipped)
+            self.assertEqual(response.stats.free, 30)
+            with self.assertRaises(grpc.RpcError) as raised:
+                client.integrate_scan(sid, [], sensor_pose=pose,
+                                      miss_directions=[(0.0, 0.0, 2.0)])
+            self.assertIn("miss_directions[0]", raised.exception.details())
+            client.delete_session(sid)
+
     def test_export_and_voxels(self):
         with VantageClient(self.address) as client:
             config = pb.SessionConfig()

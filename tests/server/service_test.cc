@@ -333,7 +333,8 @@ TEST_F(ServiceTest, BadScansAreRejectedAndLeaveTheSessionAsItWas) {
   bad.set_points(good.points().substr(0, 13));
   ExpectStatus(Integrate(bad), grpc::StatusCode::INVALID_ARGUMENT, "multiple of 12");
   bad.set_points("");
-  ExpectStatus(Integrate(bad), grpc::StatusCode::INVALID_ARGUMENT, "points is empty");
+  ExpectStatus(Integrate(bad), grpc::StatusCode::INVALID_ARGUMENT,
+               "points and miss_directions are both empty");
   bad = good;
   bad.mutable_sensor_pose()->mutable_orientation()->set_w(0);
   bad.mutable_sensor_pose()->mutable_orientation()->set_x(0);
@@ -362,10 +363,53 @@ TEST_F(ServiceTest, BadScansAreRejectedAndLeaveTheSessionAsItWas) {
   bad = good;
   bad.set_points(PointsToBytes(std::vector<Vec3>(5'000'001, Vec3(0, 0, 1))));
   ExpectStatus(Integrate(bad), grpc::StatusCode::RESOURCE_EXHAUSTED, "points");
+  // Misses: unit directions, counted with the points against the limit, and a finite range.
+  bad = good;
+  bad.set_miss_directions(PointsToBytes({Vec3(0, 0, 1), Vec3(0, 0, 2)}));
+  ExpectStatus(Integrate(bad), grpc::StatusCode::INVALID_ARGUMENT, "miss_directions[1]");
+  bad.set_miss_directions(PointsToBytes({Vec3(0, 0, 1)}).substr(0, 7));
+  ExpectStatus(Integrate(bad), grpc::StatusCode::INVALID_ARGUMENT, "miss_directions holds 7 bytes");
+  bad.set_miss_directions(PointsToBytes({Vec3(0, 0, 1)}));
+  bad.set_max_range(-1);
+  ExpectStatus(Integrate(bad), grpc::StatusCode::INVALID_ARGUMENT, "max_range");
+  bad = good;
+  bad.set_points(PointsToBytes(std::vector<Vec3>(4'000'000, Vec3(0, 0, 1))));
+  bad.set_miss_directions(PointsToBytes(std::vector<Vec3>(1'000'001, Vec3(0, 0, 1))));
+  ExpectStatus(Integrate(bad), grpc::StatusCode::RESOURCE_EXHAUSTED, "miss_directions");
+  bad = good;
+  bad.set_integration_region(v1::IntegrationRegion(7));
+  ExpectStatus(Integrate(bad), grpc::StatusCode::INVALID_ARGUMENT, "integration_region 7");
 
   const v1::ModelStats after = Get(id).stats();
   EXPECT_EQ(after.SerializeAsString(), before.SerializeAsString());
   EXPECT_TRUE(Integrate(good).ok());  // and the session still works
+}
+
+// Rays without a return clear free space in the workspace, and only there unless the scan asks for
+// the whole OctoMap.
+TEST_F(ServiceTest, MissesClearTheWorkspaceAndTheRegionIsChosenPerScan) {
+  const std::string clipped = Create();
+  const std::string everywhere = Create();
+  v1::IntegrateScanRequest request = SphereScan(clipped, Vec3(1, 0, 0));
+  request.clear_points();
+  std::vector<Vec3> misses;
+  for (const double y : {-0.1, 0.0, 0.1}) misses.push_back(Vec3(0, y, 1).normalized());
+  request.set_miss_directions(PointsToBytes(misses));
+  v1::IntegrateScanResponse response;
+  ASSERT_TRUE(Integrate(request, &response).ok());
+  EXPECT_EQ(response.misses(), 3u);
+  EXPECT_EQ(response.points(), 0u);
+  EXPECT_TRUE(response.clipped());
+  EXPECT_GT(response.stats().free(), 40u);  // 2 cm voxels across a 0.6 m box, three rays
+  request.set_session_id(everywhere);
+  request.set_integration_region(v1::INTEGRATION_REGION_EVERYWHERE);
+  ASSERT_TRUE(Integrate(request, &response).ok());
+  EXPECT_FALSE(response.clipped());
+  // The same voxels in the workspace; the whole OctoMap holds the rays' far parts too.
+  const v1::Session a = Get(clipped), b = Get(everywhere);
+  EXPECT_EQ(a.stats().free(), b.stats().free());
+  EXPECT_GT(b.stats().tree_nodes(), a.stats().tree_nodes());
+  EXPECT_EQ(a.config().model().integration_region(), v1::INTEGRATION_REGION_WORKSPACE);
 }
 
 TEST_F(ServiceTest, AClientMayChooseTheSessionId) {

@@ -111,6 +111,10 @@ Status FromProto(const v1::SessionConfig& proto, SessionConfig* config) {
   if (model.has_clamp_max()) m.clamp_max = model.clamp_max();
   if (model.has_unknown_min()) m.band.unknown_min = model.unknown_min();
   if (model.has_unknown_max()) m.band.unknown_max = model.unknown_max();
+  StatusOr<std::optional<IntegrationRegion>> region =
+      FromProto(model.integration_region(), "model.integration_region");
+  if (!region.ok()) return region.status();
+  if (*region) m.integration_region = **region;
 
   const v1::SensorConfig& sensor = proto.sensor();
   SensorConfig& s = config->sensor;
@@ -145,6 +149,7 @@ void ToProto(const SessionConfig& config, v1::SessionConfig* proto) {
   model->set_clamp_max(m.clamp_max);
   model->set_unknown_min(m.band.unknown_min);
   model->set_unknown_max(m.band.unknown_max);
+  model->set_integration_region(ToProto(m.integration_region));
 
   v1::SensorConfig* sensor = proto->mutable_sensor();
   const SensorConfig& s = config.sensor;
@@ -214,11 +219,28 @@ Status FromProto(const v1::IntegrateScanRequest& proto, const Pose& sensor_mount
     if (std::isnan(proto.max_range())) return Status::InvalidArgument("max_range must not be NaN");
     scan->max_range = proto.max_range();
   }
-  return PointsFromBytes(proto.points(), "points", max_points, &scan->points);
+  StatusOr<std::optional<IntegrationRegion>> region =
+      FromProto(proto.integration_region(), "integration_region");
+  if (!region.ok()) return region.status();
+  scan->region = *region;
+  // A scan holds points, misses or both; together they count against the limit.
+  if (proto.points().empty() && proto.miss_directions().empty()) {
+    return Status::InvalidArgument("points and miss_directions are both empty");
+  }
+  if (!proto.points().empty()) {
+    VANTAGE_RETURN_IF_ERROR(PointsFromBytes(proto.points(), "points", max_points, &scan->points));
+  }
+  if (!proto.miss_directions().empty()) {
+    VANTAGE_RETURN_IF_ERROR(PointsFromBytes(proto.miss_directions(), "miss_directions",
+                                            max_points - scan->points.size(), &scan->misses));
+  }
+  return Status::Ok();
 }
 
 void ToProto(const Scan& scan, v1::IntegrateScanRequest* proto) {
   proto->set_points(PointsToBytes(scan.points));
+  if (!scan.misses.empty()) proto->set_miss_directions(PointsToBytes(scan.misses));
+  if (scan.region) proto->set_integration_region(ToProto(*scan.region));
   proto->set_frame(scan.frame == ScanFrame::kSensor ? v1::FRAME_SENSOR : v1::FRAME_WORLD);
   ToProto(scan.sensor_pose, proto->mutable_sensor_pose());
   if (scan.max_range) proto->set_max_range(*scan.max_range);
@@ -227,12 +249,35 @@ void ToProto(const Scan& scan, v1::IntegrateScanRequest* proto) {
 void ToProto(const IntegrationStats& stats, v1::IntegrateScanResponse* proto) {
   proto->set_points(stats.points);
   proto->set_points_beyond_range(stats.points_beyond_range);
+  proto->set_misses(stats.misses);
+  proto->set_clipped(stats.clipped);
 }
 
 void FromProto(const v1::IntegrateScanResponse& proto, IntegrationStats* stats) {
   *stats = IntegrationStats{};
   stats->points = proto.points();
   stats->points_beyond_range = proto.points_beyond_range();
+  stats->misses = proto.misses();
+  stats->clipped = proto.clipped();
+}
+
+StatusOr<std::optional<IntegrationRegion>> FromProto(v1::IntegrationRegion region,
+                                                     const std::string& field) {
+  switch (region) {
+    case v1::INTEGRATION_REGION_UNSPECIFIED:
+      return std::optional<IntegrationRegion>();
+    case v1::INTEGRATION_REGION_WORKSPACE:
+      return std::optional<IntegrationRegion>(IntegrationRegion::kWorkspace);
+    case v1::INTEGRATION_REGION_EVERYWHERE:
+      return std::optional<IntegrationRegion>(IntegrationRegion::kEverywhere);
+    default:
+      return Status::InvalidArgument(field + " " + std::to_string(int(region)) + " is not known");
+  }
+}
+
+v1::IntegrationRegion ToProto(IntegrationRegion region) {
+  return region == IntegrationRegion::kWorkspace ? v1::INTEGRATION_REGION_WORKSPACE
+                                                 : v1::INTEGRATION_REGION_EVERYWHERE;
 }
 
 void ToProto(const std::string& session_id, const SessionConfig& config, const ModelStats& stats,

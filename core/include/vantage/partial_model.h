@@ -52,6 +52,16 @@ struct OccupancyBand {
   }
 };
 
+// Where a scan updates the model.
+enum class IntegrationRegion {
+  // The workspace box and its one-voxel ring, all that planning reads: each ray is walked exactly
+  // as OctoMap walks it, but updates only voxels there, and an end point outside updates nothing.
+  // Inside, the map is leaf for leaf the one insertPointCloud makes; outside nothing is written.
+  kWorkspace,
+  // Every voxel the rays pass, as OctoMap's insertPointCloud: the whole OctoMap.
+  kEverywhere,
+};
+
 struct PartialModelConfig {
   double resolution = 0.01;  // metres, edge of the finest voxel
   // Where the object lies: the voxels whose centres are inside. Unmeasured ones count as unknown
@@ -62,6 +72,8 @@ struct PartialModelConfig {
   double clamp_min = 0.1192;  // occupancy clamping (OctoMap's defaults)
   double clamp_max = 0.971;
   OccupancyBand band;
+  // Where scans update the model unless a scan says otherwise.
+  IntegrationRegion integration_region = IntegrationRegion::kWorkspace;
 };
 
 // OK or an invalid_argument naming the field ("model.resolution must be > 0, got 0").
@@ -87,7 +99,9 @@ struct KeyBox {
 struct IntegrationStats {
   std::size_t points = 0;               // end points given
   std::size_t points_beyond_range = 0;  // end points that only cleared free space
+  std::size_t misses = 0;               // rays without a return given
   bool dense = false;                   // took the dense path (see IntegrationOptions)
+  bool clipped = false;                 // updated the workspace box and its ring only
 };
 
 class ThreadPool;
@@ -99,8 +113,12 @@ struct IntegrationOptions {
   // end. The map is leaf for leaf the one insertPointCloud makes. false: plain insertPointCloud.
   bool dense = true;
   RayWalk walk = DefaultRayWalk();  // the dense path's walk (the tests compare both)
-  ThreadPool* pool = nullptr;       // for the parallel part; none: this thread only
-  // A scan whose bounding box holds more voxels falls back to insertPointCloud.
+  // Where the scan updates the model; empty: the model's integration_region. The plain path
+  // (dense false, or a fallback) is OctoMap's own and updates everywhere.
+  std::optional<IntegrationRegion> region;
+  ThreadPool* pool = nullptr;  // for the parallel part; none: this thread only
+  // A scan whose byte map would hold more voxels falls back to the plain path (clipped to the
+  // workspace, the map is the workspace's).
   std::uint64_t max_dense_voxels = 64ull << 20;
 };
 
@@ -153,6 +171,14 @@ class PartialModel {
   // max_range (<= 0: unlimited) clear free space up to max_range only; occupied wins over free
   // within one scan (OctoMap's semantics). Invalid input leaves the model unchanged.
   StatusOr<IntegrationStats> Integrate(const std::vector<Vec3>& points_world,
+                                       const Vec3& sensor_origin, double max_range,
+                                       const IntegrationOptions& options = {});
+  // The same with rays without a return, by their unit directions (world frame): each clears free
+  // space out to max_range (which must be > 0), ending at sensor_origin + direction * max_range in
+  // OctoMap's float arithmetic, as insertPointCloud ends a point beyond max range whose direction
+  // from the origin is `direction`.
+  StatusOr<IntegrationStats> Integrate(const std::vector<Vec3>& points_world,
+                                       const std::vector<Vec3>& miss_directions,
                                        const Vec3& sensor_origin, double max_range,
                                        const IntegrationOptions& options = {});
 

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +20,10 @@
 #include "vantage/visibility.h"
 
 namespace vantage {
+
+namespace internal {
+struct PlanScratch;
+}
 
 struct PlanRequest {
   std::string synthesis = "view_sphere";
@@ -62,7 +68,10 @@ struct PlanResult {
 class Planner {
  public:
   // pool may be shared with other planners; it must outlive the planner.
-  explicit Planner(ThreadPool& pool) : pool_(pool) {}
+  explicit Planner(ThreadPool& pool);
+  ~Planner();
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
 
   // failed_precondition before any scan; invalid_argument for bad names, parameters or request
   // fields (named); cancelled / deadline_exceeded when `stop` says so.
@@ -91,7 +100,16 @@ class Planner {
                                 EngineKind engine, const StopCheck& stop = {}) const;
 
  private:
+  // Each thread slot's trace and marks, kept from plan to plan (as many sets as plans run at once,
+  // up to 128 MB a set): a plan then reuses buffers that are already the right size and whose
+  // pages are mapped.
+  using Scratch = std::vector<internal::PlanScratch>;
+  std::unique_ptr<Scratch> TakeScratch() const;
+  void GiveBack(std::unique_ptr<Scratch> scratch) const;
+
   ThreadPool& pool_;
+  mutable std::mutex scratch_mutex_;
+  mutable std::vector<std::unique_ptr<Scratch>> free_scratch_;
 };
 
 // The feasibility filter: the robot can reach the pose within its limits, and the view origin is

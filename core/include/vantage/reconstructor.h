@@ -32,7 +32,7 @@ class Reconstructor {
  public:
   // Moves the robot; a non-OK status ends the run with that status.
   using PositionFn = std::function<Status(const View&)>;
-  // Senses at the current view. A scan without points is not integrated.
+  // Senses at the current view. A scan without points or misses is not integrated.
   using SenseFn = std::function<StatusOr<Scan>(const View&)>;
   // Called after each step, once the next view is planned (progress reports); a non-OK status
   // ends the run with it.

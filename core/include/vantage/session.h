@@ -34,10 +34,14 @@ enum class ScanFrame {
 struct Scan {
   Pose sensor_pose = Pose::Identity();  // sensor-to-world, when the points were taken
   std::vector<Vec3> points;             // end points, in `frame`
+  // Rays without a return: unit directions, in `frame`; each clears free space out to max_range.
+  std::vector<Vec3> misses;
   ScanFrame frame = ScanFrame::kSensor;
-  // Points farther than this from the sensor only clear free space (a ray without a return may be
-  // sent as a point beyond it); <= 0: unlimited. Empty: the sensor's max depth.
+  // Points farther than this from the sensor only clear free space; <= 0: unlimited (no misses
+  // then). Empty: the sensor's max depth.
   std::optional<double> max_range;
+  // Where the scan updates the model; empty: the session's (model.integration_region).
+  std::optional<IntegrationRegion> region;
 };
 
 // A plan, and what the stop policy makes of it.

@@ -32,6 +32,7 @@ struct WideRay {
   double t_max[3];
   double t_delta[3];
   double length;
+  double record_from;  // keys entered before this parameter are walked over, not recorded
   std::uint64_t* out;  // where the ray's records go, one 8-byte word a key
 };
 
@@ -49,18 +50,20 @@ inline void ToWideRay(const DdaRay& ray, const std::int64_t stride[3], std::int6
     wide->t_delta[i] = ray.t_delta[i];
   }
   wide->length = ray.length;
+  wide->record_from = -std::numeric_limits<double>::infinity();
 }
 
 // The eight lanes' traversal state, in registers while a walk runs; a lane's bit is in `active`
 // while it holds a ray. Per axis: the ray's parameter at the next cell border (t_max), the
 // parameter span of one cell (t_delta) and the index change of a step (index_step).
 struct WideLanes {
-  __m512d t_max_x, t_max_y, t_max_z, t_delta_x, t_delta_y, t_delta_z, length;
+  __m512d t_max_x, t_max_y, t_max_z, t_delta_x, t_delta_y, t_delta_z, length, record_from;
   __m512i index, end, index_step_x, index_step_y, index_step_z, out;
   __mmask8 active;
 
   VANTAGE_AVX512_TARGET inline void Clear() {
-    t_max_x = t_max_y = t_max_z = t_delta_x = t_delta_y = t_delta_z = length = _mm512_setzero_pd();
+    t_max_x = t_max_y = t_max_z = t_delta_x = t_delta_y = t_delta_z = length = record_from =
+        _mm512_setzero_pd();
     index = end = index_step_x = index_step_y = index_step_z = out = _mm512_setzero_si512();
     active = 0;
   }
@@ -87,6 +90,13 @@ struct WideLanes {
     t_delta_y = _mm512_mask_mov_pd(t_delta_y, bit, _mm512_set1_pd(ray->t_delta[1]));
     t_delta_z = _mm512_mask_mov_pd(t_delta_z, bit, _mm512_set1_pd(ray->t_delta[2]));
     length = _mm512_mask_mov_pd(length, bit, _mm512_set1_pd(ray->length));
+    record_from = _mm512_mask_mov_pd(record_from, bit, _mm512_set1_pd(ray->record_from));
+  }
+
+  // The lanes whose next step enters its voxel at or past record_from.
+  VANTAGE_AVX512_TARGET inline __mmask8 RecordsNext() const {
+    const __m512d next_border = _mm512_min_pd(_mm512_min_pd(t_max_x, t_max_y), t_max_z);
+    return _mm512_cmp_pd_mask(next_border, record_from, _CMP_GE_OQ);
   }
 
   // DdaRay::Step for the lanes in `moving`. Returns those whose ray ended: on reaching its end key,
@@ -190,8 +200,9 @@ VANTAGE_AVX512_TARGET inline void NextInLane(WideLanes& lanes, int lane, Client&
   lanes.Load(lane, client.Next(lane, &ray) ? &ray : nullptr);
 }
 
-// Walks every ray `client` hands out, eight at a time, recording each key after a ray's first as
-// its cell index (one 8-byte word) at the ray's `out`, advancing it. The client provides
+// Walks every ray `client` hands out, eight at a time, recording each key after a ray's first that
+// it enters at or past its record_from as its cell index (one 8-byte word) at the ray's `out`,
+// advancing it. The client provides
 //   bool Next(int lane, WideRay* ray)        the lane's next ray; false when none is left
 //   void Done(int lane, std::uint64_t* out)  the lane's ray ended, its records ending at `out`
 template <typename Client>
@@ -202,8 +213,9 @@ __attribute__((target("avx512f,avx512dq,avx512vl"))) void WalkRaysWide(Client& c
   alignas(64) std::uint64_t out_lanes[8];
   for (int lane = 0; lane < 8; ++lane) NextInLane(lanes, lane, client);
   while (lanes.active != 0) {
+    const __mmask8 recorded = lanes.RecordsNext();
     const __mmask8 ended = lanes.Step(lanes.active);
-    const __mmask8 walking = __mmask8(lanes.active & ~ended);
+    const __mmask8 walking = __mmask8(lanes.active & ~ended & recorded);
     _mm512_mask_i64scatter_epi64(nullptr, walking, lanes.out, lanes.index, 1);
     lanes.out = _mm512_mask_add_epi64(lanes.out, walking, lanes.out, record_step);
     unsigned events = ended;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
@@ -30,7 +31,46 @@ struct TraceScratch {
   std::vector<TracedVoxel> lane_records[9];
   std::vector<std::uint8_t> ray_lane;
   std::vector<std::uint64_t> finished_rays;
+  std::vector<std::uint32_t> candidate_rays;  // the rays that may meet the workspace
 };
+
+// The rays of `sensor` at `pose` whose pixels may see the box `bounds`: those of the bounding
+// rectangle of its corners' projections, a pixel wider on each side. A ray outside it cannot meet
+// the box (in front of the camera, the box projects to the convex hull of its corners), so it
+// traces nothing. With a corner not in front of the camera, every ray.
+void CandidateRays(const Sensor& sensor, const Pose& pose, const Box& bounds,
+                   std::vector<std::uint32_t>* rays) {
+  const int width = sensor.config().width, height = sensor.config().height;
+  int u0 = 0, u1 = width - 1, v0 = 0, v1 = height - 1;
+  const Pose to_sensor = pose.inverse();
+  double u_lo = 1e300, u_hi = -1e300, v_lo = 1e300, v_hi = -1e300;
+  bool in_front = true;
+  for (int corner = 0; corner < 8 && in_front; ++corner) {
+    const Vec3 world((corner & 1) ? bounds.max.x() : bounds.min.x(),
+                     (corner & 2) ? bounds.max.y() : bounds.min.y(),
+                     (corner & 4) ? bounds.max.z() : bounds.min.z());
+    const Vec3 p = to_sensor * world;
+    if (!(p.z() > 1e-9)) {
+      in_front = false;
+      break;
+    }
+    // The pixel whose centre ray passes through the point (Sensor: x = (u + 0.5 - w/2) / f).
+    const double u = sensor.focal_x() * p.x() / p.z() + 0.5 * width - 0.5;
+    const double v = sensor.focal_y() * p.y() / p.z() + 0.5 * height - 0.5;
+    u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u);
+    v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
+  }
+  if (in_front) {
+    u0 = int(std::max(0.0, std::floor(u_lo) - 1)),
+    u1 = int(std::min(width - 1.0, std::ceil(u_hi) + 1));
+    v0 = int(std::max(0.0, std::floor(v_lo) - 1)),
+    v1 = int(std::min(height - 1.0, std::ceil(v_hi) + 1));
+  }
+  rays->clear();
+  for (int v = v0; v <= v1; ++v) {
+    for (int u = u0; u <= u1; ++u) rays->push_back(std::uint32_t(v * width + u));
+  }
+}
 
 // The rays of a view that walk, set up a batch at a time (clipped to the workspace, then
 // computeRayKeys' set-up), eight per step, and kept packed: the walker refills its lanes from the
@@ -82,6 +122,11 @@ class WideViewTracer {
     }
     std::vector<TracedVoxel>& direct = scratch->lane_records[TraceScratch::kDirect];
     if (direct.size() < rays_.size()) direct.resize(rays_.size());
+    // The rays that cannot meet the workspace trace nothing: laid out from the direct buffer,
+    // empty.
+    std::fill(scratch->ray_lane.begin(), scratch->ray_lane.end(), TraceScratch::kDirect);
+    CandidateRays(grid.set_up.sensor, sensor_pose, grid.set_up.bounds, &scratch->candidate_rays);
+    candidates_ = &scratch->candidate_rays;
   }
 
   // Walks the view's rays; then logged() rays are in finished_rays: their tags (the ray in the
@@ -92,12 +137,12 @@ class WideViewTracer {
   void Layout();
 
  private:
-  // The directions of rays [first, first + count), by the same Eigen expression as the reference
-  // engine's (so compiled without AVX-512); the rest of the batch is zero.
+  // The directions of candidate rays [first, first + count), by the same Eigen expression as the
+  // reference engine's (so compiled without AVX-512); the rest of the batch is zero.
   __attribute__((noinline)) void Directions(std::size_t first, std::size_t count) {
     for (std::size_t k = 0; k < WalkingRays::kBatch; ++k) {
       Vec3 direction = Vec3::Zero();
-      if (k < count) direction = rotation_ * rays_[first + k];
+      if (k < count) direction = rotation_ * rays_[(*candidates_)[first + k]];
       for (int axis = 0; axis < 3; ++axis) walking_.direction[axis][k] = direction[axis];
     }
   }
@@ -118,9 +163,10 @@ class WideViewTracer {
   const std::vector<Vec3>& rays_;
   TraceScratch* scratch_;
   ViewTrace* trace_;
-  std::size_t set_up_ = 0;    // rays set up so far
-  std::uint32_t direct_ = 0;  // records in the direct buffer
-  std::size_t logged_ = 0;    // rays in the walk's log
+  const std::vector<std::uint32_t>* candidates_;  // the rays set up, in sensor order
+  std::size_t set_up_ = 0;                        // candidate rays set up so far
+  std::uint32_t direct_ = 0;                      // records in the direct buffer
+  std::size_t logged_ = 0;                        // rays in the walk's log
   WalkingRays walking_;
 };
 
@@ -148,13 +194,12 @@ void WideViewTracer::SetUpBatch() {
   w.count = waiting;
 
   const std::size_t first = set_up_;
-  const std::size_t count = std::min(WalkingRays::kBatch, rays_.size() - first);
+  const std::size_t count = std::min(WalkingRays::kBatch, candidates_->size() - first);
   set_up_ += count;
   Directions(first, count);
   const Box& bounds = s.bounds;
   const double inset = 1e-6 * s.resolution;
   const __m512d inset_v = _mm512_set1_pd(inset);
-  const __m512i lane_numbers = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
   std::vector<TracedVoxel>& direct = scratch_->lane_records[TraceScratch::kDirect];
   for (std::size_t k = 0; k < count; k += 8) {
     __m512d direction[3];
@@ -209,10 +254,14 @@ void WideViewTracer::SetUpBatch() {
     // The rays that walk, packed at the back of the queue.
     const __mmask8 walks = __mmask8(inside & ~start.single);
     const std::size_t at = w.count;
-    _mm512_storeu_si512(
-        &w.ray[at],
-        _mm512_maskz_compress_epi64(
-            walks, _mm512_add_epi64(_mm512_set1_epi64(std::int64_t(first + k)), lane_numbers)));
+    // Their ray numbers, from the candidates (past the end: anything, masked off).
+    alignas(64) std::int64_t numbers[8];
+    for (int lane = 0; lane < 8; ++lane) {
+      numbers[lane] = first + k + std::size_t(lane) < candidates_->size()
+                          ? std::int64_t((*candidates_)[first + k + std::size_t(lane)])
+                          : 0;
+    }
+    _mm512_storeu_si512(&w.ray[at], _mm512_maskz_compress_epi64(walks, _mm512_load_si512(numbers)));
     _mm512_storeu_si512(&w.index[at], _mm512_maskz_compress_epi64(walks, start.index));
     _mm512_storeu_si512(&w.end_index[at], _mm512_maskz_compress_epi64(walks, start.end_index));
     for (int axis = 0; axis < 3; ++axis) {
@@ -231,7 +280,7 @@ void WideViewTracer::SetUpBatch() {
     while (others != 0) {
       const int lane = __builtin_ctz(others);
       others &= others - 1;
-      const std::size_t ray = first + k + std::size_t(lane);
+      const std::size_t ray = std::size_t(numbers[lane]);
       TracedRay& traced = trace_->rays[ray];
       scratch_->ray_lane[ray] = TraceScratch::kDirect;
       traced.begin = direct_;
@@ -291,7 +340,7 @@ void WideViewTracer::Run() {
     if (need != 0) {
       // The lanes whose rays ended take the next ones waiting.
       const unsigned wanted = unsigned(__builtin_popcount(need));
-      while (w.count - w.cursor < wanted && set_up_ < rays_.size()) SetUpBatch();
+      while (w.count - w.cursor < wanted && set_up_ < candidates_->size()) SetUpBatch();
       unsigned take = need;
       const std::size_t waiting = w.count - w.cursor;
       if (waiting < wanted) {  // the view's last rays: some lanes go idle
@@ -434,56 +483,149 @@ class Avx512ViewWalker final : public ViewWalker {
   }
 
  private:
-  // The scratch of the views being traced comes from a free list: as many as threads trace at once.
-  std::unique_ptr<TraceScratch> TakeScratch() const {
-    std::lock_guard<std::mutex> lock(scratch_mutex_);
-    if (free_scratch_.empty()) return std::make_unique<TraceScratch>();
-    std::unique_ptr<TraceScratch> scratch = std::move(free_scratch_.back());
-    free_scratch_.pop_back();
+  // The scratch of the views being traced comes from a free list shared by every walker, so that
+  // one plan after another reuses the buffers (and their pages): as many as trace at once.
+  static std::mutex& ScratchMutex() {
+    static std::mutex mutex;
+    return mutex;
+  }
+  static std::vector<std::unique_ptr<TraceScratch>>& FreeScratch() {
+    static std::vector<std::unique_ptr<TraceScratch>> free;
+    return free;
+  }
+  static std::unique_ptr<TraceScratch> TakeScratch() {
+    std::lock_guard<std::mutex> lock(ScratchMutex());
+    std::vector<std::unique_ptr<TraceScratch>>& free = FreeScratch();
+    if (free.empty()) return std::make_unique<TraceScratch>();
+    std::unique_ptr<TraceScratch> scratch = std::move(free.back());
+    free.pop_back();
     return scratch;
   }
-  void GiveBack(std::unique_ptr<TraceScratch> scratch) const {
-    std::lock_guard<std::mutex> lock(scratch_mutex_);
-    free_scratch_.push_back(std::move(scratch));
+  static void GiveBack(std::unique_ptr<TraceScratch> scratch) {
+    // Kept only while small: a huge sensor's buffers are not held for good.
+    constexpr std::size_t kRetainedBytes = 64u << 20;
+    std::size_t bytes = scratch->ray_lane.capacity() +
+                        scratch->finished_rays.capacity() * sizeof(std::uint64_t) +
+                        scratch->candidate_rays.capacity() * sizeof(std::uint32_t);
+    for (const std::vector<TracedVoxel>& records : scratch->lane_records) {
+      bytes += records.capacity() * sizeof(TracedVoxel);
+    }
+    if (bytes > kRetainedBytes) return;
+    std::lock_guard<std::mutex> lock(ScratchMutex());
+    FreeScratch().push_back(std::move(scratch));
   }
 
   ViewWalkSetUp set_up_;
   std::vector<std::uint8_t> classes_;
   WideGrid grid_;
-  mutable std::mutex scratch_mutex_;
-  mutable std::vector<std::unique_ptr<TraceScratch>> free_scratch_;
 };
 
-// The dense integration's client of WalkRaysWide: each lane's keys land in its buffer and are
-// marked when its ray ends.
+// AdvanceTo for eight rays at once, the three axes' chains of additions side by side: the same
+// additions as the scalar loop, in the same order on each axis, so the same states. (Eight rays a
+// step beat SumUpTo's jumps over binades, which pay for a division per binade and ray.)
+__attribute__((target("avx512f,avx512dq,avx512vl"))) void AdvanceToWide(DdaRay* rays,
+                                                                        const double* tau,
+                                                                        int count) {
+  alignas(64) double t_max[3][8], t_delta[3][8], limit[8];
+  alignas(64) std::int64_t steps[3][8];
+  for (int lane = 0; lane < 8; ++lane) {
+    const bool used = lane < count;
+    limit[lane] = used ? tau[lane] : -std::numeric_limits<double>::infinity();
+    for (int axis = 0; axis < 3; ++axis) {
+      // An axis that does not move has the largest double: never below the limit.
+      t_max[axis][lane] = used ? rays[lane].t_max[axis] : 0.0;
+      t_delta[axis][lane] = used ? rays[lane].t_delta[axis] : 0.0;
+    }
+  }
+  const __m512d limits = _mm512_load_pd(limit);
+  const __m512i one = _mm512_set1_epi64(1);
+  __m512d t[3], d[3];
+  __m512i n[3];
+  __mmask8 below[3];
+  for (int axis = 0; axis < 3; ++axis) {
+    t[axis] = _mm512_load_pd(t_max[axis]);
+    d[axis] = _mm512_load_pd(t_delta[axis]);
+    n[axis] = _mm512_setzero_si512();
+    below[axis] = _mm512_cmp_pd_mask(t[axis], limits, _CMP_LT_OQ);
+  }
+  while ((below[0] | below[1] | below[2]) != 0) {
+    for (int axis = 0; axis < 3; ++axis) {
+      t[axis] = _mm512_mask_add_pd(t[axis], below[axis], t[axis], d[axis]);
+      n[axis] = _mm512_mask_add_epi64(n[axis], below[axis], n[axis], one);
+      below[axis] = _mm512_mask_cmp_pd_mask(below[axis], t[axis], limits, _CMP_LT_OQ);
+    }
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    _mm512_store_pd(t_max[axis], t[axis]);
+    _mm512_store_si512(steps[axis], n[axis]);
+  }
+  for (int lane = 0; lane < count; ++lane) {
+    for (int axis = 0; axis < 3; ++axis) {
+      rays[lane].t_max[axis] = t_max[axis][lane];
+      rays[lane].key[axis] += rays[lane].step[axis] * int(steps[axis][lane]);
+    }
+  }
+}
+
+// The dense integration's client of WalkRaysWide: rays are set up eight at a time (the scalar
+// StartDda, then AdvanceToWide), each lane's keys land in its buffer and are marked when its ray
+// ends. The lanes index keys by their coordinates (x + y 2^16 + z 2^32), which no two keys share: a
+// ray walks keys outside the map's box too (between where it was advanced to and its first
+// recorded key), where the map's own cell numbers would alias.
 struct KeyMarkingClient {
+  static constexpr std::int64_t kKeyStrides[3] = {1, std::int64_t(1) << 16, std::int64_t(1) << 32};
+
   const octomap::point3d& origin;
-  const octomap::point3d* ends;
+  const MarkedRay* rays;
   double resolution;
   double resolution_factor;
   const KeyMap& map;
-  std::int64_t offset;     // cell of key k: sum of k[i] * map.stride[i], plus this
   std::uint64_t* buffers;  // eight of buffer_size words, one a lane
   std::size_t buffer_size;
   std::size_t next, count;
+  // Rays set up and waiting for a lane: [ready_next, ready_count) of ready.
+  DdaRay ready[8] = {};
+  double ready_record_from[8] = {};
+  bool ready_marks_first[8] = {};
+  int ready_next = 0, ready_count = 0;
 
-  void Mark(std::int64_t cell) { MarkCell(map.cells, std::size_t(cell), 1); }
-  __attribute__((noinline)) bool Next(int lane, WideRay* wide_ray) {
-    while (next < count) {
-      DdaRay dda;
-      if (!StartDda(origin, ends[next++], resolution, resolution_factor, &dda)) {
+  void Mark(std::uint64_t key_index) {
+    const int key[3] = {int(key_index & 0xFFFF), int((key_index >> 16) & 0xFFFF),
+                        int(key_index >> 32)};
+    MarkCell(map, map.Cell(key), 1);
+  }
+  // The next eight rays that walk, set up.
+  void SetUpBatch() {
+    ready_next = ready_count = 0;
+    double tau[8];
+    while (ready_count < 8 && next < count) {
+      const MarkedRay& ray = rays[next++];
+      DdaRay& dda = ready[ready_count];
+      if (!StartDda(origin, ray.end, resolution, resolution_factor, &dda)) {
         continue;  // one voxel: computeRayKeys lists nothing
       }
-      ToWideRay(dda, map.stride, offset, wide_ray);
-      Mark(wide_ray->index);  // computeRayKeys lists the first key
-      wide_ray->out = buffers + std::size_t(lane) * buffer_size;
-      return true;
+      dda.length = std::min(dda.length, ray.stop_after);
+      tau[ready_count] = ray.advance_to > 0 ? ray.advance_to : -1.0;
+      ready_record_from[ready_count] = ray.record_from;
+      // computeRayKeys lists the first key (a ray advanced is past it).
+      ready_marks_first[ready_count] = ray.advance_to <= 0 && 0.0 >= ray.record_from;
+      ++ready_count;
     }
-    return false;
+    AdvanceToWide(ready, tau, ready_count);
+  }
+  __attribute__((noinline)) bool Next(int lane, WideRay* wide_ray) {
+    if (ready_next == ready_count) SetUpBatch();
+    if (ready_next == ready_count) return false;
+    const int i = ready_next++;
+    ToWideRay(ready[i], kKeyStrides, 0, wide_ray);
+    wide_ray->record_from = ready_record_from[i];
+    if (ready_marks_first[i]) Mark(std::uint64_t(wide_ray->index));
+    wide_ray->out = buffers + std::size_t(lane) * buffer_size;
+    return true;
   }
   void Done(int lane, std::uint64_t* out) {
     for (const std::uint64_t* key = buffers + std::size_t(lane) * buffer_size; key != out; ++key) {
-      Mark(std::int64_t(*key));
+      Mark(*key);
     }
   }
 };
@@ -494,16 +636,13 @@ class Avx512 final : public RayWalker {
   std::unique_ptr<ViewWalker> ForView(const ViewWalkSetUp& set_up) const override {
     return std::make_unique<Avx512ViewWalker>(set_up);
   }
-  void MarkRayKeys(const octomap::point3d& origin, const octomap::point3d* ends, std::size_t count,
+  void MarkRayKeys(const octomap::point3d& origin, const MarkedRay* rays, std::size_t count,
                    double resolution, const KeyMap& map) const override {
-    // A ray steps one axis at a time and never back, within the map's box.
+    // A ray steps one axis at a time and never back: it records at most the map box's spans.
     const std::size_t max_ray_keys = std::size_t(map.dims[0] + map.dims[1] + map.dims[2]) + 2;
     const std::unique_ptr<std::uint64_t[]> buffers(new std::uint64_t[8 * max_ray_keys]);
-    const std::int64_t offset =
-        -(map.lo[0] * map.stride[0] + map.lo[1] * map.stride[1] + map.lo[2] * map.stride[2]);
-    KeyMarkingClient client{origin, ends,   resolution,    1.0 / resolution,
-                            map,    offset, buffers.get(), max_ray_keys,
-                            0,      count};
+    KeyMarkingClient client{origin,       rays, resolution, 1.0 / resolution, map, buffers.get(),
+                            max_ray_keys, 0,    count};
     WalkRaysWide(client);
   }
 };

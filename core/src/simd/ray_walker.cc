@@ -20,13 +20,6 @@ ViewWalkSetUp::ViewWalkSetUp(const WorkspaceGrid& grid_in, const Sensor& sensor_
   resolution_factor = 1.0 / model.resolution();
 }
 
-void MarkCell(std::uint8_t* cells, std::size_t cell, std::uint8_t bit) {
-  std::atomic_ref<std::uint8_t> byte(cells[cell]);
-  if ((byte.load(std::memory_order_relaxed) & bit) == 0) {
-    byte.fetch_or(bit, std::memory_order_relaxed);
-  }
-}
-
 #if !VANTAGE_HAS_AVX512_WALK
 const RayWalker* Avx512Walker() { return nullptr; }
 #endif

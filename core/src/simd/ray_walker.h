@@ -5,6 +5,7 @@
 
 #include <octomap/octomap_types.h>
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -38,8 +39,10 @@ class ViewWalker {
 };
 
 // A byte map over a box of keys, x fastest: cell of key k is sum of (k[i] - lo[i]) * stride[i].
+// `shared`: several threads mark it at once (with atomics); otherwise it is the caller's own.
 struct KeyMap {
   std::uint8_t* cells;
+  bool shared;
   int lo[3];
   std::int64_t dims[3];
   std::int64_t stride[3];  // 1, dims[0], dims[0] * dims[1]
@@ -49,19 +52,41 @@ struct KeyMap {
   }
 };
 
-// Sets `bit` in the map's cell; threads only ever set bits, and the map is read after they join,
-// so relaxed atomics suffice.
-void MarkCell(std::uint8_t* cells, std::size_t cell, std::uint8_t bit);
+// A ray of a scan, for key marking: from the scan's origin to `end`. Of the keys computeRayKeys
+// lists for it, those whose voxel the ray enters at parameter >= record_from are recorded (the
+// parameter is the distance along the ray, the origin's voxel entered at 0); the walk may stop once
+// past stop_after. -inf and +inf record every key. With advance_to > 0 the walk starts as
+// computeRayKeys' loop is once past every border below it (AdvanceTo, exact); it must lie below
+// record_from, and two voxels before the segment's end.
+struct MarkedRay {
+  octomap::point3d end;
+  double record_from;
+  double stop_after;
+  double advance_to;
+};
+
+// Sets `bit` in the map's cell. A shared map's threads only ever set bits, and it is read after
+// they join, so relaxed atomics suffice.
+inline void MarkCell(const KeyMap& map, std::size_t cell, std::uint8_t bit) {
+  if (!map.shared) {
+    map.cells[cell] |= bit;
+    return;
+  }
+  std::atomic_ref<std::uint8_t> byte(map.cells[cell]);
+  if ((byte.load(std::memory_order_relaxed) & bit) == 0) {
+    byte.fetch_or(bit, std::memory_order_relaxed);
+  }
+}
 
 class RayWalker {
  public:
   virtual ~RayWalker() = default;
   virtual RayWalk kind() const = 0;
   virtual std::unique_ptr<ViewWalker> ForView(const ViewWalkSetUp& set_up) const = 0;
-  // Marks bit 1 of the cell of every key computeRayKeys lists for the rays origin -> ends[i],
-  // i < count (the end voxel is not listed). Every key must lie in the map's box.
-  virtual void MarkRayKeys(const octomap::point3d& origin, const octomap::point3d* ends,
-                           std::size_t count, double resolution, const KeyMap& map) const = 0;
+  // Marks bit 1 of the cell of every recorded key (see MarkedRay) computeRayKeys lists for the
+  // rays[i], i < count (the end voxel is not listed). Every recorded key must lie in the map's box.
+  virtual void MarkRayKeys(const octomap::point3d& origin, const MarkedRay* rays, std::size_t count,
+                           double resolution, const KeyMap& map) const = 0;
 };
 
 // The walker of `walk`; the scalar one where this build or CPU cannot run it.

@@ -1,4 +1,5 @@
 // The portable walk: OctoMap's traversal one ray at a time, over the grid's flat arrays.
+#include <algorithm>
 #include <vector>
 
 #include "simd/dda.h"
@@ -79,17 +80,24 @@ class Scalar final : public RayWalker {
   std::unique_ptr<ViewWalker> ForView(const ViewWalkSetUp& set_up) const override {
     return std::make_unique<ScalarViewWalker>(set_up);
   }
-  void MarkRayKeys(const octomap::point3d& origin, const octomap::point3d* ends, std::size_t count,
+  void MarkRayKeys(const octomap::point3d& origin, const MarkedRay* rays, std::size_t count,
                    double resolution, const KeyMap& map) const override {
     const double resolution_factor = 1.0 / resolution;
     for (std::size_t i = 0; i < count; ++i) {
+      const MarkedRay& ray = rays[i];
       DdaRay dda;
-      if (!StartDda(origin, ends[i], resolution, resolution_factor, &dda)) continue;
-      MarkCell(map.cells, map.Cell(dda.key), 1);
+      if (!StartDda(origin, ray.end, resolution, resolution_factor, &dda)) continue;
+      dda.length = std::min(dda.length, ray.stop_after);
+      if (ray.advance_to > 0) {
+        AdvanceTo(ray.advance_to, &dda);
+      } else if (0.0 >= ray.record_from) {
+        MarkCell(map, map.Cell(dda.key), 1);
+      }
       for (;;) {
+        const double entered = dda.NextBorder();
         dda.Step();
         if (dda.AtEnd() || dda.PastLength()) break;
-        MarkCell(map.cells, map.Cell(dda.key), 1);
+        if (entered >= ray.record_from) MarkCell(map, map.Cell(dda.key), 1);
       }
     }
   }

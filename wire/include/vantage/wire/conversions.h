@@ -41,6 +41,10 @@ Status FromProto(const v1::IntegrateScanRequest& proto, const Pose& sensor_mount
 // The request for a scan (the session id is the caller's to set).
 void ToProto(const Scan& scan, v1::IntegrateScanRequest* proto);
 void ToProto(const IntegrationStats& stats, v1::IntegrateScanResponse* proto);
+// UNSPECIFIED is empty (the session's or the server's choice); unknown values name `field`.
+StatusOr<std::optional<IntegrationRegion>> FromProto(v1::IntegrationRegion region,
+                                                     const std::string& field);
+v1::IntegrationRegion ToProto(IntegrationRegion region);
 void FromProto(const v1::IntegrateScanResponse& proto, IntegrationStats* stats);
 
 // A session's description (times in milliseconds since the Unix epoch).
