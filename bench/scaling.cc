@@ -486,12 +486,20 @@ int RunScaling(const ScalingOptions& options) {
     return 1;
   }
   std::ofstream markdown(options.out_dir + "/scaling.md");
-  const std::vector<std::function<Series()>> measurements = {
-      [&] { return scaling.Candidates(); },        [&] { return scaling.Rays(); },
-      [&] { return scaling.Resolution(); },        [&] { return scaling.Edge(); },
-      [&] { return scaling.IntegrationPoints(); }, [&] { return scaling.IntegrationResolution(); },
-      [&] { return scaling.Concurrency(); },       [&] { return scaling.Memory(); }};
-  for (const auto& measure : measurements) {
+  const std::vector<std::pair<std::string, std::function<Series()>>> measurements = {
+      {"plan_vs_candidates", [&] { return scaling.Candidates(); }},
+      {"plan_vs_rays", [&] { return scaling.Rays(); }},
+      {"plan_vs_resolution", [&] { return scaling.Resolution(); }},
+      {"plan_vs_workspace", [&] { return scaling.Edge(); }},
+      {"integrate_vs_rays", [&] { return scaling.IntegrationPoints(); }},
+      {"integrate_vs_resolution", [&] { return scaling.IntegrationResolution(); }},
+      {"throughput_vs_sessions", [&] { return scaling.Concurrency(); }},
+      {"memory_vs_resolution", [&] { return scaling.Memory(); }}};
+  for (const auto& [name, measure] : measurements) {
+    if (!options.only.empty() &&
+        ("," + options.only + ",").find("," + name + ",") == std::string::npos) {
+      continue;
+    }
     Series series = measure();
     if (series.points.empty()) return 1;
     const std::string table = Markdown(series);

@@ -10,6 +10,7 @@ namespace vantage::bench {
 struct ScalingOptions {
   std::string out_dir = "bench-scaling";  // the plots, and scaling.md with every table
   bool quick = false;                     // a few small points of each (the ctest smoke run)
+  std::string only;                       // comma-separated series names; empty: all
 };
 
 // 0 when every measurement ran.

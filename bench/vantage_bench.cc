@@ -215,6 +215,7 @@ int main(int argc, char** argv) {
   bool quick = false;
   bool scaling = false;
   std::string scaling_out = "bench-scaling";
+  std::string scaling_only;  // --only=a,b: those scaling series
   std::string only_metrics;  // --metrics=a,b: those metrics only (for profiling one)
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
@@ -224,6 +225,8 @@ int main(int argc, char** argv) {
       scaling = true;
     } else if (std::strncmp(argv[i], "--out=", 6) == 0) {
       scaling_out = argv[i] + 6;
+    } else if (std::strncmp(argv[i], "--only=", 7) == 0) {
+      scaling_only = argv[i] + 7;
     } else if (std::strncmp(argv[i], "--metrics=", 10) == 0) {
       only_metrics = "," + std::string(argv[i] + 10) + ",";
     } else {
@@ -234,7 +237,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&bench_argc, args.data());
   std::printf("ray walk: %s (VANTAGE_RAY_WALK=scalar forces the portable one)\n",
               RayWalkName(DefaultRayWalk()));
-  if (scaling) return bench::RunScaling({scaling_out, quick});
+  if (scaling) return bench::RunScaling({scaling_out, quick, scaling_only});
 
   StatusOr<sim::Mesh> mesh = sim::LoadObject(quick ? "torus" : "bunny", 0.4);
   if (!mesh.ok()) {

@@ -132,8 +132,8 @@ std::unique_ptr<Planner::Scratch> Planner::TakeScratch() const {
 }
 
 void Planner::GiveBack(std::unique_ptr<Scratch> scratch) const {
-  // Kept only while small: a plan of a huge sensor must not hold its traces' memory for good.
-  constexpr std::size_t kRetainedBytes = 128u << 20;
+  // Kept only up to a size: a plan of a huge sensor must not hold its traces' memory for good.
+  constexpr std::size_t kRetainedBytes = std::size_t(512) << 20;
   std::size_t bytes = 0;
   for (const internal::PlanScratch& slot : *scratch) {
     bytes += slot.trace.voxels.capacity() * sizeof(TracedVoxel) +

@@ -101,7 +101,7 @@ class Planner {
 
  private:
   // Each thread slot's trace and marks, kept from plan to plan (as many sets as plans run at once,
-  // up to 128 MB a set): a plan then reuses buffers that are already the right size and whose
+  // up to 512 MiB a set): a plan then reuses buffers that are already the right size and whose
   // pages are mapped.
   using Scratch = std::vector<internal::PlanScratch>;
   std::unique_ptr<Scratch> TakeScratch() const;
