@@ -14,13 +14,15 @@ add_library(vantage_server_lib
   src/server.cc
   src/server_options.cc
   src/session_store.cc
+  src/state/state_store.cc
   src/work_queue.cc
 )
 add_library(vantage::server ALIAS vantage_server_lib)
 target_include_directories(vantage_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vantage_server_lib
   PUBLIC vantage::core vantage::wire gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
-         yaml-cpp)
+         yaml-cpp
+  PRIVATE ZLIB::ZLIB zstd)
 vantage_target_options(vantage_server_lib)
 
 add_executable(vantage-server src/main.cc)

@@ -373,10 +373,9 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
   return Integrate(points_world, {}, sensor_origin, max_range, options);
 }
 
-StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& points_world,
-                                                   const std::vector<Vec3>& miss_directions,
-                                                   const Vec3& sensor_origin, double max_range,
-                                                   const IntegrationOptions& options) {
+Status PartialModel::ValidateScan(const std::vector<Vec3>& points_world,
+                                  const std::vector<Vec3>& miss_directions,
+                                  const Vec3& sensor_origin, double max_range) const {
   VANTAGE_RETURN_IF_ERROR(ValidateFinite(sensor_origin, "sensor_origin"));
   if (std::isnan(max_range)) return Status::InvalidArgument("max_range must not be NaN");
   if (!miss_directions.empty() && !(max_range > 0 && std::isfinite(max_range))) {
@@ -393,11 +392,6 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
     return Status::InvalidArgument("max_range reaches beyond the map's range of +-" +
                                    Describe(limit) + " m");
   }
-  IntegrationStats stats;
-  stats.points = points_world.size();
-  stats.misses = miss_directions.size();
-  octomap::Pointcloud cloud;
-  cloud.reserve(points_world.size());
   for (std::size_t i = 0; i < points_world.size(); ++i) {
     const Vec3& p = points_world[i];
     if (!p.allFinite()) {
@@ -408,8 +402,6 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
                                      "] lies outside the map's range of +-" + Describe(limit) +
                                      " m");
     }
-    cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                    static_cast<float>(p.z()));
   }
   for (std::size_t i = 0; i < miss_directions.size(); ++i) {
     const Vec3& d = miss_directions[i];
@@ -417,6 +409,23 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
       return Status::InvalidArgument("miss_directions[" + std::to_string(i) +
                                      "] must be a finite unit vector");
     }
+  }
+  return Status::Ok();
+}
+
+StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& points_world,
+                                                   const std::vector<Vec3>& miss_directions,
+                                                   const Vec3& sensor_origin, double max_range,
+                                                   const IntegrationOptions& options) {
+  VANTAGE_RETURN_IF_ERROR(ValidateScan(points_world, miss_directions, sensor_origin, max_range));
+  IntegrationStats stats;
+  stats.points = points_world.size();
+  stats.misses = miss_directions.size();
+  octomap::Pointcloud cloud;
+  cloud.reserve(points_world.size());
+  for (const Vec3& p : points_world) {
+    cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                    static_cast<float>(p.z()));
   }
   const octomap::point3d origin(static_cast<float>(sensor_origin.x()),
                                 static_cast<float>(sensor_origin.y()),

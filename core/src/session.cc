@@ -21,25 +21,55 @@ PlanningSession::PlanningSession(SessionConfig config, PartialModel model)
       sensor_(config_.sensor),
       robot_(config_.robot) {}
 
-StatusOr<IntegrationStats> PlanningSession::Integrate(const Scan& scan,
-                                                      const IntegrationOptions& options) {
+StatusOr<PlanningSession> PlanningSession::Restore(
+    SessionConfig config, PartialModel model, std::map<std::string, double> first_best_scores) {
+  VANTAGE_RETURN_IF_ERROR(ValidateSessionConfig(config));
+  if (model.resolution() != config.model.resolution) {
+    return Status::InvalidArgument("the model's resolution differs from model.resolution");
+  }
+  PlanningSession session(std::move(config), std::move(model));
+  session.stop_tracker_ = StopTracker(std::move(first_best_scores));
+  return session;
+}
+
+StatusOr<PreparedScan> PlanningSession::Prepare(const Scan& scan) const {
   if (!scan.sensor_pose.matrix().allFinite()) {
     return Status::InvalidArgument("sensor_pose must be finite");
   }
-  const double max_range = scan.max_range.value_or(config_.sensor.max_depth);
+  PreparedScan prepared;
+  prepared.max_range = scan.max_range.value_or(config_.sensor.max_depth);
+  prepared.region = scan.region;
+  prepared.origin = scan.sensor_pose.translation();
+  if (scan.frame == ScanFrame::kWorld) {
+    prepared.points = scan.points;
+    prepared.misses = scan.misses;
+  } else {
+    prepared.points.resize(scan.points.size());
+    prepared.misses.resize(scan.misses.size());
+    for (std::size_t i = 0; i < scan.points.size(); ++i) {
+      prepared.points[i] = scan.sensor_pose * scan.points[i];
+    }
+    for (std::size_t i = 0; i < scan.misses.size(); ++i) {
+      prepared.misses[i] = scan.sensor_pose.linear() * scan.misses[i];
+    }
+  }
+  VANTAGE_RETURN_IF_ERROR(
+      model_.ValidateScan(prepared.points, prepared.misses, prepared.origin, prepared.max_range));
+  return prepared;
+}
+
+StatusOr<IntegrationStats> PlanningSession::Integrate(const PreparedScan& scan,
+                                                      const IntegrationOptions& options) {
   IntegrationOptions scan_options = options;
   if (scan.region) scan_options.region = scan.region;
-  const Vec3 origin = scan.sensor_pose.translation();
-  if (scan.frame == ScanFrame::kWorld) {
-    return model_.Integrate(scan.points, scan.misses, origin, max_range, scan_options);
-  }
-  std::vector<Vec3> points(scan.points.size()), misses(scan.misses.size());
-  for (std::size_t i = 0; i < scan.points.size(); ++i)
-    points[i] = scan.sensor_pose * scan.points[i];
-  for (std::size_t i = 0; i < scan.misses.size(); ++i) {
-    misses[i] = scan.sensor_pose.linear() * scan.misses[i];
-  }
-  return model_.Integrate(points, misses, origin, max_range, scan_options);
+  return model_.Integrate(scan.points, scan.misses, scan.origin, scan.max_range, scan_options);
+}
+
+StatusOr<IntegrationStats> PlanningSession::Integrate(const Scan& scan,
+                                                      const IntegrationOptions& options) {
+  StatusOr<PreparedScan> prepared = Prepare(scan);
+  if (!prepared.ok()) return prepared.status();
+  return Integrate(*prepared, options);
 }
 
 StatusOr<PlannedViews> PlanningSession::Plan(const Planner& planner, const PlanRequest& request,

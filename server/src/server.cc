@@ -5,6 +5,10 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <limits>
+#include <sstream>
+
+#include "vantage/wire/conversions.h"
 
 namespace vantage::server {
 
@@ -15,7 +19,20 @@ StatusOr<std::unique_ptr<VantageServer>> VantageServer::Start(const ServerOption
                                   ? std::size_t(options.threads)
                                   : std::max<std::size_t>(1, std::thread::hardware_concurrency());
   const auto ttl_ms = static_cast<std::int64_t>(options.session_ttl_s * 1000.0);
-  server->sessions_ = std::make_unique<SessionStore>(options.max_sessions, ttl_ms);
+  if (!options.state_dir.empty()) {
+    StateOptions state;
+    state.dir = options.state_dir;
+    state.fsync = FsyncPolicyFromName(options.fsync).value();
+    state.codec = options.journal_codec == "zstd" ? JournalCodec::kZstd : JournalCodec::kRaw;
+    state.compact_records = options.compact_records;
+    state.compact_bytes = std::uint64_t(options.compact_mb) << 20;
+    state.keep_evicted = options.keep_evicted;
+    StatusOr<std::unique_ptr<StateStore>> store = StateStore::Open(state);
+    if (!store.ok()) return store.status();
+    server->state_ = std::move(*store);
+  }
+  server->sessions_ = std::make_unique<SessionStore>(
+      options.max_sessions, ttl_ms, SessionStore::SystemNowMs, server->state_.get());
   // The evaluation pool's callers take part in their own loops, so threads - 1 helpers suffice.
   server->pool_ = std::make_unique<ThreadPool>(std::max<std::size_t>(1, threads - 1));
   server->work_ = std::make_unique<WorkQueue>(threads);
@@ -24,6 +41,7 @@ StatusOr<std::unique_ptr<VantageServer>> VantageServer::Start(const ServerOption
   limits.max_points = options.max_points;
   server->service_ =
       std::make_unique<PlannerService>(*server->sessions_, *server->work_, *server->pool_, limits);
+  if (server->state_) VANTAGE_RETURN_IF_ERROR(server->RestoreSessions());
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -46,6 +64,72 @@ StatusOr<std::unique_ptr<VantageServer>> VantageServer::Start(const ServerOption
 }
 
 VantageServer::~VantageServer() { Shutdown(std::chrono::milliseconds(0)); }
+
+Status VantageServer::RestoreSessions() {
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t restored = 0, scans = 0;
+  for (FoundSession& found : state_->Recover()) {
+    const state::SessionRecord record = found.files->record();
+    const auto fail = [&](const std::string& why) { state_->Quarantine(found.files->dir(), why); };
+    SessionConfig config;
+    if (Status valid = wire::FromProto(record.config(), &config); !valid.ok()) {
+      fail("its configuration is invalid: " + valid.message());
+      continue;
+    }
+    StatusOr<PartialModel> model = Status::Internal("");
+    if (found.snapshot.empty()) {
+      model = PartialModel::Create(config.model);
+    } else {
+      std::istringstream snapshot(found.snapshot);
+      model = PartialModel::Load(snapshot, ModelFormat::kFull, config.model);
+    }
+    if (!model.ok()) {
+      fail("its snapshot does not load: " + model.status().message());
+      continue;
+    }
+    model->set_scans_integrated(record.snapshot_scans());
+    const std::map<std::string, double> first_best(record.first_best_scores().begin(),
+                                                   record.first_best_scores().end());
+    StatusOr<PlanningSession> planning =
+        PlanningSession::Restore(config, std::move(*model), first_best);
+    if (!planning.ok()) {
+      fail(planning.status().message());
+      continue;
+    }
+    // The journal's scans, replayed as they were integrated.
+    std::uint64_t sequence = record.snapshot_sequence();
+    Status replayed = Status::Ok();
+    IntegrationOptions options;
+    options.pool = pool_.get();
+    for (const std::string& bytes : found.records) {
+      v1::IntegrateScanRequest request;
+      Scan scan;
+      if (!request.ParseFromString(bytes)) {
+        replayed = Status::InvalidArgument("a journal record is not an IntegrateScanRequest");
+        break;
+      }
+      replayed = wire::FromProto(request, config.robot.sensor_mount,
+                                 std::numeric_limits<std::size_t>::max(), &scan);
+      if (replayed.ok()) replayed = planning->Integrate(scan, options).status();
+      if (!replayed.ok()) break;
+      sequence = std::max<std::uint64_t>(sequence, request.sequence());
+      ++scans;
+    }
+    if (!replayed.ok()) {
+      fail("its journal does not replay: " + replayed.message());
+      continue;
+    }
+    sessions_->Adopt(std::make_shared<Session>(record.session_id(), std::move(*planning),
+                                               record.created_unix_ms(), std::move(found.files),
+                                               sequence));
+    ++restored;
+  }
+  spdlog::info(
+      "state directory {}: {} sessions restored ({} journaled scans replayed) in {:.0f} ms",
+      state_->options().dir, restored, scans,
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  return Status::Ok();
+}
 
 std::shared_ptr<grpc::Channel> VantageServer::InProcessChannel() {
   grpc::ChannelArguments arguments;

@@ -35,6 +35,10 @@ class VantageServer {
   VantageServer() = default;
   void JanitorLoop(std::chrono::milliseconds period);
 
+  // Brings back the sessions of the state directory.
+  Status RestoreSessions();
+
+  std::unique_ptr<StateStore> state_;
   std::unique_ptr<SessionStore> sessions_;
   std::unique_ptr<ThreadPool> pool_;
   std::unique_ptr<WorkQueue> work_;

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <type_traits>
 
+#include "state/state_store.h"
+
 namespace vantage::server {
 namespace {
 
@@ -83,6 +85,27 @@ ServerOption TextOption(std::string name, std::string value_name, std::string he
   return option;
 }
 
+// A switch: true or false (also 1 or 0).
+ServerOption Bool(std::string name, std::string help, bool ServerOptions::*field) {
+  ServerOption option;
+  option.name = name;
+  option.value_name = "BOOL";
+  option.help = std::move(help);
+  option.get = [field](const ServerOptions& o) { return std::string(o.*field ? "true" : "false"); };
+  option.set = [name, field](const std::string& text, ServerOptions* o) {
+    if (text == "true" || text == "1") {
+      o->*field = true;
+    } else if (text == "false" || text == "0") {
+      o->*field = false;
+    } else {
+      return Status::InvalidArgument(name + " must be true or false, got '" + text + "'");
+    }
+    return Status::Ok();
+  };
+  option.check = [](const ServerOptions&) { return Status::Ok(); };
+  return option;
+}
+
 ServerOption Choice(std::string name, std::string value_name, std::string help,
                     std::function<std::string(const ServerOptions&)> get,
                     std::function<Status(const std::string&, ServerOptions*)> set,
@@ -150,6 +173,32 @@ std::vector<ServerOption> MakeTable() {
       &ServerOptions::grace_period_s, 0.0, kInf, ">= 0 seconds"));
   table.push_back(TextOption("log-level", "L", "trace, debug, info, warning, error, critical, off",
                              &ServerOptions::log_level, CheckLogLevel));
+  table.push_back(TextOption(
+      "state-dir", "DIR",
+      "keep every session in DIR (its configuration, snapshots and a journal of its scans), so "
+      "that a restart brings them back; empty: in memory only",
+      &ServerOptions::state_dir, [](const ServerOptions&) { return Status::Ok(); }));
+  table.push_back(TextOption(
+      "fsync", "POLICY",
+      "`always`: a scan is on disk before it is acknowledged; `interval`: journals are flushed "
+      "every second; `never`: when the kernel writes them",
+      &ServerOptions::fsync,
+      [](const ServerOptions& o) { return FsyncPolicyFromName(o.fsync).status(); }));
+  table.push_back(
+      TextOption("journal-codec", "NAME", "`none` or `zstd`: how journal records are stored",
+                 &ServerOptions::journal_codec, [](const ServerOptions& o) {
+                   if (o.journal_codec == "none" || o.journal_codec == "zstd") return Status::Ok();
+                   return Status::InvalidArgument("journal-codec must be none or zstd, got '" +
+                                                  o.journal_codec + "'");
+                 }));
+  table.push_back(Number<std::size_t>(
+      "compact-records", "N", "a session's snapshot is rewritten after N journaled scans",
+      &ServerOptions::compact_records, 1, 1'000'000, "in [1, 1000000]"));
+  table.push_back(Number<std::size_t>("compact-mb", "N", "or after N MiB of journal",
+                                      &ServerOptions::compact_mb, 1, 1'000'000, "in [1, 1000000]"));
+  table.push_back(Bool("keep-evicted",
+                       "keep the files of idle sessions that are evicted (in DIR/evicted/)",
+                       &ServerOptions::keep_evicted));
   return table;
 }
 

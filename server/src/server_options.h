@@ -22,6 +22,13 @@ struct ServerOptions {
   double grace_period_s = 5;              // on SIGTERM/SIGINT, in-flight calls get this long
   std::size_t max_points = 5'000'000;     // per scan
   EngineKind engine = EngineKind::kFast;  // for requests that leave it unspecified
+  // Durable sessions: empty keeps state in memory only.
+  std::string state_dir;
+  std::string fsync = "always";        // always, interval or never
+  std::string journal_codec = "none";  // none or zstd
+  std::size_t compact_records = 64;    // a snapshot after this many scans in a journal
+  std::size_t compact_mb = 256;        // or this many MiB of journal
+  bool keep_evicted = false;           // evicted sessions' files go to DIR/evicted/
 };
 
 // One option: `--name VALUE` on the command line, `name: VALUE` (or name_with_underscores) in YAML.

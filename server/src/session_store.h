@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "state/state_store.h"
 #include "vantage/session.h"
 
 namespace vantage::server {
@@ -34,12 +35,15 @@ class Session {
   using ReadAccess = Locked<std::shared_lock<std::shared_mutex>, const PlanningSession>;
   using WriteAccess = Locked<std::unique_lock<std::shared_mutex>, PlanningSession>;
 
-  Session(std::string id, PlanningSession planning, std::int64_t now_ms)
+  Session(std::string id, PlanningSession planning, std::int64_t now_ms,
+          std::shared_ptr<SessionFiles> files = nullptr, std::uint64_t last_sequence = 0)
       : id_(std::move(id)),
         config_(planning.config()),
         planning_(std::move(planning)),
         created_ms_(now_ms),
-        last_used_ms_(now_ms) {}
+        last_used_ms_(now_ms),
+        files_(std::move(files)),
+        last_sequence_(last_sequence) {}
 
   const std::string& id() const { return id_; }
   // Fixed at creation: read without the lock.
@@ -53,6 +57,12 @@ class Session {
   std::int64_t last_used_ms() const { return last_used_ms_.load(); }
   void Touch(std::int64_t now_ms) { last_used_ms_ = now_ms; }
 
+  // The session's files in the state directory; null without one.
+  SessionFiles* files() const { return files_.get(); }
+  // The highest IntegrateScan sequence integrated (under the write lock).
+  std::uint64_t last_sequence() const { return last_sequence_; }
+  void set_last_sequence(std::uint64_t sequence) { last_sequence_ = sequence; }
+
  private:
   const std::string id_;
   const SessionConfig config_;
@@ -60,6 +70,8 @@ class Session {
   PlanningSession planning_;
   const std::int64_t created_ms_;
   std::atomic<std::int64_t> last_used_ms_;
+  std::shared_ptr<SessionFiles> files_;
+  std::uint64_t last_sequence_;
 };
 
 class SessionStore {
@@ -67,14 +79,20 @@ class SessionStore {
   using Clock = std::function<std::int64_t()>;  // milliseconds
   static std::int64_t SystemNowMs();
 
-  // ttl_ms <= 0: sessions never expire.
-  SessionStore(std::size_t max_sessions, std::int64_t ttl_ms, Clock clock = SystemNowMs);
+  // ttl_ms <= 0: sessions never expire. With a state store, sessions live in its directory too.
+  SessionStore(std::size_t max_sessions, std::int64_t ttl_ms, Clock clock = SystemNowMs,
+               StateStore* state = nullptr);
 
   // resource_exhausted when max_sessions are live; invalid_argument for a bad config or a
   // requested id that is not 32 lower-case hex digits; already_exists for a taken one. An empty
   // requested id: a new random one.
   StatusOr<std::shared_ptr<Session>> Create(const SessionConfig& config,
                                             const std::string& requested_id = "");
+  // The same for a session whose model is given (an imported one).
+  StatusOr<std::shared_ptr<Session>> Create(PlanningSession planning,
+                                            const std::string& requested_id = "");
+  // A session restored from the state directory (above max_sessions if need be).
+  void Adopt(std::shared_ptr<Session> session);
   // not_found for an unknown id; marks the session used.
   StatusOr<std::shared_ptr<Session>> Get(const std::string& id);
   Status Delete(const std::string& id);
@@ -89,6 +107,7 @@ class SessionStore {
   const std::size_t max_sessions_;
   const std::int64_t ttl_ms_;
   const Clock clock_;
+  StateStore* const state_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Session>> sessions_;
 };

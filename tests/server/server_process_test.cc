@@ -15,78 +15,7 @@
 namespace vantage::server {
 namespace {
 
-// A child vantage-server whose stdout's first line gives the port.
-class ServerProcess {
- public:
-  explicit ServerProcess(std::vector<std::string> args) {
-    int out[2], err[2];
-    EXPECT_EQ(pipe(out), 0);
-    EXPECT_EQ(pipe(err), 0);
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(out[1], STDOUT_FILENO);
-      dup2(err[1], STDERR_FILENO);
-      close(out[0]);
-      close(err[0]);
-      std::vector<char*> argv;
-      std::string binary = VANTAGE_SERVER_BINARY;
-      argv.push_back(binary.data());
-      for (std::string& arg : args) argv.push_back(arg.data());
-      argv.push_back(nullptr);
-      execv(binary.c_str(), argv.data());
-      _exit(127);
-    }
-    close(out[1]);
-    close(err[1]);
-    stdout_ = fdopen(out[0], "r");
-    stderr_fd_ = err[0];
-    char line[256] = {0};
-    if (fgets(line, sizeof(line), stdout_) != nullptr) first_line_ = line;
-    const auto colon = first_line_.rfind(':');
-    if (colon != std::string::npos) port_ = std::atoi(first_line_.c_str() + colon + 1);
-  }
-  ~ServerProcess() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    if (stdout_) fclose(stdout_);
-    close(stderr_fd_);
-  }
-
-  int port() const { return port_; }
-  const std::string& first_line() const { return first_line_; }
-  // Sends a signal and waits for the exit; returns the exit code (-1 if killed by a signal).
-  int StopWith(int signal_number) {
-    kill(pid_, signal_number);
-    return Wait();
-  }
-  int Wait() {
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    exited_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string Stderr() {
-    std::string text;
-    char buffer[4096];
-    ssize_t n;
-    while ((n = read(stderr_fd_, buffer, sizeof(buffer))) > 0) text.append(buffer, std::size_t(n));
-    return text;
-  }
-  std::unique_ptr<v1::ViewPlanner::Stub> Stub() const {
-    return v1::ViewPlanner::NewStub(grpc::CreateChannel("127.0.0.1:" + std::to_string(port_),
-                                                        grpc::InsecureChannelCredentials()));
-  }
-
- private:
-  pid_t pid_ = -1;
-  FILE* stdout_ = nullptr;
-  int stderr_fd_ = -1;
-  std::string first_line_;
-  int port_ = 0;
-  bool exited_ = false;
-};
+using test::ServerProcess;
 
 TEST(ServerProcess, ServesOverTcpAndStopsGracefullyOnSigterm) {
   ServerProcess server({"--listen", "127.0.0.1:0", "--threads", "2", "--grace-period", "5"});

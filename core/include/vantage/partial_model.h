@@ -151,6 +151,8 @@ class PartialModel {
   // model counts no scans of its own, but has measurements.
   static StatusOr<PartialModel> Load(std::istream& in, ModelFormat format,
                                      PartialModelConfig config);
+  // The count of scans a restored model holds (a snapshot's).
+  void set_scans_integrated(std::uint64_t scans) { scans_ = scans; }
 
   PartialModel(const PartialModel& other);
   PartialModel& operator=(const PartialModel& other);
@@ -173,6 +175,10 @@ class PartialModel {
   StatusOr<IntegrationStats> Integrate(const std::vector<Vec3>& points_world,
                                        const Vec3& sensor_origin, double max_range,
                                        const IntegrationOptions& options = {});
+  // What Integrate checks before it changes anything: OK exactly when it would accept the scan.
+  Status ValidateScan(const std::vector<Vec3>& points_world,
+                      const std::vector<Vec3>& miss_directions, const Vec3& sensor_origin,
+                      double max_range) const;
   // The same with rays without a return, by their unit directions (world frame): each clears free
   // space out to max_range (which must be > 0), ending at sensor_origin + direction * max_range in
   // OctoMap's float arithmetic, as insertPointCloud ends a point beyond max range whose direction

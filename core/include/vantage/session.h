@@ -3,6 +3,7 @@
 // this process or behind the service alike (ReconstructionBackend).
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,9 +60,22 @@ class ReconstructionBackend {
   virtual StatusOr<PlannedViews> Plan(const PlanRequest& request, const StopCriteria& criteria) = 0;
 };
 
+// A scan in the world frame, checked against the session's model: what Integrate applies.
+struct PreparedScan {
+  std::vector<Vec3> points;
+  std::vector<Vec3> misses;
+  Vec3 origin = Vec3::Zero();
+  double max_range = 0;
+  std::optional<IntegrationRegion> region;
+};
+
 class PlanningSession {
  public:
   static StatusOr<PlanningSession> Create(const SessionConfig& config);
+  // A session as it was: its configuration, its model and the first best scores of its plans (a
+  // restored snapshot). The model's resolution is the configuration's.
+  static StatusOr<PlanningSession> Restore(SessionConfig config, PartialModel model,
+                                           std::map<std::string, double> first_best_scores);
 
   const SessionConfig& config() const { return config_; }
   const PartialModel& model() const { return model_; }
@@ -72,6 +86,11 @@ class PlanningSession {
   // The scan into the model; invalid input (named) leaves the model unchanged. Not to overlap any
   // other call on the session.
   StatusOr<IntegrationStats> Integrate(const Scan& scan, const IntegrationOptions& options = {});
+  // The same in two steps, for a caller that records the scan in between (a journal): Prepare
+  // checks everything the model would and changes nothing.
+  StatusOr<PreparedScan> Prepare(const Scan& scan) const;
+  StatusOr<IntegrationStats> Integrate(const PreparedScan& scan,
+                                       const IntegrationOptions& options = {});
 
   // A plan with the stop policy's suggestion (the budget counts the model's scans). May run
   // concurrently with other plans and readers.

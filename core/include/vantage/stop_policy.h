@@ -44,6 +44,9 @@ struct StopSuggestion {
 class StopTracker {
  public:
   StopTracker() = default;
+  // With the first best scores of an earlier life (a restored session).
+  explicit StopTracker(std::map<std::string, double> first_best_scores)
+      : first_best_score_(std::move(first_best_scores)) {}
   StopTracker(const StopTracker& other);
   StopTracker& operator=(const StopTracker& other);
 

@@ -1,3 +1,5 @@
+#include <spdlog/spdlog.h>
+
 #include "handlers/handlers.h"
 #include "vantage/wire/conversions.h"
 
