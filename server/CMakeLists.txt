@@ -6,6 +6,7 @@ add_library(vantage_server_lib
   src/handlers/export_model.cc
   src/handlers/get_session.cc
   src/handlers/get_voxels.cc
+  src/handlers/import_model.cc
   src/handlers/integrate_scan.cc
   src/handlers/list_methods.cc
   src/handlers/list_sessions.cc

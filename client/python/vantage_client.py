@@ -5,6 +5,7 @@ PYTHONPATH. Use Debian's /usr/bin/python3, which has grpcio and protobuf.
 """
 
 import math
+import json
 import secrets
 import struct
 
@@ -85,8 +86,17 @@ class VantageClient:
     """One connection to a vantage-server. Every call of a session sends the x-session-id
     metadata, so a proxy in front of several replicas can keep a session on one of them."""
 
+    # Calls that meet UNAVAILABLE (a replica restarting, a proxy between upstreams) are tried again
+    # with backoff by gRPC itself; scans carry sequence numbers, so one resent counts once.
+    RETRY_POLICY = json.dumps({"methodConfig": [{
+        "name": [{"service": "vantage.v1.ViewPlanner"}],
+        "retryPolicy": {"maxAttempts": 5, "initialBackoff": "0.5s", "maxBackoff": "4s",
+                        "backoffMultiplier": 2, "retryableStatusCodes": ["UNAVAILABLE"]},
+    }]})
+
     def __init__(self, target="127.0.0.1:50051", timeout=60.0):
-        self.channel = grpc.insecure_channel(target)
+        self.channel = grpc.insecure_channel(target, options=[
+            ("grpc.enable_retries", 1), ("grpc.service_config", self.RETRY_POLICY)])
         self.stub = pb_grpc.ViewPlannerStub(self.channel)
         self.timeout = timeout
 
@@ -125,11 +135,13 @@ class VantageClient:
 
     def integrate_scan(self, session_id, points, sensor_pose=None, robot_pose=None,
                        frame=pb.FRAME_SENSOR, max_range=None, miss_directions=None,
-                       integration_region=None):
+                       integration_region=None, sequence=None):
         """points: (x, y, z) triples (or packed bytes); poses as (position, (w, x, y, z)).
         miss_directions: unit directions (in `frame`) of rays without a return, which clear free
         space out to max_range (default the sensor's max depth). integration_region: a
-        pb.INTEGRATION_REGION_* value (default the session's: the workspace only)."""
+        pb.INTEGRATION_REGION_* value (default the session's: the workspace only). sequence: the
+        scan's number, increasing within the session: a scan resent with the same number (its answer
+        was lost) counts once."""
         def packed(values):
             return values if isinstance(values, (bytes, bytearray)) else pack_points(values)
         request = pb.IntegrateScanRequest(
@@ -138,6 +150,8 @@ class VantageClient:
             request.miss_directions = packed(miss_directions)
         if integration_region is not None:
             request.integration_region = integration_region
+        if sequence is not None:
+            request.sequence = sequence
         if sensor_pose is not None:
             request.sensor_pose.CopyFrom(pose(*sensor_pose))
         if robot_pose is not None:
@@ -170,6 +184,19 @@ class VantageClient:
 
     def list_methods(self):
         return self.stub.ListMethods(pb.ListMethodsRequest(), timeout=self.timeout)
+
+    def import_model(self, data, model_format=pb.MODEL_FORMAT_BT, config=None, session_id=None,
+                     chunk_bytes=1 << 20):
+        """A new session whose model starts as the OctoMap file `data` (bytes); returns it."""
+        session_id = session_id or secrets.token_hex(16)
+
+        def chunks():
+            yield pb.ImportModelChunk(config=config or pb.SessionConfig(), session_id=session_id,
+                                      format=model_format, data=data[:chunk_bytes])
+            for offset in range(chunk_bytes, len(data), chunk_bytes):
+                yield pb.ImportModelChunk(data=data[offset:offset + chunk_bytes])
+        return self.stub.ImportModel(chunks(), timeout=self.timeout,
+                                     metadata=self._meta(session_id))
 
     def export_model(self, session_id, model_format=pb.MODEL_FORMAT_BT):
         """The model as OctoMap file bytes (.bt by default)."""

@@ -13,10 +13,17 @@ namespace vantage::sim_client {
 class Backend : public ReconstructionBackend {
  public:
   virtual Status CreateSession(const SessionConfig& config) = 0;
+  // A new session whose model starts as an OctoMap file (its resolution replaces the config's).
+  virtual Status ImportSession(const SessionConfig& config, const std::string& file_data,
+                               ModelFormat format) = 0;
+  // Goes on with a session the server already holds (after a restart, say).
+  virtual Status AttachSession(const std::string& session_id) = 0;
   // Centres of the occupied workspace voxels.
   virtual StatusOr<std::vector<Vec3>> OccupiedCentres() = 0;
   // The model as an OctoMap .bt file.
   virtual Status ExportModel(const std::string& path) = 0;
+  // The session's id (empty in process, or without a session).
+  virtual std::string SessionId() const = 0;
   // Ends the session.
   virtual void Close() = 0;
 };

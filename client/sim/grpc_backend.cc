@@ -19,6 +19,13 @@ class GrpcBackend final : public Backend {
     grpc::ChannelArguments arguments;
     arguments.SetMaxReceiveMessageSize(-1);
     arguments.SetMaxSendMessageSize(64 * 1024 * 1024);
+    // UNAVAILABLE (a replica restarting, a proxy between upstreams) is tried again with backoff;
+    // scans carry sequence numbers, so one resent counts once.
+    arguments.SetInt(GRPC_ARG_ENABLE_RETRIES, 1);
+    arguments.SetServiceConfigJSON(R"({"methodConfig": [{
+        "name": [{"service": "vantage.v1.ViewPlanner"}],
+        "retryPolicy": {"maxAttempts": 5, "initialBackoff": "0.5s", "maxBackoff": "4s",
+                        "backoffMultiplier": 2, "retryableStatusCodes": ["UNAVAILABLE"]}}]})");
     channel_ = grpc::CreateCustomChannel(address_, grpc::InsecureChannelCredentials(), arguments);
     stub_ = v1::ViewPlanner::NewStub(channel_);
   }
@@ -40,7 +47,56 @@ class GrpcBackend final : public Backend {
     const Status created =
         wire::FromGrpcStatus(stub_->CreateSession(&context, request, &session), "CreateSession");
     if (!created.ok()) session_id_.clear();
+    next_sequence_ = 1;
     return created;
+  }
+
+  Status ImportSession(const SessionConfig& config, const std::string& file_data,
+                       ModelFormat format) override {
+    if (!channel_->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
+      return Status::NotFound("cannot reach vantage-server at " + address_);
+    }
+    session_id_ = wire::NewSessionId();
+    grpc::ClientContext context;
+    Tag(&context);
+    v1::Session session;
+    auto writer = stub_->ImportModel(&context, &session);
+    constexpr std::size_t kChunk = 1 << 20;
+    for (std::size_t offset = 0; offset == 0 || offset < file_data.size(); offset += kChunk) {
+      v1::ImportModelChunk chunk;
+      if (offset == 0) {
+        wire::ToProto(config, chunk.mutable_config());
+        chunk.set_session_id(session_id_);
+        chunk.set_format(format == ModelFormat::kFull ? v1::MODEL_FORMAT_OT : v1::MODEL_FORMAT_BT);
+      }
+      chunk.set_data(file_data.substr(offset, kChunk));
+      if (!writer->Write(chunk)) break;
+    }
+    writer->WritesDone();
+    const Status imported = wire::FromGrpcStatus(writer->Finish(), "ImportModel");
+    if (!imported.ok()) session_id_.clear();
+    next_sequence_ = 1;
+    return imported;
+  }
+
+  Status AttachSession(const std::string& session_id) override {
+    if (!channel_->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
+      return Status::NotFound("cannot reach vantage-server at " + address_);
+    }
+    session_id_ = session_id;
+    grpc::ClientContext context;
+    Tag(&context);
+    v1::GetSessionRequest request;
+    request.set_session_id(session_id);
+    v1::Session session;
+    const Status found =
+        wire::FromGrpcStatus(stub_->GetSession(&context, request, &session), "GetSession");
+    if (!found.ok()) {
+      session_id_.clear();
+      return found;
+    }
+    next_sequence_ = session.last_sequence() + 1;
+    return Status::Ok();
   }
 
   StatusOr<IntegrationStats> Integrate(const Scan& scan) override {
@@ -105,6 +161,8 @@ class GrpcBackend final : public Backend {
     return wire::FromGrpcStatus(reader->Finish(), "ExportModel");
   }
 
+  std::string SessionId() const override { return session_id_; }
+
   void Close() override {
     if (session_id_.empty()) return;
     v1::DeleteSessionRequest request;
@@ -127,6 +185,7 @@ class GrpcBackend final : public Backend {
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::ViewPlanner::Stub> stub_;
   std::string session_id_;
+  std::uint64_t next_sequence_ = 1;  // of the next scan
 };
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include <fstream>
 #include <optional>
+#include <sstream>
 
 #include "backend.h"
 
@@ -15,6 +16,23 @@ class InProcessBackend final : public Backend {
     if (!session.ok()) return session.status();
     session_.emplace(std::move(*session));
     return Status::Ok();
+  }
+
+  Status ImportSession(const SessionConfig& config, const std::string& file_data,
+                       ModelFormat format) override {
+    std::istringstream file(file_data);
+    StatusOr<PartialModel> model = PartialModel::Load(file, format, config.model);
+    if (!model.ok()) return model.status();
+    SessionConfig loaded = config;
+    loaded.model = model->config();
+    StatusOr<PlanningSession> session = PlanningSession::Restore(loaded, std::move(*model), {});
+    if (!session.ok()) return session.status();
+    session_.emplace(std::move(*session));
+    return Status::Ok();
+  }
+
+  Status AttachSession(const std::string&) override {
+    return Status::InvalidArgument("--resume goes on with a session of a server: give --server");
   }
 
   StatusOr<IntegrationStats> Integrate(const Scan& scan) override {
@@ -41,6 +59,7 @@ class InProcessBackend final : public Backend {
     return session_->model().Save(file, ModelFormat::kBinary);
   }
 
+  std::string SessionId() const override { return ""; }
   void Close() override { session_.reset(); }
 
  private:

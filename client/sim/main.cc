@@ -145,6 +145,11 @@ int main(int argc, char** argv) {
   app.add_option("--params", params, "k=v,... for the synthesis method and the metric");
   app.add_option("--out", out, "folder for summary.json, coverage.csv, coverage.svg, model.bt")
       ->capture_default_str();
+  app.add_option("--prior", config.prior_file,
+                 "an OctoMap file (.bt or .ot) the model starts as (its resolution is used)");
+  app.add_option(
+      "--resume", config.resume_session,
+      "go on with this session of the server (after a restart, say) instead of a new one");
   app.add_option("--stop-relative", config.min_relative_information,
                  "stop when the NBV's score falls below this share of the first (0: never)")
       ->capture_default_str();
@@ -200,8 +205,13 @@ int main(int argc, char** argv) {
             << (in_process ? std::string("in process, ray walk ") + RayWalkName(DefaultRayWalk())
                            : "server " + server)
             << "\n";
+  bool announced = false;
   StatusOr<SimResult> result =
-      RunReconstruction(config, *mesh, *backend, [](const StepRecord& step, const SimConfig& c) {
+      RunReconstruction(config, *mesh, *backend, [&](const StepRecord& step, const SimConfig& c) {
+        if (!announced && !backend->SessionId().empty()) {
+          std::cout << "session " << backend->SessionId() << " (--resume it after a restart)\n";
+        }
+        announced = true;
         std::cout << ProgressLine(step, c) << "\n" << std::flush;
       });
   if (!result.ok()) return Fail(result.status());

@@ -79,7 +79,20 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
   if (config.max_views < 1) return Status::InvalidArgument("max-views must be >= 1");
   const Clock::time_point start = Clock::now();
   const SessionConfig session = MakeSessionConfig(config, mesh);
-  VANTAGE_RETURN_IF_ERROR(backend.CreateSession(session));
+  if (!config.resume_session.empty()) {
+    VANTAGE_RETURN_IF_ERROR(backend.AttachSession(config.resume_session));
+  } else if (!config.prior_file.empty()) {
+    std::ifstream file(config.prior_file, std::ios::binary);
+    if (!file) return Status::InvalidArgument("cannot read the prior " + config.prior_file);
+    std::ostringstream data;
+    data << file.rdbuf();
+    const bool full = config.prior_file.size() > 3 &&
+                      config.prior_file.compare(config.prior_file.size() - 3, 3, ".ot") == 0;
+    VANTAGE_RETURN_IF_ERROR(backend.ImportSession(
+        session, data.str(), full ? ModelFormat::kFull : ModelFormat::kBinary));
+  } else {
+    VANTAGE_RETURN_IF_ERROR(backend.CreateSession(session));
+  }
   const Sensor sensor(session.sensor);
   const FreeFlyer robot(session.robot);
   const sim::RangeSimulator simulator(mesh);

@@ -37,6 +37,10 @@ struct SimConfig {
   bool misses_as_points = false;
   // Where scans update the model: the workspace (the default), or the whole OctoMap.
   IntegrationRegion region = IntegrationRegion::kWorkspace;
+  // An OctoMap file (.bt or .ot) the session's model starts as.
+  std::string prior_file;
+  // A session of the server to go on with instead of a new one.
+  std::string resume_session;
   double min_relative_information = 0.0;  // stop when the NBV's score falls below this share
   EngineKind engine = EngineKind::kFast;
   std::size_t coverage_samples = 20000;

@@ -158,6 +158,12 @@ StatusOr<PartialModel> PartialModel::Load(std::istream& in, ModelFormat format,
     read.release();
     tree.reset(as_occupancy);
   }
+  // OctoMap returns what it read before the data ran out: a stream that failed is a bad file.
+  if (in.fail()) {
+    return Status::InvalidArgument(
+        "model data is cut short or damaged: OctoMap could not read it "
+        "to its end");
+  }
   config.resolution = tree->getResolution();
   VANTAGE_RETURN_IF_ERROR(ValidateModelConfig(config));
   return PartialModel(config, std::move(tree));

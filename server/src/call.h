@@ -24,6 +24,7 @@ struct ServiceLimits {
   std::size_t max_points = 5'000'000;       // per scan
   std::size_t max_evaluated_views = 10000;  // per EvaluateViews call
   std::size_t export_chunk_bytes = 1 << 20;
+  std::size_t max_import_bytes = std::size_t(1) << 30;  // an imported model file at most
   std::uint32_t default_voxel_batch = 65536;
 };
 
@@ -177,6 +178,77 @@ class StreamCall final : public grpc::ServerWriteReactor<Message> {
   Status status_;
   std::unique_ptr<MessageSource<Message>> source_;
   Message message_;
+};
+
+// A client-streaming call's receiving end: each message as it arrives (on a gRPC thread, so light
+// work only), then the answer once the client has sent all (on a worker).
+template <typename Request, typename Response>
+class MessageSink {
+ public:
+  virtual ~MessageSink() = default;
+  virtual Status Add(const Request& message) = 0;
+  virtual Status Finish(Call& call, Response* response) = 0;
+};
+
+template <typename Request, typename Response>
+using SinkFactory = std::unique_ptr<MessageSink<Request, Response>> (*)(Call& call);
+
+// A client-streaming call: messages go to the sink as they come; its answer is made on the work
+// queue; the guard, the deadline and the log line as for every call.
+template <typename Request, typename Response>
+class ClientStreamCall final : public grpc::ServerReadReactor<Request> {
+ public:
+  static ClientStreamCall* Start(Services& services, WorkQueue& work,
+                                 grpc::CallbackServerContext* context, const char* method,
+                                 Response* response, SinkFactory<Request, Response> factory) {
+    auto* call = new ClientStreamCall(services, work, context, method, response);
+    call->sink_ = factory(call->call_);
+    call->StartRead(&call->message_);
+    return call;
+  }
+
+  void OnReadDone(bool ok) override {
+    if (ok) {
+      status_ = Guarded(method_, [&] {
+        VANTAGE_RETURN_IF_ERROR(PollStop(call_.stop()));
+        return sink_->Add(message_);
+      });
+      if (!status_.ok()) {
+        this->Finish(wire::ToGrpcStatus(status_));
+        return;
+      }
+      message_.Clear();
+      this->StartRead(&message_);
+      return;
+    }
+    // The client has sent everything (or went away: the call is cancelled then).
+    work_.Submit([this] {
+      status_ = Guarded(method_, [&] {
+        VANTAGE_RETURN_IF_ERROR(PollStop(call_.stop()));
+        return sink_->Finish(call_, response_);
+      });
+      sink_.reset();
+      this->Finish(wire::ToGrpcStatus(status_));
+    });
+  }
+
+  void OnDone() override {
+    LogCall(method_, call_.session_id(), status_, call_.MillisecondsSinceReceived());
+    delete this;
+  }
+
+ private:
+  ClientStreamCall(Services& services, WorkQueue& work, grpc::CallbackServerContext* context,
+                   const char* method, Response* response)
+      : call_(services, context, ""), work_(work), method_(method), response_(response) {}
+
+  Call call_;
+  WorkQueue& work_;
+  const char* method_;
+  Response* response_;
+  Status status_;
+  std::unique_ptr<MessageSink<Request, Response>> sink_;
+  Request message_;
 };
 
 }  // namespace vantage::server

@@ -71,4 +71,10 @@ grpc::ServerWriteReactor<v1::VoxelBatch>* PlannerService::GetVoxels(
   return Stream(context, "GetVoxels", request->session_id(), request, &handlers::GetVoxels);
 }
 
+grpc::ServerReadReactor<v1::ImportModelChunk>* PlannerService::ImportModel(
+    grpc::CallbackServerContext* context, v1::Session* response) {
+  return ClientStreamCall<v1::ImportModelChunk, v1::Session>::Start(
+      services_, work_, context, "ImportModel", response, &handlers::ImportModel);
+}
+
 }  // namespace vantage::server

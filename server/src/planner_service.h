@@ -41,6 +41,8 @@ class PlannerService final : public v1::ViewPlanner::CallbackService {
       grpc::CallbackServerContext* context, const v1::ExportModelRequest* request) override;
   grpc::ServerWriteReactor<v1::VoxelBatch>* GetVoxels(grpc::CallbackServerContext* context,
                                                       const v1::GetVoxelsRequest* request) override;
+  grpc::ServerReadReactor<v1::ImportModelChunk>* ImportModel(grpc::CallbackServerContext* context,
+                                                             v1::Session* response) override;
 
  private:
   template <typename Request, typename Response>

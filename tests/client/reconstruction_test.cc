@@ -1,6 +1,7 @@
 #include "reconstruction.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -95,6 +96,50 @@ TEST(Reconstruction, ReportsHoldTheResult) {
   const std::string plot((std::istreambuf_iterator<char>(svg)), {});
   EXPECT_NE(plot.find("<polyline"), std::string::npos);
   EXPECT_GT(std::filesystem::file_size(dir + "/model.bt"), 100u);
+}
+
+// A reconstruction goes on with the session after a server restart (--resume), and starts from a
+// saved model (--prior).
+TEST(Reconstruction, ResumesAfterARestartAndStartsFromAPrior) {
+  SimConfig config = SmallConfig();
+  config.max_views = 2;
+  const sim::Mesh mesh = sim::LoadObject(config.object, config.size).value();
+  const std::string dir = ::testing::TempDir() + "/vantage_resume_" + std::to_string(getpid());
+  std::filesystem::remove_all(dir);
+  server::ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.threads = 2;
+  options.state_dir = dir;
+  auto server = server::VantageServer::Start(options).value();
+  options.listen = "127.0.0.1:" + std::to_string(server->port());
+  std::unique_ptr<Backend> first = MakeGrpcBackend(options.listen);
+  const SimResult before = RunReconstruction(config, mesh, *first).value();
+  const std::string id = first->SessionId();
+  const std::string model = ::testing::TempDir() + "/vantage_prior_" + std::to_string(getpid());
+  ASSERT_TRUE(first->ExportModel(model + ".bt").ok());
+  // The server goes down and comes back on the same state directory and port.
+  server.reset();
+  server = server::VantageServer::Start(options).value();
+  config.resume_session = id;
+  std::unique_ptr<Backend> second = MakeGrpcBackend(options.listen);
+  const SimResult after = RunReconstruction(config, mesh, *second).value();
+  EXPECT_EQ(second->SessionId(), id);
+  EXPECT_EQ(server->sessions().Get(id).value()->Read()->model().scans_integrated(), 4u);
+  // The model was carried over: the resumed first view covers much more than a fresh first view.
+  EXPECT_GT(after.steps.front().coverage, before.steps.front().coverage + 0.1);
+  // A new run from the saved model: its first view already covers what the two views did.
+  config.resume_session.clear();
+  config.prior_file = model + ".bt";
+  config.max_views = 1;
+  std::unique_ptr<Backend> third = MakeGrpcBackend(options.listen);
+  const SimResult prior = RunReconstruction(config, mesh, *third).value();
+  EXPECT_GT(prior.steps.front().coverage, before.steps.front().coverage + 0.1);
+  EXPECT_NE(third->SessionId(), id);
+  third->Close();
+  second->Close();
+  first.reset();
+  server.reset();
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Reconstruction, UnreachableServerIsAClearError) {

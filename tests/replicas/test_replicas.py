@@ -1,11 +1,15 @@
 """Two vantage-server replicas behind nginx on loopback (docker/run-replicas): every call of a
-session reaches the replica that holds it; when a replica dies its sessions fail with a clear
-status and the others go on."""
+session reaches the replica that holds it; a replica that dies comes back with its sessions
+(its state directory), and a client that retries UNAVAILABLE loses no acknowledged scan."""
 
 import os
 import signal
 import subprocess
+import threading
+import time
 import unittest
+
+import math
 
 import grpc
 
@@ -55,17 +59,39 @@ class ReplicasTest(unittest.TestCase):
         self.assertEqual(sorted(holder), sorted(sessions))
         self.assertEqual(len(set(holder.values())), 2)
 
+        # A replica killed comes back with its sessions: the client's retries carry it over.
         lost = next(iter(self.replicas))
         os.kill(int(lost), signal.SIGKILL)
         for sid in sessions:
-            if holder[sid] == lost:
-                with self.assertRaises(grpc.RpcError) as raised:
-                    client.plan_views(sid, synthesis_params={"count": 8})
-                self.assertIn(raised.exception.code(),
-                              (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.NOT_FOUND))
-            else:
-                plan = client.plan_views(sid, synthesis_params={"count": 8}, top_k=1)
-                self.assertEqual(len(plan.views), 1)
+            plan = client.plan_views(sid, synthesis_params={"count": 8}, top_k=1)
+            self.assertEqual(len(plan.views), 1)
+        client.close()
+
+    def test_a_reconstruction_loses_no_scan_when_its_replica_is_killed_midway(self):
+        client = VantageClient(self.proxy, timeout=60)
+        sid = client.create_session(small_config()).session_id
+        holder = None
+        for pid, address in self.replicas.items():
+            with VantageClient(address) as direct:
+                if any(s.session_id == sid for s in direct.list_sessions()):
+                    holder = pid
+        scans = [example.sphere_scan((math.cos(0.7 * i), math.sin(0.7 * i), 0.2), 24, 18, 58, 45)
+                 for i in range(12)]
+        killer = threading.Timer(0.5, lambda: os.kill(int(holder), signal.SIGKILL))
+        killer.start()
+        for i, (pose, points) in enumerate(scans):
+            client.integrate_scan(sid, points, sensor_pose=pose, sequence=i + 1)
+            time.sleep(0.08)
+        killer.join()
+        # The replica was killed while the scans went in: it restarted, and the session holds
+        # every scan, each once: the same model as a session that never lost its server.
+        with VantageClient(self.replicas[next(p for p in self.replicas if p != holder)]) as other:
+            reference = other.create_session(small_config()).session_id
+            for i, (pose, points) in enumerate(scans):
+                other.integrate_scan(reference, points, sensor_pose=pose, sequence=i + 1)
+            expected = other.export_model(reference, pb.MODEL_FORMAT_OT)
+        self.assertEqual(client.get_session(sid).stats.scans, len(scans))
+        self.assertEqual(client.export_model(sid, pb.MODEL_FORMAT_OT), expected)
         client.close()
 
 

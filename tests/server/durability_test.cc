@@ -71,12 +71,12 @@ class Client {
     if (!status.ok()) return Status::NotFound(status.error_message());
     return session;
   }
-  // The model as an .ot file (full probabilities).
-  std::string Export(const std::string& id) {
+  // The model as an .ot file (full probabilities), or a .bt.
+  std::string Export(const std::string& id, v1::ModelFormat format = v1::MODEL_FORMAT_OT) {
     grpc::ClientContext context;
     v1::ExportModelRequest request;
     request.set_session_id(id);
-    request.set_format(v1::MODEL_FORMAT_OT);
+    request.set_format(format);
     auto reader = stub_->ExportModel(&context, request);
     v1::ModelChunk chunk;
     std::string data;
@@ -91,6 +91,29 @@ class Client {
     (*request.mutable_synthesis()->mutable_params())["count"] = "8";
     request.mutable_stop_criteria()->set_min_relative_information(0.5);
     return stub_->PlanViews(&context, request, response);
+  }
+  // A new session from a model file, sent in chunks of `chunk` bytes.
+  grpc::Status Import(const std::string& data, v1::ModelFormat format, v1::Session* session,
+                      std::size_t chunk = 1000, bool config_late = false) {
+    grpc::ClientContext context;
+    auto writer = stub_->ImportModel(&context, session);
+    for (std::size_t offset = 0, n = 0; offset < data.size() || n == 0; offset += chunk, ++n) {
+      v1::ImportModelChunk message;
+      if (n == (config_late ? 1u : 0u)) {
+        *message.mutable_config() = SmallConfig();
+        message.set_format(format);
+      }
+      message.set_data(data.substr(offset, chunk));
+      if (!writer->Write(message)) break;
+    }
+    writer->WritesDone();
+    return writer->Finish();
+  }
+  std::size_t Count() {
+    grpc::ClientContext context;
+    v1::ListSessionsResponse response;
+    EXPECT_TRUE(stub_->ListSessions(&context, {}, &response).ok());
+    return std::size_t(response.sessions_size());
   }
   grpc::Status Delete(const std::string& id) {
     grpc::ClientContext context;
@@ -264,6 +287,44 @@ TEST(StateDirectory, ATornLastRecordIsDroppedAndDamageIsPutAside) {
   ASSERT_TRUE(client.Integrate(ScanNumber(torn_id, 3)).ok());
   torn_scans.push_back(ScanNumber(torn_id, 3));
   EXPECT_EQ(client.Export(torn_id), ModelOf(torn_scans));
+}
+
+// A model exported and imported again is the same model, in either format; the imported session
+// survives a restart; bad data creates nothing.
+TEST(ImportModel, RoundTripsWithExportAndRefusesBadData) {
+  const std::string dir = FreshDir("import");
+  std::string original, imported_id;
+  {
+    auto server = StartWith(dir);
+    Client client(server->InProcessChannel());
+    const std::string id = client.Create();
+    for (int i = 0; i < 3; ++i) ASSERT_TRUE(client.Integrate(ScanNumber(id, i)).ok());
+    original = client.Export(id);
+    v1::Session session;
+    ASSERT_TRUE(client.Import(original, v1::MODEL_FORMAT_OT, &session).ok());
+    imported_id = session.session_id();
+    EXPECT_EQ(client.Export(imported_id), original);
+    EXPECT_GT(session.stats().occupied(), 100u);
+    EXPECT_DOUBLE_EQ(session.config().model().resolution(), 0.02);  // the file's
+    // .bt: the thresholded model; imported and exported as .bt again, the same file.
+    const std::string binary = client.Export(id, v1::MODEL_FORMAT_BT);
+    ASSERT_TRUE(client.Import(binary, v1::MODEL_FORMAT_BT, &session).ok());
+    EXPECT_EQ(client.Export(session.session_id(), v1::MODEL_FORMAT_BT), binary);
+    const std::size_t before = client.Count();
+    for (const std::string& bad : {std::string("not a model at all"), original.substr(0, 200)}) {
+      const grpc::Status status = client.Import(bad, v1::MODEL_FORMAT_OT, &session);
+      EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+    }
+    const grpc::Status late = client.Import(original, v1::MODEL_FORMAT_OT, &session, 1000, true);
+    EXPECT_EQ(late.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(late.error_message(), HasSubstr("first chunk only"));
+    EXPECT_EQ(client.Import("", v1::MODEL_FORMAT_OT, &session).error_code(),
+              grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_EQ(client.Count(), before);  // nothing was created
+  }
+  auto server = StartWith(dir);
+  Client client(server->InProcessChannel());
+  EXPECT_EQ(client.Export(imported_id), original);
 }
 
 TEST(StateDirectory, ANewerFormatIsRefusedWithAClearMessage) {

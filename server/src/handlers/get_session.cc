@@ -7,6 +7,7 @@ void Describe(const Session& session, v1::Session* proto) {
   const Session::ReadAccess planning = session.Read();
   wire::ToProto(session.id(), session.config(), planning->model().Stats(), session.created_ms(),
                 session.last_used_ms(), proto);
+  proto->set_last_sequence(session.last_sequence());
 }
 
 Status GetSession(Call& call, const v1::GetSessionRequest& request, v1::Session* response) {

@@ -26,6 +26,7 @@ StatusOr<std::unique_ptr<MessageSource<v1::ModelChunk>>> ExportModel(
     Call& call, const v1::ExportModelRequest& request);
 StatusOr<std::unique_ptr<MessageSource<v1::VoxelBatch>>> GetVoxels(
     Call& call, const v1::GetVoxelsRequest& request);
+std::unique_ptr<MessageSink<v1::ImportModelChunk, v1::Session>> ImportModel(Call& call);
 
 // The session's description, as CreateSession, GetSession and ListSessions answer it.
 void Describe(const Session& session, v1::Session* proto);
