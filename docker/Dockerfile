@@ -9,13 +9,14 @@ RUN apt-get update \
       build-essential cmake ninja-build pkg-config \
       libeigen3-dev liboctomap-dev libdynamicedt3d-dev libspdlog-dev libcli11-dev \
       libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc libyaml-cpp-dev \
-      libassimp-dev libembree-dev libnanoflann-dev nlohmann-json3-dev \
+      libassimp-dev libembree-dev libnanoflann-dev nlohmann-json3-dev zlib1g-dev libzstd-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY CMakeLists.txt ./
 COPY cmake cmake
 COPY proto proto
 COPY core core
+COPY wire wire
 COPY sim sim
 COPY server server
 COPY client client
@@ -28,12 +29,15 @@ FROM ${BASE}
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libgrpc++1.51 libprotobuf32 liboctomap1.9 libdynamicedt3d1.9 libspdlog1.10 \
-      libyaml-cpp0.7 libassimp5 libembree3-3 \
+      libyaml-cpp0.7 libassimp5 libembree3-3 zlib1g libzstd1 \
  && rm -rf /var/lib/apt/lists/* \
- && useradd --system --uid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin vantage
+ && useradd --system --uid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin vantage \
+ && mkdir -p /var/lib/vantage && chown vantage /var/lib/vantage
 COPY --from=build /build/server/vantage-server /build/client/sim/vantage-sim /usr/local/bin/
 USER vantage
+# The sessions' state: a restarted container (or a new one on the same volume) brings them back.
+VOLUME /var/lib/vantage
 EXPOSE 50051
 HEALTHCHECK --interval=5s --timeout=3s --start-period=5s --retries=3 \
   CMD ["vantage-server", "--probe", "127.0.0.1:50051"]
-ENTRYPOINT ["vantage-server", "--listen", "0.0.0.0:50051"]
+ENTRYPOINT ["vantage-server", "--listen", "0.0.0.0:50051", "--state-dir", "/var/lib/vantage"]

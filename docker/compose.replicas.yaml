@@ -12,10 +12,17 @@ services:
       dockerfile: docker/Dockerfile
       args:
         BASE: ${BASE:-local/bookworm}
+    # Each replica owns its state; one that dies is started again with its sessions.
+    volumes:
+      - replica1-state:/var/lib/vantage
+    restart: unless-stopped
   replica2:
     image: vantage:latest
     depends_on:
       - replica1
+    volumes:
+      - replica2-state:/var/lib/vantage
+    restart: unless-stopped
   proxy:
     image: vantage-nginx:latest
     build:
@@ -46,3 +53,6 @@ services:
       - "0.02"
       - --out
       - /tmp/vantage-sim
+volumes:
+  replica1-state:
+  replica2-state:

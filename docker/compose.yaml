@@ -12,6 +12,9 @@ services:
         BASE: ${BASE:-local/bookworm}
     ports:
       - "127.0.0.1:50051:50051"
+    volumes:
+      - vantage-state:/var/lib/vantage
+    restart: unless-stopped
   vantage-sim:
     image: vantage:latest
     depends_on:
@@ -30,3 +33,5 @@ services:
       - "0.02"
       - --out
       - /tmp/vantage-sim
+volumes:
+  vantage-state:

@@ -26,6 +26,8 @@ class Backend : public ReconstructionBackend {
   virtual std::string SessionId() const = 0;
   // Ends the session.
   virtual void Close() = 0;
+  // Leaves the session when the backend goes (a server's session outlives the client).
+  virtual void Keep() {}
 };
 
 // core in this process, on a pool of `threads` (0: one per core).

@@ -29,7 +29,10 @@ class GrpcBackend final : public Backend {
     channel_ = grpc::CreateCustomChannel(address_, grpc::InsecureChannelCredentials(), arguments);
     stub_ = v1::ViewPlanner::NewStub(channel_);
   }
-  ~GrpcBackend() override { Close(); }
+  ~GrpcBackend() override {
+    if (!keep_) Close();
+  }
+  void Keep() override { keep_ = true; }
 
   Status CreateSession(const SessionConfig& config) override {
     if (!channel_->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
@@ -186,6 +189,7 @@ class GrpcBackend final : public Backend {
   std::unique_ptr<v1::ViewPlanner::Stub> stub_;
   std::string session_id_;
   std::uint64_t next_sequence_ = 1;  // of the next scan
+  bool keep_ = false;                // the session outlives the backend
 };
 
 }  // namespace

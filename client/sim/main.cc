@@ -145,6 +145,10 @@ int main(int argc, char** argv) {
   app.add_option("--params", params, "k=v,... for the synthesis method and the metric");
   app.add_option("--out", out, "folder for summary.json, coverage.csv, coverage.svg, model.bt")
       ->capture_default_str();
+  bool keep_session = false;
+  app.add_flag("--keep-session", keep_session,
+               "leave the session on the server at the end (its id is printed) instead of deleting "
+               "it");
   app.add_option("--prior", config.prior_file,
                  "an OctoMap file (.bt or .ot) the model starts as (its resolution is used)");
   app.add_option(
@@ -217,7 +221,12 @@ int main(int argc, char** argv) {
   if (!result.ok()) return Fail(result.status());
   if (Status status = WriteReports(out, config, *result); !status.ok()) return Fail(status);
   if (Status status = backend->ExportModel(out + "/model.bt"); !status.ok()) return Fail(status);
-  backend->Close();
+  if (keep_session) {
+    backend->Keep();
+    std::cout << "session " << backend->SessionId() << " kept on the server\n";
+  } else {
+    backend->Close();
+  }
   std::printf(
       "final coverage %.1f %% after %zu views (%s), %.1f s\nresults in %s: summary.json, "
       "coverage.csv, coverage.svg, model.bt\n",
