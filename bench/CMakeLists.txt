@@ -1,4 +1,4 @@
-add_executable(vantage-bench vantage_bench.cc heap.cc scaling.cc)
+add_executable(vantage-bench vantage_bench.cc durability.cc heap.cc scaling.cc scenes.cc)
 target_link_libraries(vantage-bench PRIVATE vantage::core vantage::sim vantage::server vantage_sim_client benchmark::benchmark)
 vantage_target_options(vantage-bench)
 
@@ -10,4 +10,6 @@ if(VANTAGE_BUILD_TESTS)
   add_test(NAME vantage_bench_scaling_quick
     COMMAND vantage-bench --scaling --quick --out=${CMAKE_CURRENT_BINARY_DIR}/scaling-quick)
   set_tests_properties(vantage_bench_scaling_quick PROPERTIES TIMEOUT 300)
+  add_test(NAME vantage_bench_durability_quick COMMAND vantage-bench --durability --quick)
+  set_tests_properties(vantage_bench_durability_quick PROPERTIES TIMEOUT 300)
 endif()

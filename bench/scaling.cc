@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "heap.h"
+#include "scenes.h"
 #include "server.h"
 #include "vantage/planner.h"
 #include "vantage/session.h"
@@ -25,24 +26,6 @@
 
 namespace vantage::bench {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double MillisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-// The median wall time (ms) of `runs` calls of `work`.
-double MedianMs(int runs, const std::function<void()>& work) {
-  std::vector<double> times;
-  for (int i = 0; i < runs; ++i) {
-    const Clock::time_point start = Clock::now();
-    work();
-    times.push_back(MillisecondsSince(start));
-  }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
-}
 
 std::string Format(const char* format, double value) {
   char text[64];
@@ -140,28 +123,6 @@ struct Scene {
   SessionConfig config;
   std::optional<PlanningSession> session;
 };
-
-SessionConfig MakeConfig(double resolution, double edge, int width, int height) {
-  SessionConfig config;
-  config.model.resolution = resolution;
-  const double half = 0.5 * edge;
-  config.model.workspace = Box{Vec3::Constant(-half), Vec3::Constant(half)};
-  config.sensor = SensorConfig{width, height, 58, 45, 0.1, 3.0};
-  config.robot.position_limits = Box{Vec3::Constant(-6), Vec3::Constant(6)};
-  return config;
-}
-
-Scan BunnyScan(const sim::RangeSimulator& simulator, const SessionConfig& config,
-               const Pose& pose) {
-  const sim::SimulatedScan simulated = simulator.Scan(Sensor(config.sensor), pose);
-  Scan scan;
-  scan.sensor_pose = pose;
-  scan.points = simulated.points;
-  scan.misses = simulated.no_returns;
-  return scan;
-}
-
-const Pose kFirstView = LookAt(Vec3(1, 0, 0.3).normalized(), Vec3::Zero());
 
 PlanningSession ScannedSession(const sim::RangeSimulator& simulator, const SessionConfig& config,
                                ThreadPool& pool) {

@@ -5,6 +5,7 @@
 // per voxel visit (tracing with either engine, each metric's pass). The last line is one JSON
 // object with plan_speedup_min, integrate_speedup, scores_identical and maps_identical.
 //
+// --scaling and --durability run those benches instead (scaling.h, durability.h).
 // --quick shrinks everything (the ctest smoke run checks the equalities, not the speed);
 // --metrics=a,b keeps those metrics; VANTAGE_BENCH_PHASES=1 prints each plan's phase timings.
 #include <benchmark/benchmark.h>
@@ -23,6 +24,7 @@
 #include <tuple>
 #include <vector>
 
+#include "durability.h"
 #include "heap.h"
 #include "reconstruction.h"
 #include "scaling.h"
@@ -214,6 +216,7 @@ VoxelStreamFigures MeasureVoxelStream(const sim::RangeSimulator& simulator, int 
 int main(int argc, char** argv) {
   bool quick = false;
   bool scaling = false;
+  bool durability = false;
   std::string scaling_out = "bench-scaling";
   std::string scaling_only;  // --only=a,b: those scaling series
   std::string only_metrics;  // --metrics=a,b: those metrics only (for profiling one)
@@ -223,6 +226,8 @@ int main(int argc, char** argv) {
       quick = true;
     } else if (std::strcmp(argv[i], "--scaling") == 0) {
       scaling = true;
+    } else if (std::strcmp(argv[i], "--durability") == 0) {
+      durability = true;
     } else if (std::strncmp(argv[i], "--out=", 6) == 0) {
       scaling_out = argv[i] + 6;
     } else if (std::strncmp(argv[i], "--only=", 7) == 0) {
@@ -238,6 +243,7 @@ int main(int argc, char** argv) {
   std::printf("ray walk: %s (VANTAGE_RAY_WALK=scalar forces the portable one)\n",
               RayWalkName(DefaultRayWalk()));
   if (scaling) return bench::RunScaling({scaling_out, quick, scaling_only});
+  if (durability) return bench::RunDurability(quick);
 
   StatusOr<sim::Mesh> mesh = sim::LoadObject(quick ? "torus" : "bunny", 0.4);
   if (!mesh.ok()) {

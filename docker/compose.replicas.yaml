@@ -47,12 +47,14 @@ services:
       - torus
       - --size
       - "0.3"
+      - --out
+      - /tmp/vantage-sim
+    # docker/test's run replaces these to make the reconstruction longer.
+    command:
       - --max-views
       - "4"
       - --resolution
       - "0.02"
-      - --out
-      - /tmp/vantage-sim
 volumes:
   replica1-state:
   replica2-state:

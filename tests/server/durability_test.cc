@@ -289,6 +289,45 @@ TEST(StateDirectory, ATornLastRecordIsDroppedAndDamageIsPutAside) {
   EXPECT_EQ(client.Export(torn_id), ModelOf(torn_scans));
 }
 
+// A snapshot with a changed byte (OctoMap files carry no checksum: session.pb holds one), or one
+// gone, puts its session aside; a missing journal too; the other sessions serve.
+TEST(StateDirectory, ADamagedOrMissingSnapshotOrJournalPutsTheSessionAside) {
+  const std::string dir = FreshDir("snapshot");
+  std::string damaged_id, missing_id, no_journal_id, good_id, good_model;
+  {
+    auto server = StartWith(dir, /*compact_records=*/2);
+    Client client(server->InProcessChannel());
+    damaged_id = client.Create();
+    missing_id = client.Create();
+    no_journal_id = client.Create();
+    good_id = client.Create();
+    for (const std::string& id : {damaged_id, missing_id, no_journal_id, good_id}) {
+      for (int i = 0; i < 3; ++i) ASSERT_TRUE(client.Integrate(ScanNumber(id, i)).ok());
+    }
+    good_model = client.Export(good_id);
+  }
+  const std::string snapshot = dir + "/sessions/" + damaged_id + "/snapshot-1.ot";
+  ASSERT_TRUE(fs::exists(snapshot));
+  {
+    std::fstream file(snapshot, std::ios::in | std::ios::out | std::ios::binary);
+    file.seekg(std::streamoff(fs::file_size(snapshot) / 2));
+    const char byte = char(file.get());
+    file.seekp(std::streamoff(fs::file_size(snapshot) / 2));
+    file.put(char(byte ^ 0x01));
+  }
+  fs::remove(dir + "/sessions/" + missing_id + "/snapshot-1.ot");
+  fs::remove(dir + "/sessions/" + no_journal_id + "/journal-1");
+  auto server = StartWith(dir, 2);
+  Client client(server->InProcessChannel());
+  EXPECT_EQ(client.Export(good_id), good_model);
+  EXPECT_EQ(client.Count(), 1u);
+  std::vector<std::string> quarantined;
+  for (const auto& entry : fs::directory_iterator(dir + "/quarantine")) {
+    quarantined.push_back(entry.path().filename().string().substr(0, 32));
+  }
+  EXPECT_THAT(quarantined, ::testing::UnorderedElementsAre(damaged_id, missing_id, no_journal_id));
+}
+
 // A model exported and imported again is the same model, in either format; the imported session
 // survives a restart; bad data creates nothing.
 TEST(ImportModel, RoundTripsWithExportAndRefusesBadData) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <set>
 
 #include "vantage/wire/session_id.h"
@@ -81,6 +82,32 @@ TEST(SessionStore, ZeroTtlNeverEvicts) {
   ASSERT_TRUE(store.Create({}).ok());
   now += 1'000'000'000;
   EXPECT_TRUE(store.EvictIdle().empty());
+}
+
+// An evicted session's files go with it, or to DIR/evicted/ when so configured.
+TEST(SessionStore, EvictionRemovesOrKeepsTheSessionsFiles) {
+  namespace fs = std::filesystem;
+  for (const bool keep : {false, true}) {
+    SCOPED_TRACE(keep ? "kept" : "removed");
+    const std::string dir = ::testing::TempDir() + "/vantage_evict_" + std::to_string(getpid()) +
+                            (keep ? "_keep" : "_remove");
+    fs::remove_all(dir);
+    StateOptions options;
+    options.dir = dir;
+    options.keep_evicted = keep;
+    std::unique_ptr<StateStore> state = StateStore::Open(options).value();
+    std::int64_t now = 0;
+    SessionStore store(
+        4, /*ttl_ms=*/100, [&] { return now; }, state.get());
+    const std::string id = store.Create({}).value()->id();
+    ASSERT_TRUE(fs::exists(dir + "/sessions/" + id + "/session.pb"));
+    now += 1000;
+    ASSERT_EQ(store.EvictIdle(), std::vector<std::string>{id});
+    EXPECT_FALSE(fs::exists(dir + "/sessions/" + id));
+    EXPECT_EQ(fs::exists(dir + "/evicted/" + id + "/session.pb"), keep);
+    EXPECT_TRUE(state->Recover().empty());  // not brought back by a restart
+    fs::remove_all(dir);
+  }
 }
 
 }  // namespace

@@ -262,7 +262,8 @@ Status SessionFiles::Compact(const PartialModel& model, std::uint64_t scans,
   const std::uint64_t generation = record_.generation() + 1;
   std::ostringstream snapshot;
   VANTAGE_RETURN_IF_ERROR(model.Save(snapshot, ModelFormat::kFull));
-  VANTAGE_RETURN_IF_ERROR(WriteAtomically(dir_, SnapshotName(generation), snapshot.str()));
+  const std::string bytes = std::move(snapshot).str();
+  VANTAGE_RETURN_IF_ERROR(WriteAtomically(dir_, SnapshotName(generation), bytes));
   // The new journal exists (empty) before the record names it.
   StatusOr<int> fd = OpenJournal(dir_ + "/" + JournalName(generation));
   if (!fd.ok()) return fd.status();
@@ -270,6 +271,8 @@ Status SessionFiles::Compact(const PartialModel& model, std::uint64_t scans,
   record.set_generation(generation);
   record.set_snapshot_scans(scans);
   record.set_snapshot_sequence(sequence);
+  record.set_snapshot_bytes(bytes.size());
+  record.set_snapshot_crc32(Crc(bytes.data(), bytes.size()));
   const Status updated = WriteAtomically(dir_, "session.pb", record.SerializeAsString());
   if (!updated.ok()) {
     ::close(*fd);
@@ -451,6 +454,12 @@ std::vector<FoundSession> StateStore::Recover() {
       StatusOr<std::string> snapshot = ReadFile(path + "/" + SnapshotName(record.generation()));
       if (!snapshot.ok()) {
         Quarantine(path, snapshot.status().message());
+        continue;
+      }
+      if (snapshot->size() != record.snapshot_bytes() ||
+          Crc(snapshot->data(), snapshot->size()) != record.snapshot_crc32()) {
+        Quarantine(path, "the snapshot " + SnapshotName(record.generation()) +
+                             " is damaged (its size or checksum differs from session.pb's)");
         continue;
       }
       session.snapshot = std::move(*snapshot);
