@@ -45,6 +45,7 @@ if(VANTAGE_BUILD_SERVER OR VANTAGE_BUILD_CLIENT)
 endif()
 if(VANTAGE_BUILD_SERVER)
   find_package(ZLIB REQUIRED)
+  find_package(OpenSSL REQUIRED)  # SHA-256 and constant-time comparison of tokens
   find_library(ZSTD_LIBRARY zstd REQUIRED)
   add_library(zstd UNKNOWN IMPORTED)
   set_target_properties(zstd PROPERTIES IMPORTED_LOCATION ${ZSTD_LIBRARY})

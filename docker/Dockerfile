@@ -9,7 +9,7 @@ RUN apt-get update \
       build-essential cmake ninja-build pkg-config \
       libeigen3-dev liboctomap-dev libdynamicedt3d-dev libspdlog-dev libcli11-dev \
       libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc libyaml-cpp-dev \
-      libassimp-dev libembree-dev libnanoflann-dev nlohmann-json3-dev zlib1g-dev libzstd-dev \
+      libassimp-dev libembree-dev libnanoflann-dev nlohmann-json3-dev zlib1g-dev libzstd-dev libssl-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY CMakeLists.txt ./

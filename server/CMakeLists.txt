@@ -1,5 +1,6 @@
 add_library(vantage_server_lib
   src/call.cc
+  src/handlers/answer_size.cc
   src/handlers/create_session.cc
   src/handlers/delete_session.cc
   src/handlers/evaluate_views.cc
@@ -13,6 +14,8 @@ add_library(vantage_server_lib
   src/handlers/plan_views.cc
   src/planner_service.cc
   src/server.cc
+  src/security/auth.cc
+  src/security/tls.cc
   src/server_options.cc
   src/session_store.cc
   src/state/state_store.cc
@@ -23,7 +26,7 @@ target_include_directories(vantage_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(vantage_server_lib
   PUBLIC vantage::core vantage::wire gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
          yaml-cpp
-  PRIVATE ZLIB::ZLIB zstd)
+  PRIVATE ZLIB::ZLIB zstd OpenSSL::Crypto)
 vantage_target_options(vantage_server_lib)
 
 add_executable(vantage-server src/main.cc)

@@ -1,7 +1,8 @@
 # vantage::wire: the proto <-> core conversions, the status mapping (both ways), session ids and
-# point packing; what the server and every client share. Depends on core and the proto only.
+# point packing, channel credentials; what the server and every client share. Depends on core and the proto only.
 add_library(vantage_wire
   src/conversions.cc
+  src/credentials.cc
   src/session_id.cc
   src/status_mapping.cc
 )

@@ -94,11 +94,29 @@ class VantageClient:
                         "backoffMultiplier": 2, "retryableStatusCodes": ["UNAVAILABLE"]},
     }]})
 
-    def __init__(self, target="127.0.0.1:50051", timeout=60.0):
-        self.channel = grpc.insecure_channel(target, options=[
-            ("grpc.enable_retries", 1), ("grpc.service_config", self.RETRY_POLICY)])
+    def __init__(self, target="127.0.0.1:50051", timeout=60.0, token=None, tls_ca=None,
+                 tls_cert=None, tls_key=None):
+        """token: the bearer token of a server with an auth file. tls_ca: a PEM file of the CA
+        that signed the server's certificate (TLS); tls_cert and tls_key: the client's certificate
+        and key, for a server that requires them (mTLS). Without them: plaintext."""
+        options = [("grpc.enable_retries", 1), ("grpc.service_config", self.RETRY_POLICY)]
+        if tls_ca or tls_cert or tls_key:
+            if bool(tls_cert) != bool(tls_key):
+                raise ValueError("tls_cert and tls_key go together: give both or neither")
+
+            def read(path):
+                with open(path, "rb") as file:
+                    return file.read()
+            credentials = grpc.ssl_channel_credentials(
+                root_certificates=read(tls_ca) if tls_ca else None,
+                private_key=read(tls_key) if tls_key else None,
+                certificate_chain=read(tls_cert) if tls_cert else None)
+            self.channel = grpc.secure_channel(target, credentials, options=options)
+        else:
+            self.channel = grpc.insecure_channel(target, options=options)
         self.stub = pb_grpc.ViewPlannerStub(self.channel)
         self.timeout = timeout
+        self._auth = (("authorization", "Bearer " + token),) if token else ()
 
     def close(self):
         self.channel.close()
@@ -109,9 +127,8 @@ class VantageClient:
     def __exit__(self, *exc):
         self.close()
 
-    @staticmethod
-    def _meta(session_id):
-        return (("x-session-id", session_id),)
+    def _meta(self, session_id=None):
+        return ((("x-session-id", session_id),) if session_id else ()) + self._auth
 
     def create_session(self, config=None, session_id=None):
         """Returns the new session (a planner_pb2.Session); config is a planner_pb2.SessionConfig.
@@ -127,7 +144,8 @@ class VantageClient:
                                     timeout=self.timeout, metadata=self._meta(session_id))
 
     def list_sessions(self):
-        return self.stub.ListSessions(pb.ListSessionsRequest(), timeout=self.timeout).sessions
+        return self.stub.ListSessions(pb.ListSessionsRequest(), timeout=self.timeout,
+                                      metadata=self._meta()).sessions
 
     def delete_session(self, session_id):
         self.stub.DeleteSession(pb.DeleteSessionRequest(session_id=session_id),
@@ -183,7 +201,8 @@ class VantageClient:
                                        metadata=self._meta(session_id)).views
 
     def list_methods(self):
-        return self.stub.ListMethods(pb.ListMethodsRequest(), timeout=self.timeout)
+        return self.stub.ListMethods(pb.ListMethodsRequest(), timeout=self.timeout,
+                                     metadata=self._meta())
 
     def import_model(self, data, model_format=pb.MODEL_FORMAT_BT, config=None, session_id=None,
                      chunk_bytes=1 << 20):

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vantage/session.h"
+#include "vantage/wire/credentials.h"
 
 namespace vantage::sim_client {
 
@@ -32,7 +33,16 @@ class Backend : public ReconstructionBackend {
 
 // core in this process, on a pool of `threads` (0: one per core).
 std::unique_ptr<Backend> MakeInProcessBackend(std::size_t threads = 0);
+// How a client reaches a secured server: TLS files (none: plaintext) and a bearer token (empty:
+// none).
+struct ClientSecurity {
+  wire::TlsFiles tls;
+  std::string token;
+};
 // A vantage-server at `address`; unavailable servers fail at CreateSession with a clear message.
 std::unique_ptr<Backend> MakeGrpcBackend(const std::string& address);
+// The same over TLS and with a token; a TLS file that cannot be read is invalid_argument.
+StatusOr<std::unique_ptr<Backend>> MakeGrpcBackend(const std::string& address,
+                                                   const ClientSecurity& security);
 
 }  // namespace vantage::sim_client

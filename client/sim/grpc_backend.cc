@@ -15,7 +15,9 @@ namespace v1 = ::vantage::v1;
 
 class GrpcBackend final : public Backend {
  public:
-  explicit GrpcBackend(std::string address) : address_(std::move(address)) {
+  GrpcBackend(std::string address, std::shared_ptr<grpc::ChannelCredentials> credentials,
+              std::string token)
+      : address_(std::move(address)), token_(std::move(token)) {
     grpc::ChannelArguments arguments;
     arguments.SetMaxReceiveMessageSize(-1);
     arguments.SetMaxSendMessageSize(64 * 1024 * 1024);
@@ -26,7 +28,7 @@ class GrpcBackend final : public Backend {
         "name": [{"service": "vantage.v1.ViewPlanner"}],
         "retryPolicy": {"maxAttempts": 5, "initialBackoff": "0.5s", "maxBackoff": "4s",
                         "backoffMultiplier": 2, "retryableStatusCodes": ["UNAVAILABLE"]}}]})");
-    channel_ = grpc::CreateCustomChannel(address_, grpc::InsecureChannelCredentials(), arguments);
+    channel_ = grpc::CreateCustomChannel(address_, credentials, arguments);
     stub_ = v1::ViewPlanner::NewStub(channel_);
   }
   ~GrpcBackend() override {
@@ -182,9 +184,11 @@ class GrpcBackend final : public Backend {
   // Sessions live in one replica: the id lets a proxy route every call of a session there.
   void Tag(grpc::ClientContext* context) const {
     context->AddMetadata(wire::kSessionIdMetadata, session_id_);
+    if (!token_.empty()) context->AddMetadata(wire::kAuthorizationKey, wire::BearerValue(token_));
   }
 
   std::string address_;
+  std::string token_;
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::ViewPlanner::Stub> stub_;
   std::string session_id_;
@@ -195,7 +199,16 @@ class GrpcBackend final : public Backend {
 }  // namespace
 
 std::unique_ptr<Backend> MakeGrpcBackend(const std::string& address) {
-  return std::make_unique<GrpcBackend>(address);
+  return std::make_unique<GrpcBackend>(address, grpc::InsecureChannelCredentials(), "");
+}
+
+StatusOr<std::unique_ptr<Backend>> MakeGrpcBackend(const std::string& address,
+                                                   const ClientSecurity& security) {
+  StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
+      wire::ChannelCredentialsFor(security.tls);
+  if (!credentials.ok()) return credentials.status();
+  return std::unique_ptr<Backend>(
+      std::make_unique<GrpcBackend>(address, *credentials, security.token));
 }
 
 }  // namespace vantage::sim_client

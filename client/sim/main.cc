@@ -1,5 +1,7 @@
 // vantage-sim: a simulated free-flyer sensor reconstructs a mesh through the planner.
 #include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -137,6 +139,15 @@ int main(int argc, char** argv) {
   std::string region = "workspace";
   bool in_process = false;
   app.add_option("--server", server, "HOST:PORT of a running vantage-server");
+  ClientSecurity security;
+  std::string token_file;
+  app.add_option("--tls-ca", security.tls.ca,
+                 "connect with TLS, trusting the server's certificate from this CA (PEM)");
+  app.add_option("--tls-cert", security.tls.cert,
+                 "the client certificate (PEM) for a server that requires one (mTLS)");
+  app.add_option("--tls-key", security.tls.key, "the private key of --tls-cert (PEM)");
+  app.add_option("--token-file", token_file,
+                 "a file whose first line is the bearer token (else the VANTAGE_TOKEN variable)");
   app.add_flag("--in-process", in_process, "run the planner in this process instead");
   app.add_option("--object", config.object,
                  "bunny, armadillo, dragon, sphere, box, torus, cup, or a mesh file")
@@ -202,7 +213,23 @@ int main(int argc, char** argv) {
   if (Status status = RouteParams(params, &config); !status.ok()) return Fail(status);
   StatusOr<sim::Mesh> mesh = sim::LoadObject(config.object, config.size);
   if (!mesh.ok()) return Fail(mesh.status());
-  std::unique_ptr<Backend> backend = in_process ? MakeInProcessBackend() : MakeGrpcBackend(server);
+  if (!token_file.empty()) {
+    std::ifstream file(token_file);
+    if (!file || !std::getline(file, security.token) || security.token.empty()) {
+      return Fail(Status::InvalidArgument("--token-file " + token_file +
+                                          ": cannot be read, or its first line is empty"));
+    }
+  } else if (const char* token = std::getenv("VANTAGE_TOKEN"); token != nullptr) {
+    security.token = token;
+  }
+  std::unique_ptr<Backend> backend;
+  if (in_process) {
+    backend = MakeInProcessBackend();
+  } else {
+    StatusOr<std::unique_ptr<Backend>> remote = MakeGrpcBackend(server, security);
+    if (!remote.ok()) return Fail(remote.status());
+    backend = std::move(*remote);
+  }
   std::cout << "vantage-sim: " << config.object << " (" << mesh->triangles.size() << " triangles, "
             << config.size << " m), " << config.synthesis << " + " << config.metric << ", up to "
             << config.max_views << " views, "

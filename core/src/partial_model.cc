@@ -87,9 +87,9 @@ Status ValidateModelConfig(const PartialModelConfig& config) {
                                    Describe(config.clamp_max));
   }
   VANTAGE_RETURN_IF_ERROR(
-      CheckRange("model.band.unknown_min", config.band.unknown_min, 0.0, 0.5, false));
+      CheckRange("model.unknown_min", config.band.unknown_min, 0.0, 0.5, false));
   VANTAGE_RETURN_IF_ERROR(
-      CheckRange("model.band.unknown_max", config.band.unknown_max, 0.5, 1.0, false));
+      CheckRange("model.unknown_max", config.band.unknown_max, 0.5, 1.0, false));
   // The addressable range of a 16-level tree is +-32768 voxels around the origin.
   const double half_range = config.resolution * 32000.0;
   const Vec3 limit = Vec3::Constant(half_range);
@@ -473,6 +473,39 @@ Box PartialModel::WorkspaceBounds() const {
 }
 
 bool PartialModel::HasMeasurements() const { return tree_->getRoot() != nullptr; }
+
+std::size_t PartialModel::MemoryBytes() const { return tree_->memoryUsage(); }
+
+std::uint64_t PartialModel::GrowthBoundBytes(const std::vector<Vec3>& points_world,
+                                             const std::vector<Vec3>& miss_directions,
+                                             const Vec3& sensor_origin, double max_range,
+                                             std::optional<IntegrationRegion> region) const {
+  const bool clipped = region.value_or(config_.integration_region) == IntegrationRegion::kWorkspace;
+  // In the workspace a ray passes at most the box's diagonal (and its ring).
+  const Box bounds = WorkspaceBounds();
+  const double diagonal = (bounds.max - bounds.min).norm() + 4.0 * config_.resolution;
+  const auto visits = [&](double length) {
+    if (clipped) length = std::min(length, diagonal);
+    return std::sqrt(3.0) * length / config_.resolution + 3.0;
+  };
+  double voxels = 0;
+  for (const Vec3& point : points_world) {
+    const double length = (point - sensor_origin).norm();
+    voxels += visits(max_range > 0 ? std::min(length, max_range) : length);
+  }
+  if (!miss_directions.empty()) voxels += double(miss_directions.size()) * visits(max_range);
+  double bytes = voxels * double(kBytesPerNewVoxel);
+  if (clipped) {
+    // A full box of leaves and their inner nodes (a child array of 8 pointers per 8 leaves and
+    // upwards, 16 bytes a node).
+    const double edge_x = double(workspace_keys_.max[0] - workspace_keys_.min[0] + 3);
+    const double edge_y = double(workspace_keys_.max[1] - workspace_keys_.min[1] + 3);
+    const double edge_z = double(workspace_keys_.max[2] - workspace_keys_.min[2] + 3);
+    const double full = edge_x * edge_y * edge_z * (16.0 + 80.0 / 7.0) + 16.0 * 80.0;
+    bytes = std::min(bytes, std::max(0.0, full - double(tree_->memoryUsage())));
+  }
+  return bytes >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : std::uint64_t(bytes);
+}
 
 Status PartialModel::SetProbability(const VoxelKey& key, double probability) {
   if (!(probability > 0.0 && probability < 1.0)) {

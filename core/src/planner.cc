@@ -79,7 +79,12 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
       mine.stats_marks.Resize(grid.size());
     }
     ScoredView& scored = (*views)[i];
-    engine.Trace(scored.view.sensor_pose, &mine.trace);
+    engine.Trace(scored.view.sensor_pose, &mine.trace, stop ? &stop : nullptr);
+    if (mine.trace.stopped) {
+      std::lock_guard<std::mutex> lock(stop_mutex);
+      if (!stopped.exchange(true)) stop_status = PollStop(stop);
+      return;
+    }
     scored.stats = ComputeStats(mine.trace, distinct_counts, mine.stats_marks);
     const double overlap = scored.stats.rays == 0
                                ? 0.0
@@ -99,17 +104,24 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
 }
 
 // The distinct voxel counts of the views a plan returns, traced again on the pool.
-void CountDistinctVoxels(ThreadPool& pool, const WorkspaceGrid& grid,
-                         const VisibilityEngine& engine,
-                         std::vector<internal::PlanScratch>& scratch,
-                         std::vector<ScoredView>* views) {
+Status CountDistinctVoxels(ThreadPool& pool, const WorkspaceGrid& grid,
+                           const VisibilityEngine& engine, const StopCheck& stop,
+                           std::vector<internal::PlanScratch>& scratch,
+                           std::vector<ScoredView>* views) {
+  std::atomic<bool> stopped{false};
   pool.ParallelFor(views->size(), [&](std::size_t i, std::size_t slot) {
+    if (stopped.load(std::memory_order_relaxed)) return;
     internal::PlanScratch& mine = scratch[slot];
     if (mine.stats_marks.size() != grid.size()) mine.stats_marks.Resize(grid.size());
     ScoredView& view = (*views)[i];
-    engine.Trace(view.view.sensor_pose, &mine.trace);
+    engine.Trace(view.view.sensor_pose, &mine.trace, stop ? &stop : nullptr);
+    if (mine.trace.stopped) {
+      stopped = true;
+      return;
+    }
     view.stats = ComputeStats(mine.trace, /*distinct=*/true, mine.stats_marks);
   });
+  return stopped ? PollStop(stop) : Status::Ok();
 }
 
 }  // namespace
@@ -169,9 +181,9 @@ Status ValidatePlanRequest(const PlanRequest& request, const Robot& robot) {
     return Status::InvalidArgument("min_overlap must be in [0, 1]");
   }
   if (request.current_state) {
-    VANTAGE_RETURN_IF_ERROR(robot.ValidateState(*request.current_state, "current_state"));
+    VANTAGE_RETURN_IF_ERROR(robot.ValidateState(*request.current_state, "current_robot_pose"));
   } else if (request.motion_cost_weight > 0) {
-    return Status::InvalidArgument("motion_cost_weight > 0 needs current_state");
+    return Status::InvalidArgument("motion_cost_weight > 0 needs current_robot_pose");
   }
   return Status::Ok();
 }
@@ -203,8 +215,10 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   PlanResult result;
   Clock::time_point phase = Clock::now();
   const WorkspaceGrid grid(model);
+  VANTAGE_RETURN_IF_ERROR(PollStop(stop));
   StatusOr<std::unique_ptr<VisibilityEngine>> engine = MakeEngine(request.engine, grid, sensor);
   if (!engine.ok()) return engine.status();
+  VANTAGE_RETURN_IF_ERROR(PollStop(stop));
   VANTAGE_RETURN_IF_ERROR(
       metric.Prepare(EvaluationContext{grid, sensor, model.config().band}, stop));
   result.timings.snapshot_ms = MillisecondsSince(phase);
@@ -217,6 +231,7 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   result.candidates = static_cast<std::uint32_t>(poses->size());
   std::vector<ScoredView> scored;
   for (std::size_t i = 0; i < poses->size(); ++i) {
+    if (i % 256 == 255) VANTAGE_RETURN_IF_ERROR(PollStop(stop));
     std::optional<RobotState> state = robot.StateForSensorPose((*poses)[i]);
     if (!state) continue;
     ScoredView candidate;
@@ -227,6 +242,14 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   result.feasible = static_cast<std::uint32_t>(scored.size());
   result.timings.synthesis_ms = MillisecondsSince(phase);
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
+  const std::uint64_t rays = std::uint64_t(scored.size()) * sensor.rays().size();
+  if (request.max_traced_rays > 0 && rays > request.max_traced_rays) {
+    return Status::ResourceExhausted(
+        std::to_string(scored.size()) + " feasible candidates x " +
+        std::to_string(sensor.rays().size()) + " rays = " + std::to_string(rays) +
+        " rays to trace, more than the cap of " + std::to_string(request.max_traced_rays) +
+        " a plan; ask for fewer candidates (synthesis params) or use a smaller sensor");
+  }
 
   phase = Clock::now();
   // The distinct counts are wanted for the views returned only; when that is every view, they are
@@ -251,8 +274,11 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
     return a.candidate_index < b.candidate_index;
   });
   if (scored.size() > std::size_t(request.top_k)) scored.resize(std::size_t(request.top_k));
-  if (!returns_all) CountDistinctVoxels(pool_, grid, **engine, *scratch, &scored);
+  const Status counted = returns_all
+                             ? Status::Ok()
+                             : CountDistinctVoxels(pool_, grid, **engine, stop, *scratch, &scored);
   GiveBack(std::move(scratch));
+  VANTAGE_RETURN_IF_ERROR(counted);
   result.views = std::move(scored);
   result.timings.evaluation_ms = MillisecondsSince(phase);
   result.timings.total_ms = MillisecondsSince(start);
@@ -274,8 +300,10 @@ StatusOr<Planner::Evaluation> Planner::Evaluate(const PartialModel& model, const
                                                 Metric& metric, EngineKind engine_kind,
                                                 const StopCheck& stop) const {
   const WorkspaceGrid grid(model);
+  VANTAGE_RETURN_IF_ERROR(PollStop(stop));
   StatusOr<std::unique_ptr<VisibilityEngine>> engine = MakeEngine(engine_kind, grid, sensor);
   if (!engine.ok()) return engine.status();
+  VANTAGE_RETURN_IF_ERROR(PollStop(stop));
   VANTAGE_RETURN_IF_ERROR(
       metric.Prepare(EvaluationContext{grid, sensor, model.config().band}, stop));
   Evaluation evaluation;

@@ -30,13 +30,18 @@ bool RaySegment(const Vec3& origin, const Vec3& direction, const Box& bounds, do
 ReferenceEngine::ReferenceEngine(const WorkspaceGrid& grid, const Sensor& sensor)
     : grid_(grid), sensor_(sensor), workspace_bounds_(grid.model().WorkspaceBounds()) {}
 
-void ReferenceEngine::Trace(const Pose& sensor_pose, ViewTrace* trace) const {
+void ReferenceEngine::Trace(const Pose& sensor_pose, ViewTrace* trace,
+                            const StopCheck* stop) const {
   trace->Clear();
   const PartialModel& model = grid_.model();
   const Vec3 origin = sensor_pose.translation();
   std::vector<VoxelKey> keys;
   trace->rays.reserve(sensor_.rays().size());
   for (const Vec3& sensor_ray : sensor_.rays()) {
+    if (stop != nullptr && trace->rays.size() % 1024 == 1023 && !PollStop(*stop).ok()) {
+      trace->stopped = true;
+      return;
+    }
     const Vec3 direction = sensor_pose.linear() * sensor_ray;
     TracedRay ray;
     ray.begin = static_cast<std::uint32_t>(trace->voxels.size());
@@ -67,8 +72,8 @@ FastEngine::FastEngine(const WorkspaceGrid& grid, const Sensor& sensor, RayWalk 
 
 FastEngine::~FastEngine() = default;
 
-void FastEngine::Trace(const Pose& sensor_pose, ViewTrace* trace) const {
-  walker_->Trace(sensor_pose, trace);
+void FastEngine::Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const {
+  walker_->Trace(sensor_pose, trace, stop);
 }
 
 StatusOr<std::unique_ptr<VisibilityEngine>> MakeEngine(EngineKind kind, const WorkspaceGrid& grid,

@@ -2,13 +2,28 @@
 
 #include <spdlog/spdlog.h>
 
+#include "vantage/wire/status_mapping.h"
+
 namespace vantage::server {
 
 Call::Call(Services& services, grpc::CallbackServerContext* context, std::string session_id)
     : services_(services),
       stop_(StopFor(context)),
       received_(std::chrono::steady_clock::now()),
-      session_id_(std::move(session_id)) {}
+      session_id_(std::move(session_id)) {
+  if (services.auth == nullptr) return;
+  const auto& metadata = context->client_metadata();
+  const auto found = metadata.find("authorization");
+  const std::string_view authorization =
+      found == metadata.end() ? std::string_view()
+                              : std::string_view(found->second.data(), found->second.size());
+  StatusOr<Tenant> tenant = services.auth->Authenticate(authorization);
+  if (tenant.ok()) {
+    tenant_ = std::move(*tenant);
+  } else {
+    authenticated_ = tenant.status();
+  }
+}
 
 double Call::MillisecondsSinceReceived() const {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - received_)
@@ -39,13 +54,17 @@ Status Guarded(const char* method, const std::function<Status()>& body) {
   }
 }
 
-void LogCall(const char* method, const std::string& session_id, const Status& status, double ms) {
-  const std::string& session = session_id.empty() ? std::string("-") : session_id;
+void LogCall(const char* method, const Call& call, const Status& status) {
+  const std::string session =
+      call.session_id().empty() ? std::string("-") : wire::Bounded(call.session_id());
+  const double ms = call.MillisecondsSinceReceived();
   if (status.ok()) {
-    spdlog::info("rpc={} session={} status=OK ms={:.2f}", method, session, ms);
+    spdlog::info("rpc={} session={} tenant={} status=OK ms={:.2f}", method, session,
+                 call.tenant().LogName(), ms);
   } else {
-    spdlog::info("rpc={} session={} status={} ms={:.2f} error=\"{}\"", method, session,
-                 StatusCodeName(status.code()), ms, status.message());
+    spdlog::info("rpc={} session={} tenant={} status={} ms={:.2f} error=\"{}\"", method, session,
+                 call.tenant().LogName(), StatusCodeName(status.code()), ms,
+                 wire::Bounded(status.message(), 400));
   }
 }
 

@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "security/auth.h"
 #include "session_store.h"
 #include "vantage/planner.h"
 #include "vantage/thread_pool.h"
@@ -26,6 +27,9 @@ struct ServiceLimits {
   std::size_t export_chunk_bytes = 1 << 20;
   std::size_t max_import_bytes = std::size_t(1) << 30;  // an imported model file at most
   std::uint32_t default_voxel_batch = 65536;
+  std::size_t max_message_bytes = std::size_t(64) << 20;  // every answer fits in this
+  double max_ray_m = 20;            // rays outside the workspace region are cut to this
+  std::uint64_t max_plan_rays = 0;  // candidates x rays a PlanViews or EvaluateViews may trace
 };
 
 // What every handler works with; it outlives the calls.
@@ -34,6 +38,7 @@ struct Services {
   const Planner& planner;
   ThreadPool& pool;
   ServiceLimits limits;
+  const Authenticator* auth = nullptr;  // null: no auth file, every caller anonymous
 };
 
 // One call as its handler sees it.
@@ -52,12 +57,17 @@ class Call {
   // The session the log line names (set by handlers that learn it, as CreateSession does).
   void set_session_id(std::string id) { session_id_ = std::move(id); }
   const std::string& session_id() const { return session_id_; }
+  // Who is calling, and whether the call's credentials were good (checked before any work).
+  const Tenant& tenant() const { return tenant_; }
+  const Status& authenticated() const { return authenticated_; }
 
  private:
   Services& services_;
   StopCheck stop_;
   std::chrono::steady_clock::time_point received_;
   std::string session_id_;
+  Tenant tenant_;
+  Status authenticated_;
 };
 
 // The client's deadline and cancellation as a stop predicate.
@@ -66,8 +76,9 @@ StopCheck StopFor(grpc::CallbackServerContext* context);
 // Runs `body` guarded: a thrown exception becomes an internal status, logged with the method.
 Status Guarded(const char* method, const std::function<Status()>& body);
 
-// One line per call: method, session, status, milliseconds, and the error when it failed.
-void LogCall(const char* method, const std::string& session_id, const Status& status, double ms);
+// One line per call: method, tenant, session, status, milliseconds, and the error when it failed
+// (what came from the request cut short).
+void LogCall(const char* method, const Call& call, const Status& status);
 
 template <typename Request, typename Response>
 using UnaryHandler = Status (*)(Call& call, const Request& request, Response* response);
@@ -82,10 +93,11 @@ grpc::ServerUnaryReactor* RunUnary(Services& services, WorkQueue& work,
   auto call = std::make_shared<Call>(services, context, session_id);
   work.Submit([reactor, call, method, request, response, handler]() {
     Status status = Guarded(method, [&] {
+      VANTAGE_RETURN_IF_ERROR(call->authenticated());
       VANTAGE_RETURN_IF_ERROR(PollStop(call->stop()));  // it may have waited in the queue
       return handler(*call, *request, response);
     });
-    LogCall(method, call->session_id(), status, call->MillisecondsSinceReceived());
+    LogCall(method, *call, status);
     reactor->Finish(wire::ToGrpcStatus(status));
   });
   return reactor;
@@ -118,6 +130,7 @@ class StreamCall final : public grpc::ServerWriteReactor<Message> {
     auto* stream = new StreamCall(services, work, context, method, session_id);
     work.Submit([stream, request, handler]() {
       stream->status_ = Guarded(stream->method_, [&] {
+        VANTAGE_RETURN_IF_ERROR(stream->call_.authenticated());
         VANTAGE_RETURN_IF_ERROR(PollStop(stream->call_.stop()));
         StatusOr<std::unique_ptr<MessageSource<Message>>> source = handler(stream->call_, *request);
         if (!source.ok()) return source.status();
@@ -139,7 +152,7 @@ class StreamCall final : public grpc::ServerWriteReactor<Message> {
   }
 
   void OnDone() override {
-    LogCall(method_, call_.session_id(), status_, call_.MillisecondsSinceReceived());
+    LogCall(method_, call_, status_);
     delete this;
   }
 
@@ -202,6 +215,11 @@ class ClientStreamCall final : public grpc::ServerReadReactor<Request> {
                                  grpc::CallbackServerContext* context, const char* method,
                                  Response* response, SinkFactory<Request, Response> factory) {
     auto* call = new ClientStreamCall(services, work, context, method, response);
+    if (!call->call_.authenticated().ok()) {  // nothing of the stream is read
+      call->status_ = call->call_.authenticated();
+      call->Finish(wire::ToGrpcStatus(call->status_));
+      return call;
+    }
     call->sink_ = factory(call->call_);
     call->StartRead(&call->message_);
     return call;
@@ -233,7 +251,7 @@ class ClientStreamCall final : public grpc::ServerReadReactor<Request> {
   }
 
   void OnDone() override {
-    LogCall(method_, call_.session_id(), status_, call_.MillisecondsSinceReceived());
+    LogCall(method_, call_, status_);
     delete this;
   }
 

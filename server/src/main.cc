@@ -11,13 +11,19 @@
 
 #include "server.h"
 #include "vantage/ray_walk.h"
+#include "vantage/wire/credentials.h"
 
 namespace {
 
 // --probe: asks the server at `address` for its overall health (grpc.health.v1.Health/Check
 // with an empty request) and exits 0 only for SERVING: the container's HEALTHCHECK.
-int Probe(const std::string& address) {
-  grpc::GenericStub stub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+int Probe(const std::string& address, const vantage::wire::TlsFiles& tls) {
+  const auto credentials = vantage::wire::ChannelCredentialsFor(tls);
+  if (!credentials.ok()) {
+    std::cerr << "vantage-server --probe: " << credentials.status().message() << "\n";
+    return 1;
+  }
+  grpc::GenericStub stub(grpc::CreateChannel(address, *credentials));
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(2));
   grpc::Slice empty;
@@ -47,6 +53,7 @@ int main(int argc, char** argv) {
   CLI::App app{"vantage-server: next-best-view planning over gRPC"};
   std::string config_path;
   std::string probe;
+  std::string probe_ca;
   bool options_markdown = false;
   const auto help = [](const std::string& name) {
     for (const vantage::server::CommandLineFlag& flag : vantage::server::CommandLineOnlyFlags()) {
@@ -56,6 +63,7 @@ int main(int argc, char** argv) {
   };
   app.add_option("--config", config_path, help("config"))->type_name("FILE");
   app.add_option("--probe", probe, help("probe"))->type_name("HOST:PORT");
+  app.add_option("--tls-ca", probe_ca, help("tls-ca"))->type_name("FILE");
   app.add_flag("--options-markdown", options_markdown, help("options-markdown"));
   // The options' flags come from their table; values stay text until they are read over the file.
   const ServerOptions defaults;
@@ -71,7 +79,6 @@ int main(int argc, char** argv) {
     std::cout << vantage::server::ServerOptionsMarkdown();
     return 0;
   }
-  if (!probe.empty()) return Probe(probe);
 
   // The file gives the base; flags given on the command line win.
   ServerOptions options;
@@ -90,6 +97,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (!probe.empty()) return Probe(probe, {probe_ca, options.tls_cert, options.tls_key});
   // Logs go to stderr; stdout carries only the line with the port.
   spdlog::set_default_logger(spdlog::stderr_color_mt("vantage"));
   spdlog::set_level(spdlog::level::from_str(options.log_level));

@@ -5,8 +5,8 @@
 namespace vantage::server {
 
 PlannerService::PlannerService(SessionStore& sessions, WorkQueue& work, ThreadPool& pool,
-                               ServiceLimits limits)
-    : work_(work), planner_(pool), services_{sessions, planner_, pool, limits} {}
+                               ServiceLimits limits, const Authenticator* auth)
+    : work_(work), planner_(pool), services_{sessions, planner_, pool, limits, auth} {}
 
 grpc::ServerUnaryReactor* PlannerService::CreateSession(grpc::CallbackServerContext* context,
                                                         const v1::CreateSessionRequest* request,

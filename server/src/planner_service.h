@@ -11,7 +11,9 @@ namespace vantage::server {
 
 class PlannerService final : public v1::ViewPlanner::CallbackService {
  public:
-  PlannerService(SessionStore& sessions, WorkQueue& work, ThreadPool& pool, ServiceLimits limits);
+  // `auth` (null: no auth file) outlives the service.
+  PlannerService(SessionStore& sessions, WorkQueue& work, ThreadPool& pool, ServiceLimits limits,
+                 const Authenticator* auth);
 
   grpc::ServerUnaryReactor* CreateSession(grpc::CallbackServerContext* context,
                                           const v1::CreateSessionRequest* request,

@@ -1,13 +1,14 @@
 #include "server.h"
 
-#include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <limits>
 #include <sstream>
 
+#include "security/tls.h"
 #include "vantage/wire/conversions.h"
 
 namespace vantage::server {
@@ -19,6 +20,26 @@ StatusOr<std::unique_ptr<VantageServer>> VantageServer::Start(const ServerOption
                                   ? std::size_t(options.threads)
                                   : std::max<std::size_t>(1, std::thread::hardware_concurrency());
   const auto ttl_ms = static_cast<std::int64_t>(options.session_ttl_s * 1000.0);
+  StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = ServerCredentialsFor(options);
+  if (!credentials.ok()) return credentials.status();
+  if (!options.auth_file.empty()) {
+    StatusOr<Authenticator> auth = Authenticator::Load(options.auth_file);
+    if (!auth.ok()) return auth.status();
+    spdlog::info("auth-file {}: {} tenants; every call needs a bearer token", options.auth_file,
+                 auth->size());
+    server->auth_ = std::make_unique<Authenticator>(std::move(*auth));
+  } else {
+    const bool loopback = options.listen.rfind("127.", 0) == 0 ||
+                          options.listen.rfind("localhost:", 0) == 0 ||
+                          options.listen.rfind("[::1]:", 0) == 0;
+    const std::string warning =
+        "no auth-file: every client that reaches {} may read, change and delete every session";
+    if (loopback) {
+      spdlog::info(fmt::runtime(warning), options.listen);
+    } else {
+      spdlog::warn(fmt::runtime(warning), options.listen);
+    }
+  }
   if (!options.state_dir.empty()) {
     StateOptions state;
     state.dir = options.state_dir;
@@ -31,29 +52,46 @@ StatusOr<std::unique_ptr<VantageServer>> VantageServer::Start(const ServerOption
     if (!store.ok()) return store.status();
     server->state_ = std::move(*store);
   }
+  MemoryBudget budget;
+  budget.server = std::uint64_t(options.max_memory_mb) << 20;
+  if (budget.server == 0) {
+    budget.server =
+        std::uint64_t(sysconf(_SC_PHYS_PAGES)) * std::uint64_t(sysconf(_SC_PAGE_SIZE)) / 4 * 3;
+  }
+  budget.session = std::uint64_t(options.max_session_mb) << 20;
   server->sessions_ = std::make_unique<SessionStore>(
-      options.max_sessions, ttl_ms, SessionStore::SystemNowMs, server->state_.get());
+      options.max_sessions, ttl_ms, SessionStore::SystemNowMs, server->state_.get(), budget);
   // The evaluation pool's callers take part in their own loops, so threads - 1 helpers suffice.
   server->pool_ = std::make_unique<ThreadPool>(std::max<std::size_t>(1, threads - 1));
   server->work_ = std::make_unique<WorkQueue>(threads);
   ServiceLimits limits;
   limits.default_engine = options.engine;
   limits.max_points = options.max_points;
-  server->service_ =
-      std::make_unique<PlannerService>(*server->sessions_, *server->work_, *server->pool_, limits);
+  // Answers fit the message cap: export chunks leave room for their framing.
+  limits.max_message_bytes = std::size_t(options.max_message_mb) << 20;
+  limits.max_ray_m = options.max_ray_m;
+  limits.max_plan_rays = options.max_plan_rays;
+  limits.export_chunk_bytes = std::min<std::size_t>(1 << 20, limits.max_message_bytes - 4096);
+  server->service_ = std::make_unique<PlannerService>(*server->sessions_, *server->work_,
+                                                      *server->pool_, limits, server->auth_.get());
   if (server->state_) VANTAGE_RETURN_IF_ERROR(server->RestoreSessions());
 
   grpc::EnableDefaultHealthCheckService(true);
-  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &server->port_);
+  // Reflection would describe the API to anyone: with an auth file it is off.
+  builder.SetOption(std::make_unique<ReflectionOption>(server->auth_ == nullptr));
+  builder.AddListeningPort(options.listen, *credentials, &server->port_);
   builder.RegisterService(server->service_.get());
   const int max_bytes = options.max_message_mb * 1024 * 1024;
   builder.SetMaxReceiveMessageSize(max_bytes);
   builder.SetMaxSendMessageSize(max_bytes);
   server->server_ = builder.BuildAndStart();
   if (!server->server_ || server->port_ == 0) {
-    return Status::InvalidArgument("cannot listen on " + options.listen);
+    return Status::InvalidArgument(
+        "cannot listen on " + options.listen +
+        (options.tls_cert.empty() ? std::string()
+                                  : " (with TLS: are tls-cert and tls-key a certificate and its "
+                                    "key?)"));
   }
   server->server_->GetHealthCheckService()->SetServingStatus(true);
   if (ttl_ms > 0) {
@@ -121,7 +159,7 @@ Status VantageServer::RestoreSessions() {
     }
     sessions_->Adopt(std::make_shared<Session>(record.session_id(), std::move(*planning),
                                                record.created_unix_ms(), std::move(found.files),
-                                               sequence));
+                                               sequence, record.tenant()));
     ++restored;
   }
   spdlog::info(

@@ -1,5 +1,6 @@
-// A running Vantage server: the gRPC server with health checking and reflection, the session
-// store with its idle-session janitor, and the worker threads.
+// A running Vantage server: the gRPC server (plaintext or TLS) with health checking and (without
+// an auth file) reflection, the session store with its idle-session janitor, and the worker
+// threads.
 #pragma once
 
 #include <grpcpp/grpcpp.h>
@@ -38,6 +39,7 @@ class VantageServer {
   // Brings back the sessions of the state directory.
   Status RestoreSessions();
 
+  std::unique_ptr<Authenticator> auth_;  // null without an auth file
   std::unique_ptr<StateStore> state_;
   std::unique_ptr<SessionStore> sessions_;
   std::unique_ptr<ThreadPool> pool_;

@@ -152,6 +152,24 @@ std::vector<ServerOption> MakeTable() {
                               &ServerOptions::max_message_mb, 1, 2047, "in [1, 2047]"));
   table.push_back(Number<std::size_t>("max-points", "N", "points per scan at most",
                                       &ServerOptions::max_points, 1, std::size_t(1) << 40, ">= 1"));
+  table.push_back(Number<std::size_t>(
+      "max-memory-mb", "N",
+      "memory budget of all sessions together (their octrees, sensor rays, and what a scan could "
+      "add, reserved before it runs); past it CreateSession, ImportModel and IntegrateScan are "
+      "`RESOURCE_EXHAUSTED`; 0 is three quarters of the machine's memory",
+      &ServerOptions::max_memory_mb, 0, std::size_t(1) << 40, ">= 0"));
+  table.push_back(Number<std::size_t>(
+      "max-session-mb", "N", "memory one session may hold, the same way; 0 no limit of its own",
+      &ServerOptions::max_session_mb, 0, std::size_t(1) << 40, ">= 0"));
+  table.push_back(Number<double>(
+      "max-ray-m", "M",
+      "rays of scans that update everywhere (not only the workspace) are cut to M metres",
+      &ServerOptions::max_ray_m, 0.01, 1e6, "in [0.01, 1e6] metres"));
+  table.push_back(Number<std::size_t>(
+      "max-plan-rays", "N",
+      "rays a PlanViews or EvaluateViews may trace (feasible candidates x the sensor's rays); "
+      "more is `RESOURCE_EXHAUSTED` before any is traced, and ListMethods reports it; 0 no cap",
+      &ServerOptions::max_plan_rays, 0, std::size_t(1) << 50, ">= 0"));
   table.push_back(Number<int>("threads", "N",
                               "worker threads for the RPCs and planning; 0 is one per core",
                               &ServerOptions::threads, 0, 1024, "in [0, 1024]"));
@@ -199,6 +217,22 @@ std::vector<ServerOption> MakeTable() {
   table.push_back(Bool("keep-evicted",
                        "keep the files of idle sessions that are evicted (in DIR/evicted/)",
                        &ServerOptions::keep_evicted));
+  const auto no_check = [](const ServerOptions&) { return Status::Ok(); };
+  table.push_back(TextOption("tls-cert", "FILE",
+                             "serve TLS with this certificate chain (PEM); needs `--tls-key`",
+                             &ServerOptions::tls_cert, no_check));
+  table.push_back(TextOption("tls-key", "FILE", "the private key of `--tls-cert` (PEM)",
+                             &ServerOptions::tls_key, no_check));
+  table.push_back(TextOption(
+      "tls-client-ca", "FILE",
+      "require client certificates signed by this CA (PEM) and verify them (mTLS); needs "
+      "`--tls-cert`",
+      &ServerOptions::tls_client_ca, no_check));
+  table.push_back(TextOption(
+      "auth-file", "FILE",
+      "tenants and the SHA-256 of their bearer tokens (YAML; see Security): every call then needs "
+      "`authorization: Bearer <token>`, and a session is its tenant's alone; empty: no auth",
+      &ServerOptions::auth_file, no_check));
   return table;
 }
 
@@ -212,6 +246,13 @@ const std::vector<ServerOption>& ServerOptionTable() {
 Status ValidateServerOptions(const ServerOptions& options) {
   for (const ServerOption& option : ServerOptionTable()) {
     VANTAGE_RETURN_IF_ERROR(option.check(options));
+  }
+  // Checks of several options together, once all are set.
+  if (options.tls_cert.empty() != options.tls_key.empty()) {
+    return Status::InvalidArgument("tls-cert and tls-key go together: give both or neither");
+  }
+  if (!options.tls_client_ca.empty() && options.tls_cert.empty()) {
+    return Status::InvalidArgument("tls-client-ca needs tls-cert and tls-key (mTLS is TLS)");
   }
   return Status::Ok();
 }
@@ -261,7 +302,9 @@ const std::vector<CommandLineFlag>& CommandLineOnlyFlags() {
        "on the command line win"},
       {"probe", "HOST:PORT",
        "asks the server there for its gRPC health and exits 0 only for SERVING (the container's "
-       "health check)"},
+       "health check); over TLS with `--tls-ca`, and with `--tls-cert`/`--tls-key` as its client "
+       "certificate for an mTLS server"},
+      {"tls-ca", "FILE", "with `--probe`: the CA (PEM) that signed the server's certificate"},
       {"options-markdown", "", "prints this table and exits"},
   };
   return flags;

@@ -19,16 +19,28 @@ struct ServerOptions {
   int max_message_mb = 64;      // largest request or response
   int threads = 0;              // worker threads; 0: one per core
   std::string log_level = "info";
-  double grace_period_s = 5;              // on SIGTERM/SIGINT, in-flight calls get this long
-  std::size_t max_points = 5'000'000;     // per scan
-  EngineKind engine = EngineKind::kFast;  // for requests that leave it unspecified
+  double grace_period_s = 5;           // on SIGTERM/SIGINT, in-flight calls get this long
+  std::size_t max_points = 5'000'000;  // per scan
+  // Memory: every session together (0: three quarters of the machine's), one session (0: no
+  // limit of its own); rays that update beyond the workspace are cut to max_ray_m.
+  std::size_t max_memory_mb = 0;
+  std::size_t max_session_mb = 4096;
+  double max_ray_m = 20;
+  std::size_t max_plan_rays = std::size_t(1) << 28;  // candidates x rays a plan may trace
+  EngineKind engine = EngineKind::kFast;             // for requests that leave it unspecified
   // Durable sessions: empty keeps state in memory only.
   std::string state_dir;
   std::string fsync = "always";        // always, interval or never
   std::string journal_codec = "none";  // none or zstd
-  std::size_t compact_records = 64;    // a snapshot after this many scans in a journal
+  std::size_t compact_records = 8;     // a snapshot after this many scans in a journal
   std::size_t compact_mb = 256;        // or this many MiB of journal
   bool keep_evicted = false;           // evicted sessions' files go to DIR/evicted/
+  // Security: TLS with a certificate and key (PEM); client certificates required and verified
+  // against a CA (mTLS); tenants and their token hashes. All empty: plaintext, no auth.
+  std::string tls_cert;
+  std::string tls_key;
+  std::string tls_client_ca;
+  std::string auth_file;
 };
 
 // One option: `--name VALUE` on the command line, `name: VALUE` (or name_with_underscores) in YAML.

@@ -1,9 +1,12 @@
 #include "session_store.h"
 
+#include <malloc.h>
+
 #include <chrono>
 
 #include "vantage/wire/conversions.h"
 #include "vantage/wire/session_id.h"
+#include "vantage/wire/status_mapping.h"
 
 namespace vantage::server {
 
@@ -14,40 +17,115 @@ std::int64_t SessionStore::SystemNowMs() {
 }
 
 SessionStore::SessionStore(std::size_t max_sessions, std::int64_t ttl_ms, Clock clock,
-                           StateStore* state)
-    : max_sessions_(max_sessions), ttl_ms_(ttl_ms), clock_(std::move(clock)), state_(state) {}
+                           StateStore* state, MemoryBudget budget)
+    : max_sessions_(max_sessions),
+      ttl_ms_(ttl_ms),
+      clock_(std::move(clock)),
+      state_(state),
+      budget_(budget) {}
+
+namespace {
+std::string Mib(std::uint64_t bytes) {
+  return std::to_string((bytes + (1 << 20) - 1) >> 20) + " MiB";
+}
+}  // namespace
+
+Status SessionStore::CheckMemory(const Session* session, const Tenant& tenant,
+                                 std::uint64_t bytes) const {
+  if (session != nullptr && budget_.session > 0 &&
+      session->memory_bytes() + bytes > budget_.session) {
+    return Status::ResourceExhausted(
+        "the session holds " + Mib(session->memory_bytes()) + " and this could add up to " +
+        Mib(bytes) + ", over the session limit of " + Mib(budget_.session) +
+        " (--max-session-mb); narrow the workspace or send smaller scans");
+  }
+  std::uint64_t total = reserved_, own = 0;
+  for (const auto& [id, other] : sessions_) {
+    total += other->memory_bytes();
+    if (other->tenant() == tenant.name) own += other->memory_bytes();
+  }
+  if (budget_.server > 0 && total + bytes > budget_.server) {
+    return Status::ResourceExhausted("the server's sessions hold " + Mib(total) +
+                                     " and this could add up to " + Mib(bytes) +
+                                     ", over its memory budget of " + Mib(budget_.server) +
+                                     " (--max-memory-mb); try again after sessions end");
+  }
+  const std::uint64_t quota = std::uint64_t(tenant.max_memory_mb) << 20;
+  if (quota > 0 && own + bytes > quota) {
+    return Status::ResourceExhausted("tenant " + tenant.name + "'s sessions hold " + Mib(own) +
+                                     " and this could add up to " + Mib(bytes) +
+                                     ", over its quota of " + Mib(quota) + "; end a session first");
+  }
+  return Status::Ok();
+}
+
+StatusOr<SessionStore::Reservation> SessionStore::Reserve(const Session& session,
+                                                          const Tenant& tenant,
+                                                          std::uint64_t bytes) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  VANTAGE_RETURN_IF_ERROR(CheckMemory(&session, tenant, bytes));
+  reserved_ += bytes;
+  return Reservation(this, bytes);
+}
+
+SessionStore::Reservation::~Reservation() {
+  if (store_ == nullptr) return;
+  std::lock_guard<std::mutex> lock(store_->mutex_);
+  store_->reserved_ -= bytes_;
+}
+
+std::uint64_t SessionStore::MemoryInUse() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::uint64_t total = reserved_;
+  for (const auto& [id, session] : sessions_) total += session->memory_bytes();
+  return total;
+}
+
+Status SessionStore::CheckRoom(const Tenant& tenant, std::uint64_t bytes) const {
+  if (sessions_.size() >= max_sessions_) {
+    return Status::ResourceExhausted("the server holds its maximum of " +
+                                     std::to_string(max_sessions_) +
+                                     " sessions; delete one or wait for idle ones to expire");
+  }
+  if (tenant.max_sessions > 0) {
+    std::size_t own = 0;
+    for (const auto& [id, session] : sessions_) own += session->tenant() == tenant.name ? 1 : 0;
+    if (own >= tenant.max_sessions) {
+      return Status::ResourceExhausted("tenant " + tenant.name + " holds its quota of " +
+                                       std::to_string(tenant.max_sessions) +
+                                       " sessions; delete one first");
+    }
+  }
+  return CheckMemory(nullptr, tenant, bytes);
+}
 
 StatusOr<std::shared_ptr<Session>> SessionStore::Create(const SessionConfig& config,
-                                                        const std::string& requested_id) {
+                                                        const std::string& requested_id,
+                                                        const Tenant& tenant) {
   VANTAGE_RETURN_IF_ERROR(ValidateSessionConfig(config));
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (sessions_.size() >= max_sessions_) {
-      return Status::ResourceExhausted("the server holds its maximum of " +
-                                       std::to_string(max_sessions_) +
-                                       " sessions; delete one or wait for idle ones to expire");
-    }
+    VANTAGE_RETURN_IF_ERROR(CheckRoom(tenant, Session::FixedBytes(config)));
   }
   StatusOr<PlanningSession> planning = PlanningSession::Create(config);
   if (!planning.ok()) return planning.status();
-  return Create(std::move(*planning), requested_id);
+  return Create(std::move(*planning), requested_id, tenant);
 }
 
 StatusOr<std::shared_ptr<Session>> SessionStore::Create(PlanningSession planning,
-                                                        const std::string& requested_id) {
+                                                        const std::string& requested_id,
+                                                        const Tenant& tenant) {
   if (!requested_id.empty() && !wire::IsSessionId(requested_id)) {
     return Status::InvalidArgument("session_id must be 32 lower-case hex digits, got '" +
-                                   requested_id + "'");
+                                   wire::Bounded(requested_id) + "'");
   }
   std::string id = requested_id.empty() ? wire::NewSessionId() : requested_id;
+  const std::uint64_t bytes =
+      Session::FixedBytes(planning.config()) + planning.model().MemoryBytes();
   {
     // Checked before the files are written; checked again when the session is entered.
     std::lock_guard<std::mutex> lock(mutex_);
-    if (sessions_.size() >= max_sessions_) {
-      return Status::ResourceExhausted("the server holds its maximum of " +
-                                       std::to_string(max_sessions_) +
-                                       " sessions; delete one or wait for idle ones to expire");
-    }
+    VANTAGE_RETURN_IF_ERROR(CheckRoom(tenant, bytes));
     if (sessions_.count(id) > 0) return Status::AlreadyExists("session_id '" + id + "' is taken");
   }
   const std::int64_t now = clock_();
@@ -57,6 +135,7 @@ StatusOr<std::shared_ptr<Session>> SessionStore::Create(PlanningSession planning
     record.set_session_id(id);
     wire::ToProto(planning.config(), record.mutable_config());
     record.set_created_unix_ms(now);
+    record.set_tenant(tenant.name);
     if (planning.model().HasMeasurements()) {
       // A session that starts with a model (an import) starts with it as its snapshot.
       StatusOr<std::shared_ptr<SessionFiles>> created = state_->Create(record);
@@ -73,13 +152,15 @@ StatusOr<std::shared_ptr<Session>> SessionStore::Create(PlanningSession planning
       files = std::move(*created);
     }
   }
-  auto session = std::make_shared<Session>(id, std::move(planning), now, files);
+  auto session = std::make_shared<Session>(id, std::move(planning), now, files, 0, tenant.name);
   std::lock_guard<std::mutex> lock(mutex_);
-  if (sessions_.size() >= max_sessions_ || sessions_.count(id) > 0) {  // filled meanwhile
+  Status room = CheckRoom(tenant, bytes);  // filled meanwhile?
+  if (room.ok() && sessions_.count(id) > 0) {
+    room = Status::AlreadyExists("session_id '" + id + "' is taken");
+  }
+  if (!room.ok()) {
     if (files) files->Remove(false);
-    if (sessions_.count(id) > 0) return Status::AlreadyExists("session_id '" + id + "' is taken");
-    return Status::ResourceExhausted("the server holds its maximum of " +
-                                     std::to_string(max_sessions_) + " sessions");
+    return room;
   }
   sessions_.emplace(std::move(id), session);
   return session;
@@ -90,24 +171,26 @@ void SessionStore::Adopt(std::shared_ptr<Session> session) {
   sessions_[session->id()] = std::move(session);
 }
 
-StatusOr<std::shared_ptr<Session>> SessionStore::Get(const std::string& id) {
+namespace {
+Status NoSuchSession(const std::string& id) {
+  return Status::NotFound("session_id '" + wire::Bounded(id) + "' does not name a live session");
+}
+}  // namespace
+
+StatusOr<std::shared_ptr<Session>> SessionStore::Get(const std::string& id, const Tenant& tenant) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = sessions_.find(id);
-  if (it == sessions_.end()) {
-    return Status::NotFound("session_id '" + id + "' does not name a live session");
-  }
+  if (it == sessions_.end() || !tenant.Reaches(it->second->tenant())) return NoSuchSession(id);
   it->second->Touch(clock_());
   return it->second;
 }
 
-Status SessionStore::Delete(const std::string& id) {
+Status SessionStore::Delete(const std::string& id, const Tenant& tenant) {
   std::shared_ptr<Session> session;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto it = sessions_.find(id);
-    if (it == sessions_.end()) {
-      return Status::NotFound("session_id '" + id + "' does not name a live session");
-    }
+    if (it == sessions_.end() || !tenant.Reaches(it->second->tenant())) return NoSuchSession(id);
     session = std::move(it->second);
     sessions_.erase(it);
   }
@@ -115,13 +198,20 @@ Status SessionStore::Delete(const std::string& id) {
     const Session::WriteAccess quiet = session->Write();  // no call of it is writing meanwhile
     session->files()->Remove(false);
   }
+  if (session.use_count() == 1) {
+    // glibc keeps freed memory for reuse; an ended session's octree goes back to the system.
+    session.reset();
+    malloc_trim(0);
+  }
   return Status::Ok();
 }
 
-std::vector<std::shared_ptr<Session>> SessionStore::List() const {
+std::vector<std::shared_ptr<Session>> SessionStore::List(const Tenant& tenant) const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<std::shared_ptr<Session>> sessions;
-  for (const auto& [id, session] : sessions_) sessions.push_back(session);
+  for (const auto& [id, session] : sessions_) {
+    if (tenant.Reaches(session->tenant())) sessions.push_back(session);
+  }
   return sessions;
 }
 
@@ -151,6 +241,10 @@ std::vector<std::string> SessionStore::EvictIdle() {
     if (session->files() == nullptr) continue;
     const Session::WriteAccess quiet = session->Write();
     session->files()->Remove(state_->options().keep_evicted);
+  }
+  if (!gone.empty()) {
+    gone.clear();
+    malloc_trim(0);
   }
   return evicted;
 }

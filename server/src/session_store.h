@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "security/auth.h"
 #include "state/state_store.h"
 #include "vantage/session.h"
 
@@ -36,16 +37,28 @@ class Session {
   using WriteAccess = Locked<std::unique_lock<std::shared_mutex>, PlanningSession>;
 
   Session(std::string id, PlanningSession planning, std::int64_t now_ms,
-          std::shared_ptr<SessionFiles> files = nullptr, std::uint64_t last_sequence = 0)
+          std::shared_ptr<SessionFiles> files = nullptr, std::uint64_t last_sequence = 0,
+          std::string tenant = "")
       : id_(std::move(id)),
+        tenant_(std::move(tenant)),
         config_(planning.config()),
         planning_(std::move(planning)),
         created_ms_(now_ms),
         last_used_ms_(now_ms),
         files_(std::move(files)),
-        last_sequence_(last_sequence) {}
+        last_sequence_(last_sequence),
+        fixed_bytes_(FixedBytes(config_)),
+        memory_bytes_(fixed_bytes_ + planning_.model().MemoryBytes()) {}
+
+  // What a session holds besides its octree: the sensor's rays and the session itself.
+  static std::uint64_t FixedBytes(const SessionConfig& config) {
+    return std::uint64_t(config.sensor.width) * std::uint64_t(config.sensor.height) * sizeof(Vec3) +
+           sizeof(Session) + 4096;
+  }
 
   const std::string& id() const { return id_; }
+  // The tenant that created it (empty without an auth file).
+  const std::string& tenant() const { return tenant_; }
   // Fixed at creation: read without the lock.
   const SessionConfig& config() const { return config_; }
   // Readers (planning, export, voxels) share the session and see a consistent model; a writer
@@ -62,9 +75,14 @@ class Session {
   // The highest IntegrateScan sequence integrated (under the write lock).
   std::uint64_t last_sequence() const { return last_sequence_; }
   void set_last_sequence(std::uint64_t sequence) { last_sequence_ = sequence; }
+  // The memory accounted to the session: fixed, and its octree as of the last scan.
+  std::uint64_t memory_bytes() const { return memory_bytes_.load(); }
+  // After its model changed (under the write lock).
+  void UpdateMemory(std::size_t model_bytes) { memory_bytes_ = fixed_bytes_ + model_bytes; }
 
  private:
   const std::string id_;
+  const std::string tenant_;
   const SessionConfig config_;
   mutable std::shared_mutex mutex_;
   PlanningSession planning_;
@@ -72,6 +90,14 @@ class Session {
   std::atomic<std::int64_t> last_used_ms_;
   std::shared_ptr<SessionFiles> files_;
   std::uint64_t last_sequence_;
+  const std::uint64_t fixed_bytes_;
+  std::atomic<std::uint64_t> memory_bytes_;
+};
+
+// Memory budgets, in bytes; 0: none.
+struct MemoryBudget {
+  std::uint64_t server = 0;   // every session together
+  std::uint64_t session = 0;  // one session
 };
 
 class SessionStore {
@@ -81,22 +107,48 @@ class SessionStore {
 
   // ttl_ms <= 0: sessions never expire. With a state store, sessions live in its directory too.
   SessionStore(std::size_t max_sessions, std::int64_t ttl_ms, Clock clock = SystemNowMs,
-               StateStore* state = nullptr);
+               StateStore* state = nullptr, MemoryBudget budget = {});
 
-  // resource_exhausted when max_sessions are live; invalid_argument for a bad config or a
-  // requested id that is not 32 lower-case hex digits; already_exists for a taken one. An empty
-  // requested id: a new random one.
+  // Memory set aside for work in progress (a scan's growth) until it is accounted to its session.
+  class Reservation {
+   public:
+    Reservation(SessionStore* store, std::uint64_t bytes) : store_(store), bytes_(bytes) {}
+    Reservation(Reservation&& other) noexcept
+        : store_(std::exchange(other.store_, nullptr)), bytes_(other.bytes_) {}
+    Reservation& operator=(Reservation&&) = delete;
+    ~Reservation();
+
+   private:
+    SessionStore* store_;
+    std::uint64_t bytes_;
+  };
+  // Sets `bytes` aside for `session` (of `tenant`), or resource_exhausted when that would pass
+  // the server's budget, the session's or the tenant's quota; the message says which and by how
+  // much.
+  StatusOr<Reservation> Reserve(const Session& session, const Tenant& tenant, std::uint64_t bytes);
+  // Every session's accounted memory and what is reserved.
+  std::uint64_t MemoryInUse() const;
+
+  // Every call names its caller: a session belongs to the tenant that created it, and for any
+  // other (admins excepted) it does not exist, the same not_found as for an unknown id.
+  //
+  // resource_exhausted when max_sessions are live, or the tenant's own quota; invalid_argument for
+  // a bad config or a requested id that is not 32 lower-case hex digits; already_exists for a
+  // taken one. An empty requested id: a new random one.
   StatusOr<std::shared_ptr<Session>> Create(const SessionConfig& config,
-                                            const std::string& requested_id = "");
+                                            const std::string& requested_id = "",
+                                            const Tenant& tenant = {});
   // The same for a session whose model is given (an imported one).
   StatusOr<std::shared_ptr<Session>> Create(PlanningSession planning,
-                                            const std::string& requested_id = "");
+                                            const std::string& requested_id = "",
+                                            const Tenant& tenant = {});
   // A session restored from the state directory (above max_sessions if need be).
   void Adopt(std::shared_ptr<Session> session);
-  // not_found for an unknown id; marks the session used.
-  StatusOr<std::shared_ptr<Session>> Get(const std::string& id);
-  Status Delete(const std::string& id);
-  std::vector<std::shared_ptr<Session>> List() const;
+  // not_found for an unknown id (or another tenant's); marks the session used.
+  StatusOr<std::shared_ptr<Session>> Get(const std::string& id, const Tenant& tenant = {});
+  Status Delete(const std::string& id, const Tenant& tenant = {});
+  // The tenant's sessions (an admin's: all).
+  std::vector<std::shared_ptr<Session>> List(const Tenant& tenant = {}) const;
   std::size_t size() const;
   // Removes the sessions idle for longer than the ttl; returns their ids.
   std::vector<std::string> EvictIdle();
@@ -104,10 +156,18 @@ class SessionStore {
   std::int64_t now_ms() const { return clock_(); }
 
  private:
+  // resource_exhausted when there is no room for one more session of `tenant` that holds `bytes`
+  // (mutex_ held).
+  Status CheckRoom(const Tenant& tenant, std::uint64_t bytes) const;
+  // The same for `bytes` more memory (mutex_ held).
+  Status CheckMemory(const Session* session, const Tenant& tenant, std::uint64_t bytes) const;
+
   const std::size_t max_sessions_;
   const std::int64_t ttl_ms_;
   const Clock clock_;
   StateStore* const state_;
+  const MemoryBudget budget_;
+  std::uint64_t reserved_ = 0;  // under mutex_
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Session>> sessions_;
 };

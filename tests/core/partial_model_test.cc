@@ -54,7 +54,7 @@ TEST(PartialModelConfig, EachBadFieldIsNamed) {
   expect_rejected(config, "model.clamp_max");
   config = {};
   config.band.unknown_min = 0.6;
-  expect_rejected(config, "model.band.unknown_min");
+  expect_rejected(config, "model.unknown_min");
   config = {};
   config.workspace = Box{Vec3(-100, -100, -100), Vec3(100, 100, 100)};
   expect_rejected(config, "model.workspace");

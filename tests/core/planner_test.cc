@@ -205,10 +205,10 @@ TEST_F(PlannerTest, BadRequestsNameTheField) {
   expect_invalid(request, "motion_cost_weight");
   request = request_;
   request.motion_cost_weight = 1;
-  expect_invalid(request, "needs current_state");
+  expect_invalid(request, "needs current_robot_pose");
   request = request_;
   request.current_state = RobotState{0, 0, 0};
-  expect_invalid(request, "current_state");
+  expect_invalid(request, "current_robot_pose");
   request = request_;
   request.metric = "nope";
   expect_invalid(request, "unknown metric 'nope'");

@@ -488,7 +488,7 @@ TEST_F(ServiceTest, BadPlanRequestsNameTheField) {
   expect(request, grpc::StatusCode::INVALID_ARGUMENT, "top_k");
   request = PlanRequest(id);
   request.set_motion_cost_weight(1);
-  expect(request, grpc::StatusCode::INVALID_ARGUMENT, "current_state");
+  expect(request, grpc::StatusCode::INVALID_ARGUMENT, "current_robot_pose");
   request = PlanRequest(id);
   request.mutable_current_robot_pose()->mutable_orientation()->set_w(5);
   expect(request, grpc::StatusCode::INVALID_ARGUMENT, "current_robot_pose.orientation");

@@ -31,8 +31,13 @@ grpc::Status ToGrpcStatus(const Status& status) {
     case StatusCode::kInternal:
       code = grpc::StatusCode::INTERNAL;
       break;
+    case StatusCode::kUnauthenticated:
+      code = grpc::StatusCode::UNAUTHENTICATED;
+      break;
   }
-  return grpc::Status(code, status.message());
+  return grpc::Status(code, status.message().size() <= kMaxStatusMessage
+                                ? status.message()
+                                : Bounded(status.message(), kMaxStatusMessage - 32));
 }
 
 Status FromGrpcStatus(const grpc::Status& status, const std::string& what) {
@@ -53,9 +58,21 @@ Status FromGrpcStatus(const grpc::Status& status, const std::string& what) {
       return Status::DeadlineExceeded(std::move(message));
     case grpc::StatusCode::CANCELLED:
       return Status::Cancelled(std::move(message));
+    case grpc::StatusCode::UNAUTHENTICATED:
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return Status::Unauthenticated(std::move(message));
     default:
       return Status::Internal(std::move(message));
   }
+}
+
+std::string Bounded(std::string_view text, std::size_t max) {
+  std::string bounded(text.substr(0, max));
+  for (char& c : bounded) {
+    if (c < 0x20 || c > 0x7e) c = '?';
+  }
+  if (text.size() > max) bounded += "... (" + std::to_string(text.size()) + " bytes)";
+  return bounded;
 }
 
 }  // namespace vantage::wire

@@ -188,6 +188,18 @@ class PartialModel {
                                        const Vec3& sensor_origin, double max_range,
                                        const IntegrationOptions& options = {});
 
+  // The octree's memory now (OctoMap's count of its nodes; a walk of the tree).
+  std::size_t MemoryBytes() const;
+  // At most how much a scan can make the octree grow, known before it is integrated: every voxel
+  // its rays could pass (the ray's length over the resolution, sqrt(3)-fold for the diagonal, and
+  // the end voxels) as a new leaf of kBytesPerNewVoxel, but in `region` kWorkspace never more than
+  // a full workspace box and its ring. For refusing work up front, not for accounting.
+  static constexpr std::size_t kBytesPerNewVoxel = 128;
+  std::uint64_t GrowthBoundBytes(const std::vector<Vec3>& points_world,
+                                 const std::vector<Vec3>& miss_directions,
+                                 const Vec3& sensor_origin, double max_range,
+                                 std::optional<IntegrationRegion> region) const;
+
   // Sets one voxel's occupancy directly: prior knowledge (a known table top), or a hand-built
   // scene. probability in (0, 1), clamped like a measurement.
   Status SetProbability(const VoxelKey& key, double probability);

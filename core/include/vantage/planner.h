@@ -38,6 +38,9 @@ struct PlanRequest {
   // Registration constraint: a view whose rays hit known occupied voxels less often than this
   // fraction scores 0 and is flagged. 0 disables it.
   double min_overlap = 0.0;  // in [0, 1]
+  // The work a plan may take: feasible candidates times the sensor's rays; more is
+  // resource_exhausted before any view is traced. 0: no cap.
+  std::uint64_t max_traced_rays = 0;
 };
 
 struct ScoredView {

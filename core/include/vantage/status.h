@@ -21,6 +21,7 @@ enum class StatusCode {
   kCancelled,
   kDeadlineExceeded,
   kInternal,
+  kUnauthenticated,  // no valid credentials (the service's; core never returns it)
 };
 
 // Stable lower-case name of a code ("invalid_argument"), for logs and messages.
@@ -55,6 +56,9 @@ class [[nodiscard]] Status {
   }
   static Status Internal(std::string message) {
     return {StatusCode::kInternal, std::move(message)};
+  }
+  static Status Unauthenticated(std::string message) {
+    return {StatusCode::kUnauthenticated, std::move(message)};
   }
 
   bool ok() const { return code_ == StatusCode::kOk; }

@@ -31,10 +31,12 @@ struct TracedRay {
 struct ViewTrace {
   std::vector<TracedVoxel> voxels;  // ray by ray, in the sensor's ray order
   std::vector<TracedRay> rays;
+  bool stopped = false;  // the stop check said stop: the trace is partial, to be dropped
 
   void Clear() {
     voxels.clear();
     rays.clear();
+    stopped = false;
   }
 };
 
@@ -46,8 +48,13 @@ class VisibilityEngine {
  public:
   virtual ~VisibilityEngine() = default;
   // Fills `trace` (cleared first) with the rays of `sensor` placed at `sensor_pose`.
-  // Safe to call from several threads at once with distinct traces.
-  virtual void Trace(const Pose& sensor_pose, ViewTrace* trace) const = 0;
+  // Safe to call from several threads at once with distinct traces. `stop` (may be null) is
+  // polled every few thousand rays, so that a large sensor's view stops within milliseconds: a
+  // stop leaves the trace partial, `stopped` set.
+  virtual void Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const = 0;
+  void Trace(const Pose& sensor_pose, ViewTrace* trace) const {
+    Trace(sensor_pose, trace, nullptr);
+  }
 };
 
 // The oracle: OctoMap's own ray key computation and a tree search per voxel. Simple and plainly
@@ -55,7 +62,8 @@ class VisibilityEngine {
 class ReferenceEngine final : public VisibilityEngine {
  public:
   ReferenceEngine(const WorkspaceGrid& grid, const Sensor& sensor);
-  void Trace(const Pose& sensor_pose, ViewTrace* trace) const override;
+  using VisibilityEngine::Trace;
+  void Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const override;
 
  private:
   const WorkspaceGrid& grid_;
@@ -75,7 +83,8 @@ class FastEngine final : public VisibilityEngine {
   // A walk this build or CPU cannot run falls back to the scalar one.
   FastEngine(const WorkspaceGrid& grid, const Sensor& sensor, RayWalk walk = DefaultRayWalk());
   ~FastEngine() override;
-  void Trace(const Pose& sensor_pose, ViewTrace* trace) const override;
+  using VisibilityEngine::Trace;
+  void Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const override;
   // The walk that runs.
   RayWalk walk() const { return walk_; }
 

@@ -106,27 +106,35 @@ struct WideGrid {
 class WideViewTracer {
  public:
   WideViewTracer(const WideGrid& grid, const Pose& sensor_pose, TraceScratch* scratch,
-                 ViewTrace* trace)
-      : grid_(grid),
+                 ViewTrace* trace, const StopCheck* stop)
+      : stop_(stop),
+        grid_(grid),
         rotation_(sensor_pose.linear()),
         origin_(sensor_pose.translation()),
         rays_(grid.set_up.sensor.rays()),
         scratch_(scratch),
         trace_(trace) {
-    trace->rays.assign(rays_.size(), TracedRay{});
-    scratch->ray_lane.resize(rays_.size());
-    scratch->finished_rays.resize(2 * (rays_.size() + 8));
+    trace->stopped = false;
+    candidates_ = &scratch->candidate_rays;
+    // The rays that cannot meet the workspace trace nothing: laid out from the direct buffer,
+    // empty. A large sensor's buffers take seconds to touch the first time: they grow in steps
+    // between which the stop is polled.
+    trace->rays.clear();
+    scratch->ray_lane.clear();
+    std::vector<TracedVoxel>& direct = scratch->lane_records[TraceScratch::kDirect];
+    if (!GrowPolled(&trace->rays, rays_.size(), TracedRay{}) ||
+        !GrowPolled(&scratch->ray_lane, rays_.size(), std::uint8_t(TraceScratch::kDirect)) ||
+        !GrowPolled(&scratch->finished_rays, 2 * (rays_.size() + 8), std::uint64_t(0)) ||
+        !GrowPolled(&direct, std::max(direct.size(), rays_.size()), TracedVoxel{})) {
+      trace->stopped = true;
+      scratch->candidate_rays.clear();
+      return;
+    }
     for (int lane = 0; lane < 8; ++lane) {
       std::vector<TracedVoxel>& records = scratch->lane_records[lane];
       if (records.size() < 4 * grid.max_ray_voxels) records.resize(4 * grid.max_ray_voxels);
     }
-    std::vector<TracedVoxel>& direct = scratch->lane_records[TraceScratch::kDirect];
-    if (direct.size() < rays_.size()) direct.resize(rays_.size());
-    // The rays that cannot meet the workspace trace nothing: laid out from the direct buffer,
-    // empty.
-    std::fill(scratch->ray_lane.begin(), scratch->ray_lane.end(), TraceScratch::kDirect);
     CandidateRays(grid.set_up.sensor, sensor_pose, grid.set_up.bounds, &scratch->candidate_rays);
-    candidates_ = &scratch->candidate_rays;
   }
 
   // Walks the view's rays; then logged() rays are in finished_rays: their tags (the ray in the
@@ -157,6 +165,22 @@ class WideViewTracer {
                                            (records.size() - grid_.max_ray_voxels));
   }
 
+  // Resizes `v` to `n` (new elements `value`) in steps, polling the stop between them; false when
+  // it said stop.
+  template <typename T>
+  bool GrowPolled(std::vector<T>* v, std::size_t n, const T& value) const {
+    constexpr std::size_t kStep = std::size_t(1) << 20;
+    if (v->capacity() < n) v->reserve(n);  // address space only: no page is touched
+    while (v->size() < n) {
+      if (stop_ != nullptr && !PollStop(*stop_).ok()) return false;
+      v->resize(std::min(n, v->size() + kStep), value);
+    }
+    v->resize(n);
+    return true;
+  }
+
+  const StopCheck* stop_;  // may be null
+  std::size_t batches_ = 0;
   const WideGrid& grid_;
   const Eigen::Matrix3d rotation_;
   const Vec3 origin_;
@@ -311,6 +335,7 @@ void WideViewTracer::Grow(unsigned lanes, std::uint64_t* base, std::uint64_t* ou
 }
 
 void WideViewTracer::Run() {
+  if (trace_->stopped) return;  // stopped while the buffers grew
   // The lanes' state (a lane's bit in `fresh` when its ray was just loaded: its first key is
   // recorded before any step), each lane's ray and where its records begin.
   WideLanes lanes;
@@ -340,7 +365,15 @@ void WideViewTracer::Run() {
     if (need != 0) {
       // The lanes whose rays ended take the next ones waiting.
       const unsigned wanted = unsigned(__builtin_popcount(need));
-      while (w.count - w.cursor < wanted && set_up_ < candidates_->size()) SetUpBatch();
+      while (w.count - w.cursor < wanted && set_up_ < candidates_->size()) {
+        // Polled between batches: a stop drains the lanes and leaves the trace partial.
+        if (stop_ != nullptr && ++batches_ % 64 == 0 && !PollStop(*stop_).ok()) {
+          trace_->stopped = true;
+          set_up_ = candidates_->size();
+          break;
+        }
+        SetUpBatch();
+      }
       unsigned take = need;
       const std::size_t waiting = w.count - w.cursor;
       if (waiting < wanted) {  // the view's last rays: some lanes go idle
@@ -474,11 +507,11 @@ class Avx512ViewWalker final : public ViewWalker {
     }
   }
 
-  void Trace(const Pose& sensor_pose, ViewTrace* trace) const override {
+  void Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const override {
     std::unique_ptr<TraceScratch> scratch = TakeScratch();
-    WideViewTracer tracer(grid_, sensor_pose, scratch.get(), trace);
+    WideViewTracer tracer(grid_, sensor_pose, scratch.get(), trace, stop);
     tracer.Run();
-    tracer.Layout();
+    if (!trace->stopped) tracer.Layout();
     GiveBack(std::move(scratch));
   }
 

@@ -35,7 +35,8 @@ struct ViewWalkSetUp {
 class ViewWalker {
  public:
   virtual ~ViewWalker() = default;
-  virtual void Trace(const Pose& sensor_pose, ViewTrace* trace) const = 0;
+  // `stop` as VisibilityEngine::Trace's (may be null).
+  virtual void Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const = 0;
 };
 
 // A byte map over a box of keys, x fastest: cell of key k is sum of (k[i] - lo[i]) * stride[i].

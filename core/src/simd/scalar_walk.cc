@@ -12,7 +12,7 @@ class ScalarViewWalker final : public ViewWalker {
  public:
   explicit ScalarViewWalker(const ViewWalkSetUp& set_up) : set_up_(set_up) {}
 
-  void Trace(const Pose& sensor_pose, ViewTrace* trace) const override {
+  void Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const override {
     const ViewWalkSetUp& s = set_up_;
     trace->Clear();
     trace->rays.reserve(s.sensor.rays().size());
@@ -25,6 +25,10 @@ class ScalarViewWalker final : public ViewWalker {
     std::vector<TracedVoxel>& voxels = trace->voxels;
 
     for (const Vec3& sensor_ray : s.sensor.rays()) {
+      if (stop != nullptr && trace->rays.size() % 4096 == 4095 && !PollStop(*stop).ok()) {
+        trace->stopped = true;
+        return;
+      }
       const Vec3 direction = sensor_pose.linear() * sensor_ray;
       TracedRay ray;
       ray.begin = static_cast<std::uint32_t>(voxels.size());

@@ -32,7 +32,8 @@ class ModelChunks final : public MessageSource<v1::ModelChunk> {
 
 StatusOr<std::unique_ptr<MessageSource<v1::ModelChunk>>> ExportModel(
     Call& call, const v1::ExportModelRequest& request) {
-  StatusOr<std::shared_ptr<Session>> session = call.sessions().Get(request.session_id());
+  StatusOr<std::shared_ptr<Session>> session =
+      call.sessions().Get(request.session_id(), call.tenant());
   if (!session.ok()) return session.status();
   StatusOr<ModelFormat> format = wire::FromProto(request.format());
   if (!format.ok()) return format.status();

@@ -8,10 +8,12 @@ void Describe(const Session& session, v1::Session* proto) {
   wire::ToProto(session.id(), session.config(), planning->model().Stats(), session.created_ms(),
                 session.last_used_ms(), proto);
   proto->set_last_sequence(session.last_sequence());
+  proto->set_tenant(session.tenant());
 }
 
 Status GetSession(Call& call, const v1::GetSessionRequest& request, v1::Session* response) {
-  StatusOr<std::shared_ptr<Session>> session = call.sessions().Get(request.session_id());
+  StatusOr<std::shared_ptr<Session>> session =
+      call.sessions().Get(request.session_id(), call.tenant());
   if (!session.ok()) return session.status();
   Describe(**session, response);
   return Status::Ok();

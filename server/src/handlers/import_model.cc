@@ -42,7 +42,7 @@ class ModelImport final : public MessageSink<v1::ImportModelChunk, v1::Session> 
     StatusOr<PlanningSession> planning = PlanningSession::Restore(config, std::move(*model), {});
     if (!planning.ok()) return planning.status();
     StatusOr<std::shared_ptr<Session>> session =
-        call.sessions().Create(std::move(*planning), header_.session_id());
+        call.sessions().Create(std::move(*planning), header_.session_id(), call.tenant());
     if (!session.ok()) return session.status();
     call.set_session_id((*session)->id());
     Describe(**session, response);

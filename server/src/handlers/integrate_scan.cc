@@ -10,12 +10,19 @@ namespace vantage::server::handlers {
 Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
                      v1::IntegrateScanResponse* response) {
   const auto start = std::chrono::steady_clock::now();
-  StatusOr<std::shared_ptr<Session>> found = call.sessions().Get(request.session_id());
+  StatusOr<std::shared_ptr<Session>> found =
+      call.sessions().Get(request.session_id(), call.tenant());
   if (!found.ok()) return found.status();
   Session& session = **found;
   Scan scan;
   VANTAGE_RETURN_IF_ERROR(wire::FromProto(request, session.config().robot.sensor_mount,
                                           call.limits().max_points, &scan));
+  // Rays are bounded before any work: in the workspace by the box, elsewhere by max_ray_m.
+  const IntegrationRegion region = scan.region.value_or(session.config().model.integration_region);
+  if (region == IntegrationRegion::kEverywhere) {
+    const double range = scan.max_range.value_or(session.config().sensor.max_depth);
+    if (!(range > 0) || range > call.limits().max_ray_m) scan.max_range = call.limits().max_ray_m;
+  }
   const Session::WriteAccess planning = session.Write();
   if (request.sequence() > 0 && request.sequence() <= session.last_sequence()) {
     // A scan sent again (its answer was lost): it counts once.
@@ -23,6 +30,13 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
   } else {
     StatusOr<PreparedScan> prepared = planning->Prepare(scan);
     if (!prepared.ok()) return prepared.status();
+    // What the model could grow by is set aside first: a scan that could pass a budget changes
+    // nothing.
+    StatusOr<SessionStore::Reservation> reserved = call.sessions().Reserve(
+        session, call.tenant(),
+        planning->model().GrowthBoundBytes(prepared->points, prepared->misses, prepared->origin,
+                                           prepared->max_range, prepared->region));
+    if (!reserved.ok()) return reserved.status();
     // Journaled before it changes the model: what is acknowledged is in the journal, and a failed
     // write leaves the model as it was.
     if (session.files() != nullptr) {
@@ -31,6 +45,7 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
     IntegrationOptions options;
     options.pool = &call.services().pool;
     StatusOr<IntegrationStats> stats = planning->Integrate(*prepared, options);
+    session.UpdateMemory(planning->model().MemoryBytes());
     if (!stats.ok()) return stats.status();
     if (request.sequence() > 0) session.set_last_sequence(request.sequence());
     wire::ToProto(*stats, response);

@@ -4,7 +4,10 @@
 
 namespace vantage::server::handlers {
 
-Status ListMethods(Call&, const v1::ListMethodsRequest&, v1::ListMethodsResponse* response) {
+Status ListMethods(Call& call, const v1::ListMethodsRequest&, v1::ListMethodsResponse* response) {
+  response->set_max_plan_rays(call.limits().max_plan_rays);
+  response->set_max_message_bytes(call.limits().max_message_bytes);
+  response->set_max_points(call.limits().max_points);
   for (const SynthesisInfo& info : RegisteredSynthesisMethods()) {
     wire::ToProto(info, response->add_synthesis_methods());
   }

@@ -4,7 +4,7 @@ namespace vantage::server::handlers {
 
 Status ListSessions(Call& call, const v1::ListSessionsRequest&,
                     v1::ListSessionsResponse* response) {
-  for (const std::shared_ptr<Session>& session : call.sessions().List()) {
+  for (const std::shared_ptr<Session>& session : call.sessions().List(call.tenant())) {
     Describe(*session, response->add_sessions());
   }
   return Status::Ok();

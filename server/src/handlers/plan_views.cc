@@ -1,5 +1,6 @@
 #include <spdlog/spdlog.h>
 
+#include "handlers/answer_size.h"
 #include "handlers/handlers.h"
 #include "vantage/wire/conversions.h"
 
@@ -7,12 +8,17 @@ namespace vantage::server::handlers {
 
 Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsResponse* response) {
   const double queue_ms = call.MillisecondsSinceReceived();
-  StatusOr<std::shared_ptr<Session>> session = call.sessions().Get(request.session_id());
+  StatusOr<std::shared_ptr<Session>> session =
+      call.sessions().Get(request.session_id(), call.tenant());
   if (!session.ok()) return session.status();
   PlanRequest plan_request;
   StopCriteria criteria;
   VANTAGE_RETURN_IF_ERROR(
       wire::FromProto(request, call.limits().default_engine, &plan_request, &criteria));
+  plan_request.max_traced_rays = call.limits().max_plan_rays;
+  static const std::size_t view_bytes = MaxElementBytes(v1::ScoredView());
+  VANTAGE_RETURN_IF_ERROR(CheckAnswerFits("top_k", std::size_t(std::max(plan_request.top_k, 0)),
+                                          view_bytes, 4096, call.limits().max_message_bytes));
   StatusOr<PlannedViews> planned =
       (*session)->Read()->Plan(call.services().planner, plan_request, criteria, call.stop());
   if (!planned.ok()) return planned.status();

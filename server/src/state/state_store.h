@@ -43,7 +43,7 @@ struct StateOptions {
   std::string dir;
   FsyncPolicy fsync = FsyncPolicy::kAlways;
   JournalCodec codec = JournalCodec::kRaw;
-  std::uint64_t compact_records = 64;          // a snapshot after this many journal records
+  std::uint64_t compact_records = 8;           // a snapshot after this many journal records
   std::uint64_t compact_bytes = 256ull << 20;  // or this many journal bytes
   bool keep_evicted = false;                   // evicted sessions' files go to DIR/evicted
 };

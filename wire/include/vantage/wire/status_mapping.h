@@ -3,14 +3,23 @@
 
 #include <grpcpp/support/status.h>
 
+#include <cstddef>
 #include <string>
+#include <string_view>
 
 #include "vantage/status.h"
 
 namespace vantage::wire {
 
+// The status's message is cut to kMaxStatusMessage bytes: an answer's metadata stays small
+// whatever a request held.
+inline constexpr std::size_t kMaxStatusMessage = 1024;
 grpc::Status ToGrpcStatus(const Status& status);
 // For clients: a call's gRPC status as a core status, its message prefixed with `what`.
 Status FromGrpcStatus(const grpc::Status& status, const std::string& what);
+
+// Text from a request as messages and logs may quote it: at most `max` bytes (then "... (N
+// bytes)"), bytes that are not printable ASCII as '?'.
+std::string Bounded(std::string_view text, std::size_t max = 40);
 
 }  // namespace vantage::wire

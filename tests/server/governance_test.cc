@@ -1,0 +1,338 @@
+// Resource governance: every request's cost is bounded before work starts. Rays beyond the
+// workspace are cut to max_ray_m; a memory budget, a session limit and a tenant's quota refuse
+// work up front and change nothing; answers that could not fit the message cap are refused before
+// the work, and the streams' pieces fit it.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "security/auth.h"
+#include "service_helpers.h"
+
+namespace vantage::server {
+namespace {
+
+using test::SmallConfig;
+using test::SphereScan;
+using ::testing::HasSubstr;
+
+class Governed {
+ public:
+  explicit Governed(const ServerOptions& options)
+      : server_(VantageServer::Start(options).value()),
+        stub_(v1::ViewPlanner::NewStub(server_->InProcessChannel())) {}
+
+  grpc::Status Create(const v1::SessionConfig& config, std::string* id = nullptr) {
+    grpc::ClientContext context;
+    v1::CreateSessionRequest request;
+    *request.mutable_config() = config;
+    v1::Session session;
+    const grpc::Status status = stub_->CreateSession(&context, request, &session);
+    if (id != nullptr) *id = session.session_id();
+    return status;
+  }
+  grpc::Status Integrate(const v1::IntegrateScanRequest& request) {
+    grpc::ClientContext context;
+    v1::IntegrateScanResponse response;
+    return stub_->IntegrateScan(&context, request, &response);
+  }
+  std::string Export(const std::string& id, std::size_t* chunks = nullptr) {
+    grpc::ClientContext context;
+    v1::ExportModelRequest request;
+    request.set_session_id(id);
+    request.set_format(v1::MODEL_FORMAT_OT);
+    auto reader = stub_->ExportModel(&context, request);
+    v1::ModelChunk chunk;
+    std::string data;
+    std::size_t count = 0;
+    while (reader->Read(&chunk)) {
+      data += chunk.data();
+      ++count;
+    }
+    EXPECT_TRUE(reader->Finish().ok());
+    if (chunks != nullptr) *chunks = count;
+    return data;
+  }
+  PartialModel Model(const std::string& id) {
+    std::istringstream file(Export(id));
+    return PartialModel::Load(file, ModelFormat::kFull, {}).value();
+  }
+  VantageServer& server() { return *server_; }
+  v1::ViewPlanner::Stub& stub() { return *stub_; }
+
+ private:
+  std::unique_ptr<VantageServer> server_;
+  std::unique_ptr<v1::ViewPlanner::Stub> stub_;
+};
+
+ServerOptions Options() {
+  ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.threads = 2;
+  return options;
+}
+
+// A scan of one point 300 m out along +x, unlimited range, updating everywhere.
+v1::IntegrateScanRequest FarPoint(const std::string& id) {
+  v1::IntegrateScanRequest request;
+  request.set_session_id(id);
+  request.set_points(wire::PointsToBytes({Vec3(300, 0, 0)}));
+  request.set_frame(v1::FRAME_WORLD);
+  wire::ToProto(Pose::Identity(), request.mutable_sensor_pose());
+  request.set_max_range(-1);
+  request.set_integration_region(v1::INTEGRATION_REGION_EVERYWHERE);
+  return request;
+}
+
+TEST(Governance, RaysBeyondTheWorkspaceAreCutToMaxRay) {
+  ServerOptions options = Options();
+  options.max_ray_m = 2;
+  Governed server(options);
+  std::string id;
+  ASSERT_TRUE(server.Create(SmallConfig(), &id).ok());
+  ASSERT_TRUE(server.Integrate(FarPoint(id)).ok());
+  const PartialModel model = server.Model(id);
+  EXPECT_TRUE(model.IsMeasured(*model.KeyOf(Vec3(1.5, 0, 0))));   // cleared, within 2 m
+  EXPECT_FALSE(model.IsMeasured(*model.KeyOf(Vec3(2.5, 0, 0))));  // beyond the cut
+  EXPECT_FALSE(model.IsMeasured(*model.KeyOf(Vec3(300, 0, 0))));  // the end point is not marked
+}
+
+TEST(Governance, TheMemoryBudgetRefusesASessionUpFront) {
+  ServerOptions options = Options();
+  options.max_memory_mb = 64;
+  Governed server(options);
+  v1::SessionConfig big = SmallConfig();
+  big.mutable_sensor()->set_width(4096);  // 4096 x 4096 rays: about 400 MB before any scan
+  big.mutable_sensor()->set_height(4096);
+  const grpc::Status refused = server.Create(big);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(refused.error_message(), HasSubstr("--max-memory-mb"));
+  EXPECT_EQ(server.server().sessions().size(), 0u);
+  EXPECT_TRUE(server.Create(SmallConfig()).ok());
+  EXPECT_LT(server.server().sessions().MemoryInUse(), std::uint64_t(1) << 20);
+}
+
+TEST(Governance, AScanThatCouldPassTheSessionLimitChangesNothing) {
+  ServerOptions options = Options();
+  options.max_session_mb = 1;
+  Governed server(options);
+  std::string id;
+  ASSERT_TRUE(server.Create(SmallConfig(), &id).ok());
+  ASSERT_TRUE(server.Integrate(SphereScan(id, Vec3(1, 0, 0.3))).ok());  // clipped: small
+  const std::string before = server.Export(id);
+  // 20 m rays everywhere at 2 cm: more than 1 MiB could be added.
+  v1::IntegrateScanRequest far = FarPoint(id);
+  std::vector<Vec3> points;
+  for (int i = 0; i < 200; ++i) points.push_back(Vec3(300, 0.5 * i, 0));
+  far.set_points(wire::PointsToBytes(points));
+  const grpc::Status refused = server.Integrate(far);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(refused.error_message(), HasSubstr("--max-session-mb"));
+  EXPECT_EQ(server.Export(id), before);
+}
+
+// The bound is an upper bound: what a scan adds stays below what was reserved for it.
+TEST(Governance, TheGrowthBoundHoldsForRealScans) {
+  PartialModelConfig config;
+  config.resolution = 0.02;
+  for (const IntegrationRegion region :
+       {IntegrationRegion::kWorkspace, IntegrationRegion::kEverywhere}) {
+    config.integration_region = region;
+    PartialModel model = PartialModel::Create(config).value();
+    for (int i = 0; i < 4; ++i) {
+      const double angle = 1.3 * i;
+      const Vec3 eye(std::cos(angle), std::sin(angle), 0.3);
+      const Sensor sensor(SensorConfig{64, 48, 58, 45, 0.1, 3.0});
+      const Pose pose = LookAt(eye, Vec3::Zero());
+      const std::vector<Vec3> points =
+          vantage::test::ScanSphere(sensor, pose, Vec3::Zero(), 0.15).points;
+      std::vector<Vec3> misses;
+      for (const Vec3& ray : sensor.rays()) misses.push_back(pose.linear() * ray);
+      misses.resize(misses.size() / 2);
+      const std::size_t before = model.MemoryBytes();
+      const std::uint64_t bound = model.GrowthBoundBytes(points, misses, eye, 3.0, std::nullopt);
+      ASSERT_TRUE(model.Integrate(points, misses, eye, 3.0).ok());
+      EXPECT_LE(model.MemoryBytes() - before, bound) << "scan " << i;
+    }
+  }
+}
+
+TEST(Governance, ATenantsMemoryQuotaIsItsOwn) {
+  const std::string path = ::testing::TempDir() + "/vantage_quota_auth.yaml";
+  std::ofstream(path) << "tenants:\n  - name: small\n    token_sha256: " << [] {
+    std::string hex;
+    for (std::uint8_t byte : Sha256("t")) {
+      static const char* digits = "0123456789abcdef";
+      hex += digits[byte >> 4];
+      hex += digits[byte & 15];
+    }
+    return hex;
+  }() << "\n    max_memory_mb: 4\n";
+  ServerOptions options = Options();
+  options.auth_file = path;
+  Governed server(options);
+  v1::SessionConfig wide = SmallConfig();
+  wide.mutable_sensor()->set_width(512);  // 512 x 512 rays: 6.3 MB
+  wide.mutable_sensor()->set_height(512);
+  grpc::ClientContext context;
+  context.AddMetadata("authorization", "Bearer t");
+  v1::CreateSessionRequest request;
+  *request.mutable_config() = wide;
+  v1::Session session;
+  const grpc::Status refused = server.stub().CreateSession(&context, request, &session);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(refused.error_message(), HasSubstr("tenant small"));
+}
+
+TEST(Governance, AnswersFitTheMessageCap) {
+  ServerOptions options = Options();
+  options.max_message_mb = 1;
+  Governed server(options);
+  std::string id;
+  v1::SessionConfig config = SmallConfig();
+  config.mutable_model()->set_resolution(0.005);  // a model of more than a MiB
+  ASSERT_TRUE(server.Create(config, &id).ok());
+  for (const Vec3& eye : {Vec3(1, 0, 0.3), Vec3(-1, 0, 0.3), Vec3(0, 1, -0.3), Vec3(0, -1, 0.6)}) {
+    ASSERT_TRUE(server.Integrate(SphereScan(id, eye, 320, 240)).ok());
+  }
+  // Refused before any work: 10000 views do not fit in 1 MiB.
+  {
+    grpc::ClientContext context;
+    v1::PlanViewsRequest request;
+    request.set_session_id(id);
+    request.set_top_k(10000);
+    v1::PlanViewsResponse response;
+    const grpc::Status status = server.stub().PlanViews(&context, request, &response);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_THAT(status.error_message(), HasSubstr("top_k"));
+  }
+  {
+    grpc::ClientContext context;
+    v1::GetVoxelsRequest request;
+    request.set_session_id(id);
+    request.set_batch_size(1000000);
+    auto reader = server.stub().GetVoxels(&context, request);
+    v1::VoxelBatch batch;
+    EXPECT_FALSE(reader->Read(&batch));
+    const grpc::Status status = reader->Finish();
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_THAT(status.error_message(), HasSubstr("batch_size"));
+  }
+  // The streams' pieces fit: every unknown voxel at the default batch, the model in chunks.
+  {
+    grpc::ClientContext context;
+    v1::GetVoxelsRequest request;
+    request.set_session_id(id);
+    request.add_classes(v1::VOXEL_CLASS_UNKNOWN);
+    auto reader = server.stub().GetVoxels(&context, request);
+    v1::VoxelBatch batch;
+    std::size_t batches = 0;
+    while (reader->Read(&batch)) ++batches;
+    EXPECT_TRUE(reader->Finish().ok());
+    EXPECT_GT(batches, 1u);
+  }
+  // A model of more than a MiB (no two neighbours alike, so nothing prunes) goes in and comes out
+  // in chunks that fit.
+  PartialModelConfig model_config;
+  model_config.resolution = 0.01;
+  PartialModel model = PartialModel::Create(model_config).value();
+  const KeyBox& box = model.workspace_keys();
+  for (int x = box.min[0]; x < box.min[0] + 70; ++x) {
+    for (int y = box.min[1]; y < box.min[1] + 70; ++y) {
+      for (int z = box.min[2]; z < box.min[2] + 70; ++z) {
+        const VoxelKey key{std::uint16_t(x), std::uint16_t(y), std::uint16_t(z)};
+        ASSERT_TRUE(model.SetProbability(key, (x + y + z) % 2 ? 0.3 : 0.8).ok());
+      }
+    }
+  }
+  std::ostringstream file;
+  ASSERT_TRUE(model.Save(file, ModelFormat::kFull).ok());
+  ASSERT_GT(file.str().size(), std::size_t(1) << 20);
+  grpc::ClientContext context;
+  v1::Session imported;
+  auto writer = server.stub().ImportModel(&context, &imported);
+  for (std::size_t offset = 0; offset < file.str().size(); offset += 256 << 10) {
+    v1::ImportModelChunk chunk;
+    if (offset == 0) {
+      *chunk.mutable_config() = SmallConfig();
+      chunk.set_format(v1::MODEL_FORMAT_OT);
+    }
+    chunk.set_data(file.str().substr(offset, 256 << 10));
+    ASSERT_TRUE(writer->Write(chunk));
+  }
+  writer->WritesDone();
+  ASSERT_TRUE(writer->Finish().ok());
+  std::size_t chunks = 0;
+  EXPECT_EQ(server.Export(imported.session_id(), &chunks), file.str());
+  EXPECT_GT(chunks, 1u);
+}
+
+// The largest sensor (4096 x 4096 rays, seconds a view): a plan past its deadline lets go of the
+// session within 100 ms, so a scan that waits for it gets in at once.
+TEST(Governance, APlanStopsSoonAfterItsDeadline) {
+  ServerOptions options = Options();
+  options.max_plan_rays = 0;  // no cap: the deadline has to stop it
+  Governed server(options);
+  v1::SessionConfig config = SmallConfig();
+  config.mutable_sensor()->set_width(4096);
+  config.mutable_sensor()->set_height(4096);
+  std::string id;
+  ASSERT_TRUE(server.Create(config, &id).ok());
+  ASSERT_TRUE(server.Integrate(SphereScan(id, Vec3(1, 0, 0.3))).ok());
+  const auto integrate_ms = [&](const Vec3& eye) {
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_TRUE(server.Integrate(SphereScan(id, eye)).ok());
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+        .count();
+  };
+  const double alone_ms = integrate_ms(Vec3(0, 1, 0.3));
+  grpc::ClientContext context;
+  const auto deadline = std::chrono::system_clock::now() + std::chrono::milliseconds(1500);
+  context.set_deadline(deadline);
+  v1::PlanViewsRequest request;
+  request.set_session_id(id);
+  (*request.mutable_synthesis()->mutable_params())["count"] = "16";
+  v1::PlanViewsResponse response;
+  std::thread scan([&] {
+    std::this_thread::sleep_until(deadline - std::chrono::milliseconds(500));
+    const double waited_ms = integrate_ms(Vec3(0, -1, 0.3));  // waits for the plan to let go
+    const double past_deadline_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::system_clock::now() - deadline)
+            .count();
+    EXPECT_LT(past_deadline_ms - alone_ms, 100.0) << "waited " << waited_ms << " ms";
+  });
+  const grpc::Status status = server.stub().PlanViews(&context, request, &response);
+  scan.join();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+}
+
+TEST(Governance, APlanPastTheRayCapIsRefusedBeforeAnyTrace) {
+  ServerOptions options = Options();
+  options.max_plan_rays = 100000;
+  Governed server(options);
+  std::string id;
+  ASSERT_TRUE(server.Create(SmallConfig(), &id).ok());  // 32 x 24 = 768 rays
+  ASSERT_TRUE(server.Integrate(SphereScan(id, Vec3(1, 0, 0.3))).ok());
+  grpc::ClientContext context;
+  v1::PlanViewsRequest request;
+  request.set_session_id(id);
+  (*request.mutable_synthesis()->mutable_params())["count"] = "400";  // 307200 rays
+  v1::PlanViewsResponse response;
+  const grpc::Status status = server.stub().PlanViews(&context, request, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(status.error_message(), HasSubstr("more than the cap of 100000"));
+  grpc::ClientContext list_context;
+  v1::ListMethodsResponse methods;
+  ASSERT_TRUE(server.stub().ListMethods(&list_context, {}, &methods).ok());
+  EXPECT_EQ(methods.max_plan_rays(), 100000u);
+  (*request.mutable_synthesis()->mutable_params())["count"] = "100";  // 76800 rays
+  grpc::ClientContext again;
+  EXPECT_TRUE(server.stub().PlanViews(&again, request, &response).ok());
+}
+
+}  // namespace
+}  // namespace vantage::server
