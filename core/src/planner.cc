@@ -6,6 +6,7 @@
 #include <cmath>
 #include <mutex>
 
+#include "simd/ray_walker.h"
 #include "vantage/metric.h"
 #include "vantage/registry.h"
 #include "vantage/workspace_grid.h"
@@ -141,6 +142,17 @@ std::unique_ptr<Planner::Scratch> Planner::TakeScratch() const {
   if (!scratch) scratch = std::make_unique<Scratch>();
   if (scratch->size() < pool_.slots()) scratch->resize(pool_.slots());
   return scratch;
+}
+
+void Planner::ReleaseScratch() const {
+  std::vector<std::unique_ptr<Scratch>> gone;
+  {
+    std::lock_guard<std::mutex> lock(scratch_mutex_);
+    gone.swap(free_scratch_);
+  }
+  for (const RayWalk walk : {RayWalk::kScalar, RayWalk::kAvx512}) {
+    internal::WalkerFor(walk).ReleaseBuffers();
+  }
 }
 
 void Planner::GiveBack(std::unique_ptr<Scratch> scratch) const {

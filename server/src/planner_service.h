@@ -15,6 +15,9 @@ class PlannerService final : public v1::ViewPlanner::CallbackService {
   PlannerService(SessionStore& sessions, WorkQueue& work, ThreadPool& pool, ServiceLimits limits,
                  const Authenticator* auth);
 
+  // Frees the planner's buffers kept between plans (when no session is left).
+  void ReleaseScratch() const { planner_.ReleaseScratch(); }
+
   grpc::ServerUnaryReactor* CreateSession(grpc::CallbackServerContext* context,
                                           const v1::CreateSessionRequest* request,
                                           v1::Session* response) override;

@@ -1,6 +1,7 @@
 #include "server.h"
 
 #include <grpcpp/health_check_service_interface.h>
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -94,8 +95,9 @@ StatusOr<std::unique_ptr<VantageServer>> VantageServer::Start(const ServerOption
                                     "key?)"));
   }
   server->server_->GetHealthCheckService()->SetServingStatus(true);
-  if (ttl_ms > 0) {
-    const auto period = std::chrono::milliseconds(std::clamp<std::int64_t>(ttl_ms / 4, 10, 1000));
+  {
+    const auto period = std::chrono::milliseconds(
+        ttl_ms > 0 ? std::clamp<std::int64_t>(ttl_ms / 4, 10, 1000) : 1000);
     server->janitor_ = std::thread([raw = server.get(), period] { raw->JanitorLoop(period); });
   }
   return server;
@@ -178,9 +180,18 @@ std::shared_ptr<grpc::Channel> VantageServer::InProcessChannel() {
 
 void VantageServer::JanitorLoop(std::chrono::milliseconds period) {
   std::unique_lock<std::mutex> lock(janitor_mutex_);
+  int idle_ticks = 3;  // ticks since the last session ended (3 or more: nothing to give back)
   while (!janitor_wake_.wait_for(lock, period, [this] { return stopping_; })) {
     for (const std::string& id : sessions_->EvictIdle()) {
       spdlog::info("evicted idle session {}", id);
+    }
+    // Once idle, what the last calls and connections freed goes back to the system too.
+    if (sessions_->size() > 0) {
+      idle_ticks = 0;
+    } else if (idle_ticks < 3) {
+      ++idle_ticks;
+      service_->ReleaseScratch();
+      malloc_trim(0);
     }
   }
 }

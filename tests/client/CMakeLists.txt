@@ -8,3 +8,8 @@ add_test(NAME vantage_sim_end_to_end
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vantage_sim_e2e.sh $<TARGET_FILE:vantage-server>
           $<TARGET_FILE:vantage-sim>)
 set_tests_properties(vantage_sim_end_to_end PROPERTIES TIMEOUT 300)
+
+add_test(NAME load_16_clients_30s
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/load_test.sh $<TARGET_FILE:vantage-server>
+          $<TARGET_FILE:vantage-load>)
+set_tests_properties(load_16_clients_30s PROPERTIES TIMEOUT 180)

@@ -102,6 +102,9 @@ class Planner {
                                 const std::vector<Pose>& sensor_poses, Metric& metric,
                                 EngineKind engine, const StopCheck& stop = {}) const;
 
+  // Frees the buffers kept from plan to plan, the ray walks' too (a server with no sessions left).
+  void ReleaseScratch() const;
+
  private:
   // Each thread slot's trace and marks, kept from plan to plan (as many sets as plans run at once,
   // up to 512 MiB a set): a plan then reuses buffers that are already the right size and whose

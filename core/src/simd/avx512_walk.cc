@@ -534,6 +534,15 @@ class Avx512ViewWalker final : public ViewWalker {
     free.pop_back();
     return scratch;
   }
+
+ public:
+  static void ReleaseScratch() {
+    std::vector<std::unique_ptr<TraceScratch>> gone;
+    std::lock_guard<std::mutex> lock(ScratchMutex());
+    gone.swap(FreeScratch());
+  }
+
+ private:
   static void GiveBack(std::unique_ptr<TraceScratch> scratch) {
     // Kept only while small: a huge sensor's buffers are not held for good.
     constexpr std::size_t kRetainedBytes = 64u << 20;
@@ -678,6 +687,7 @@ class Avx512 final : public RayWalker {
                             max_ray_keys, 0,    count};
     WalkRaysWide(client);
   }
+  void ReleaseBuffers() const override { Avx512ViewWalker::ReleaseScratch(); }
 };
 
 }  // namespace

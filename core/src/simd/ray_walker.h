@@ -88,6 +88,8 @@ class RayWalker {
   // rays[i], i < count (the end voxel is not listed). Every recorded key must lie in the map's box.
   virtual void MarkRayKeys(const octomap::point3d& origin, const MarkedRay* rays, std::size_t count,
                            double resolution, const KeyMap& map) const = 0;
+  // Frees the buffers its views keep between traces.
+  virtual void ReleaseBuffers() const {}
 };
 
 // The walker of `walk`; the scalar one where this build or CPU cannot run it.
