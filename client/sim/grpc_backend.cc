@@ -1,6 +1,9 @@
 #include <grpcpp/grpcpp.h>
 
+#include <algorithm>
+#include <chrono>
 #include <fstream>
+#include <thread>
 
 #include "backend.h"
 #include "vantage/v1/planner.grpc.pb.h"
@@ -46,11 +49,17 @@ class GrpcBackend final : public Backend {
     // replica that will hold the session.
     session_id_ = wire::NewSessionId();
     request.set_session_id(session_id_);
-    grpc::ClientContext context;
-    Tag(&context);
     v1::Session session;
-    const Status created =
-        wire::FromGrpcStatus(stub_->CreateSession(&context, request, &session), "CreateSession");
+    int attempts = 0;
+    grpc::Status status = Retrying([&](grpc::ClientContext* context) {
+      ++attempts;
+      return stub_->CreateSession(context, request, &session);
+    });
+    // A retry of a creation whose answer was lost finds its own session.
+    if (attempts > 1 && status.error_code() == grpc::StatusCode::ALREADY_EXISTS) {
+      status = grpc::Status::OK;
+    }
+    const Status created = wire::FromGrpcStatus(status, "CreateSession");
     if (!created.ok()) session_id_.clear();
     next_sequence_ = 1;
     return created;
@@ -89,13 +98,14 @@ class GrpcBackend final : public Backend {
       return Status::NotFound("cannot reach vantage-server at " + address_);
     }
     session_id_ = session_id;
-    grpc::ClientContext context;
-    Tag(&context);
     v1::GetSessionRequest request;
     request.set_session_id(session_id);
     v1::Session session;
     const Status found =
-        wire::FromGrpcStatus(stub_->GetSession(&context, request, &session), "GetSession");
+        wire::FromGrpcStatus(Retrying([&](grpc::ClientContext* context) {
+                               return stub_->GetSession(context, request, &session);
+                             }),
+                             "GetSession");
     if (!found.ok()) {
       session_id_.clear();
       return found;
@@ -108,11 +118,14 @@ class GrpcBackend final : public Backend {
     v1::IntegrateScanRequest request;
     wire::ToProto(scan, &request);
     request.set_session_id(session_id_);
-    grpc::ClientContext context;
-    Tag(&context);
+    request.set_sequence(next_sequence_);  // a scan resent after a lost answer counts once
     v1::IntegrateScanResponse response;
-    VANTAGE_RETURN_IF_ERROR(
-        wire::FromGrpcStatus(stub_->IntegrateScan(&context, request, &response), "IntegrateScan"));
+    VANTAGE_RETURN_IF_ERROR(wire::FromGrpcStatus(Retrying([&](grpc::ClientContext* context) {
+                                                   return stub_->IntegrateScan(context, request,
+                                                                               &response);
+                                                 }),
+                                                 "IntegrateScan"));
+    ++next_sequence_;
     IntegrationStats stats;
     wire::FromProto(response, &stats);
     return stats;
@@ -123,11 +136,12 @@ class GrpcBackend final : public Backend {
     v1::PlanViewsRequest request;
     wire::ToProto(plan_request, criteria, &request);
     request.set_session_id(session_id_);
-    grpc::ClientContext context;
-    Tag(&context);
     v1::PlanViewsResponse response;
-    VANTAGE_RETURN_IF_ERROR(
-        wire::FromGrpcStatus(stub_->PlanViews(&context, request, &response), "PlanViews"));
+    VANTAGE_RETURN_IF_ERROR(wire::FromGrpcStatus(Retrying([&](grpc::ClientContext* context) {
+                                                   return stub_->PlanViews(context, request,
+                                                                           &response);
+                                                 }),
+                                                 "PlanViews"));
     PlannedViews planned;
     VANTAGE_RETURN_IF_ERROR(wire::FromProto(response, &planned));
     return planned;
@@ -181,6 +195,27 @@ class GrpcBackend final : public Backend {
   }
 
  private:
+  // UNAVAILABLE that outlasts the channel's own retries is tried again here, with backoff, for up
+  // to 30 s: a replica restarting behind nginx is answered meanwhile with an HTTP 502, which gRPC
+  // takes as UNAVAILABLE but does not retry. Scans carry their sequence number, so one that did
+  // arrive counts once.
+  template <typename Attempt>
+  grpc::Status Retrying(const Attempt& attempt) const {
+    auto delay = std::chrono::milliseconds(250);
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    for (;;) {
+      grpc::ClientContext context;
+      Tag(&context);
+      const grpc::Status status = attempt(&context);
+      if (status.error_code() != grpc::StatusCode::UNAVAILABLE ||
+          std::chrono::steady_clock::now() + delay > give_up) {
+        return status;
+      }
+      std::this_thread::sleep_for(delay);
+      delay = std::min(delay * 2, std::chrono::milliseconds(2000));
+    }
+  }
+
   // Sessions live in one replica: the id lets a proxy route every call of a session there.
   void Tag(grpc::ClientContext* context) const {
     context->AddMetadata(wire::kSessionIdMetadata, session_id_);
