@@ -8,6 +8,7 @@ import math
 import json
 import secrets
 import struct
+import time
 
 import grpc
 
@@ -82,6 +83,37 @@ def pose(position, orientation):
                                              y=orientation[2], z=orientation[3]))
 
 
+class _RetryingStub:
+    """The stub's unary calls, tried again on UNAVAILABLE with backoff for up to `window` seconds
+    after the channel's own retries: a replica restarting behind nginx is answered meanwhile with
+    an HTTP 502, which gRPC takes as UNAVAILABLE but does not retry. Streams are left alone."""
+
+    UNARY = {"CreateSession", "GetSession", "ListSessions", "DeleteSession", "IntegrateScan",
+             "PlanViews", "EvaluateViews", "ListMethods"}
+
+    def __init__(self, stub, window):
+        self._stub = stub
+        self._window = window
+
+    def __getattr__(self, name):
+        method = getattr(self._stub, name)
+        if name not in self.UNARY or self._window <= 0:
+            return method
+
+        def call(*args, **kwargs):
+            delay, give_up = 0.25, time.monotonic() + self._window
+            while True:
+                try:
+                    return method(*args, **kwargs)
+                except grpc.RpcError as error:
+                    if (error.code() != grpc.StatusCode.UNAVAILABLE
+                            or time.monotonic() + delay > give_up):
+                        raise
+                time.sleep(delay)
+                delay = min(2 * delay, 2.0)
+        return call
+
+
 class VantageClient:
     """One connection to a vantage-server. Every call of a session sends the x-session-id
     metadata, so a proxy in front of several replicas can keep a session on one of them."""
@@ -95,10 +127,12 @@ class VantageClient:
     }]})
 
     def __init__(self, target="127.0.0.1:50051", timeout=60.0, token=None, tls_ca=None,
-                 tls_cert=None, tls_key=None):
+                 tls_cert=None, tls_key=None, unavailable_retry_s=30.0):
         """token: the bearer token of a server with an auth file. tls_ca: a PEM file of the CA
         that signed the server's certificate (TLS); tls_cert and tls_key: the client's certificate
-        and key, for a server that requires them (mTLS). Without them: plaintext."""
+        and key, for a server that requires them (mTLS). Without them: plaintext.
+        unavailable_retry_s: how long unary calls that meet UNAVAILABLE are tried again (0:
+        only the channel's own retries)."""
         options = [("grpc.enable_retries", 1), ("grpc.service_config", self.RETRY_POLICY)]
         if tls_ca or tls_cert or tls_key:
             if bool(tls_cert) != bool(tls_key):
@@ -114,7 +148,7 @@ class VantageClient:
             self.channel = grpc.secure_channel(target, credentials, options=options)
         else:
             self.channel = grpc.insecure_channel(target, options=options)
-        self.stub = pb_grpc.ViewPlannerStub(self.channel)
+        self.stub = _RetryingStub(pb_grpc.ViewPlannerStub(self.channel), unavailable_retry_s)
         self.timeout = timeout
         self._auth = (("authorization", "Bearer " + token),) if token else ()
 

@@ -61,6 +61,7 @@ class SecureServerTest(unittest.TestCase):
     def client(self, token, with_certificate=True):
         files = self.files
         return VantageClient(self.address, timeout=10, token=token, tls_ca=files["ca.pem"],
+                             unavailable_retry_s=0,
                              tls_cert=files["client.pem"] if with_certificate else None,
                              tls_key=files["client.key"] if with_certificate else None)
 
