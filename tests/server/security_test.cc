@@ -470,5 +470,31 @@ TEST(Echo, NothingFromARequestComesBackUnbounded) {
   EXPECT_THAT(bad_id.error_message(), HasSubstr("session_id"));
 }
 
+// Bytes that do not parse as the request are answered by gRPC before the service runs (the
+// README's known gap): the call fails, nothing is created, and the server goes on serving.
+TEST(Echo, UnparsableRequestsFailAndTheServerServesOn) {
+  auto server = VantageServer::Start(Options()).value();
+  const std::vector<std::string> garbage = {
+      std::string("\xff\xff\xff\xff", 4),              // a truncated varint
+      std::string("\x12\x05\xc3\x28\xa0\xa1\xff", 7),  // session_id of invalid UTF-8
+      std::string("\x0a\xff\x01", 3),                  // a length beyond the end
+  };
+  for (const std::string& bytes : garbage) {
+    for (const char* method :
+         {"/vantage.v1.ViewPlanner/CreateSession", "/vantage.v1.ViewPlanner/IntegrateScan"}) {
+      const grpc::Status status = RawCall(*server, method, bytes);
+      EXPECT_FALSE(status.ok()) << method;
+      EXPECT_NE(status.error_code(), grpc::StatusCode::UNAVAILABLE) << method;
+    }
+  }
+  EXPECT_EQ(server->sessions().size(), 0u);
+  auto stub = v1::ViewPlanner::NewStub(server->InProcessChannel());
+  grpc::ClientContext context;
+  v1::CreateSessionRequest request;
+  *request.mutable_config() = SmallConfig();
+  v1::Session session;
+  EXPECT_TRUE(stub->CreateSession(&context, request, &session).ok());
+}
+
 }  // namespace
 }  // namespace vantage::server
