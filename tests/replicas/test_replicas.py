@@ -5,6 +5,7 @@ session reaches the replica that holds it; a replica that dies comes back with i
 import os
 import signal
 import subprocess
+import tempfile
 import threading
 import time
 import unittest
@@ -14,6 +15,7 @@ import math
 import grpc
 
 import example
+from test_secure import make_certificates
 from vantage_client import VantageClient, pb
 
 
@@ -93,6 +95,36 @@ class ReplicasTest(unittest.TestCase):
         self.assertEqual(client.get_session(sid).stats.scans, len(scans))
         self.assertEqual(client.export_model(sid, pb.MODEL_FORMAT_OT), expected)
         client.close()
+
+
+class ProxyTlsTest(unittest.TestCase):
+    """nginx serves TLS to the clients (PROXY_TLS_CERT, PROXY_TLS_KEY) and plaintext to the
+    replicas; a client that trusts the CA plans through it, a plaintext one is refused."""
+
+    def setUp(self):
+        self.folder = tempfile.TemporaryDirectory()
+        self.files = make_certificates(self.folder.name)
+        env = dict(os.environ, PROXY_TLS_CERT=self.files["server.pem"],
+                   PROXY_TLS_KEY=self.files["server.key"])
+        self.proc = subprocess.Popen([os.environ["VANTAGE_RUN_REPLICAS"], "2"],
+                                     stdout=subprocess.PIPE, text=True, env=env)
+        line = self.proc.stdout.readline().split()
+        self.assertEqual(line[0], "replicas:", line)
+        self.proxy = line[-1]
+
+    def tearDown(self):
+        self.proc.send_signal(signal.SIGTERM)
+        self.proc.wait(timeout=30)
+        self.folder.cleanup()
+
+    def test_clients_speak_tls_to_the_proxy(self):
+        with VantageClient(self.proxy, timeout=30, tls_ca=self.files["ca.pem"]) as client:
+            sid = client.create_session(small_config()).session_id
+            self.assertEqual(client.get_session(sid).session_id, sid)
+            client.delete_session(sid)
+        with VantageClient(self.proxy, timeout=5, unavailable_retry_s=0) as plaintext:
+            with self.assertRaises(grpc.RpcError):
+                plaintext.list_methods()
 
 
 if __name__ == "__main__":
