@@ -479,7 +479,8 @@ std::size_t PartialModel::MemoryBytes() const { return tree_->memoryUsage(); }
 std::uint64_t PartialModel::GrowthBoundBytes(const std::vector<Vec3>& points_world,
                                              const std::vector<Vec3>& miss_directions,
                                              const Vec3& sensor_origin, double max_range,
-                                             std::optional<IntegrationRegion> region) const {
+                                             std::optional<IntegrationRegion> region,
+                                             std::size_t current_bytes) const {
   const bool clipped = region.value_or(config_.integration_region) == IntegrationRegion::kWorkspace;
   // In the workspace a ray passes at most the box's diagonal (and its ring).
   const Box bounds = WorkspaceBounds();
@@ -502,7 +503,7 @@ std::uint64_t PartialModel::GrowthBoundBytes(const std::vector<Vec3>& points_wor
     const double edge_y = double(workspace_keys_.max[1] - workspace_keys_.min[1] + 3);
     const double edge_z = double(workspace_keys_.max[2] - workspace_keys_.min[2] + 3);
     const double full = edge_x * edge_y * edge_z * (16.0 + 80.0 / 7.0) + 16.0 * 80.0;
-    bytes = std::min(bytes, std::max(0.0, full - double(tree_->memoryUsage())));
+    bytes = std::min(bytes, std::max(0.0, full - double(current_bytes)));
   }
   return bytes >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : std::uint64_t(bytes);
 }

@@ -77,6 +77,8 @@ class Session {
   void set_last_sequence(std::uint64_t sequence) { last_sequence_ = sequence; }
   // The memory accounted to the session: fixed, and its octree as of the last scan.
   std::uint64_t memory_bytes() const { return memory_bytes_.load(); }
+  // Its octree's part of that.
+  std::uint64_t model_bytes() const { return memory_bytes_.load() - fixed_bytes_; }
   // After its model changed (under the write lock).
   void UpdateMemory(std::size_t model_bytes) { memory_bytes_ = fixed_bytes_ + model_bytes; }
 

@@ -154,7 +154,8 @@ TEST(Governance, TheGrowthBoundHoldsForRealScans) {
       for (const Vec3& ray : sensor.rays()) misses.push_back(pose.linear() * ray);
       misses.resize(misses.size() / 2);
       const std::size_t before = model.MemoryBytes();
-      const std::uint64_t bound = model.GrowthBoundBytes(points, misses, eye, 3.0, std::nullopt);
+      const std::uint64_t bound =
+          model.GrowthBoundBytes(points, misses, eye, 3.0, std::nullopt, before);
       ASSERT_TRUE(model.Integrate(points, misses, eye, 3.0).ok());
       EXPECT_LE(model.MemoryBytes() - before, bound) << "scan " << i;
     }
@@ -163,15 +164,8 @@ TEST(Governance, TheGrowthBoundHoldsForRealScans) {
 
 TEST(Governance, ATenantsMemoryQuotaIsItsOwn) {
   const std::string path = ::testing::TempDir() + "/vantage_quota_auth.yaml";
-  std::ofstream(path) << "tenants:\n  - name: small\n    token_sha256: " << [] {
-    std::string hex;
-    for (std::uint8_t byte : Sha256("t")) {
-      static const char* digits = "0123456789abcdef";
-      hex += digits[byte >> 4];
-      hex += digits[byte & 15];
-    }
-    return hex;
-  }() << "\n    max_memory_mb: 4\n";
+  std::ofstream(path) << "tenants:\n  - name: small\n    token_sha256: "
+                      << test::TokenSha256Hex("t") << "\n    max_memory_mb: 4\n";
   ServerOptions options = Options();
   options.auth_file = path;
   Governed server(options);

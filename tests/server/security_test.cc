@@ -23,16 +23,6 @@ using test::SmallConfig;
 using test::SphereScan;
 using ::testing::HasSubstr;
 
-std::string Hex(const TokenHash& hash) {
-  static const char* digits = "0123456789abcdef";
-  std::string hex;
-  for (std::uint8_t byte : hash) {
-    hex += digits[byte >> 4];
-    hex += digits[byte & 15];
-  }
-  return hex;
-}
-
 std::string Folder() {
   static const std::string folder = [] {
     const std::string dir = ::testing::TempDir() + "/vantage_security_" + std::to_string(getpid());
@@ -197,9 +187,9 @@ class Tenants : public ::testing::Test {
     Write(path,
           "tenants:\n"
           "  - name: alice\n    token_sha256: " +
-              Hex(Sha256("alice-token")) + "\n" + "  - name: bob\n    token_sha256: " +
-              Hex(Sha256("bob-token")) + "\n" + "    max_sessions: 1\n" +
-              "  - name: root\n    token_sha256: " + Hex(Sha256("root-token")) + "\n" +
+              test::TokenSha256Hex("alice-token") + "\n" + "  - name: bob\n    token_sha256: " +
+              test::TokenSha256Hex("bob-token") + "\n" + "    max_sessions: 1\n" +
+              "  - name: root\n    token_sha256: " + test::TokenSha256Hex("root-token") + "\n" +
               "    admin: true\n");
     return path;
   }
@@ -390,8 +380,8 @@ TEST(Auth, SessionsKeepTheirTenantAcrossARestart) {
   ServerOptions options = Options();
   options.state_dir = dir;
   const std::string path = Folder() + "/auth-two.yaml";
-  Write(path, "tenants:\n  - name: alice\n    token_sha256: " + Hex(Sha256("a")) +
-                  "\n  - name: bob\n    token_sha256: " + Hex(Sha256("b")) + "\n");
+  Write(path, "tenants:\n  - name: alice\n    token_sha256: " + test::TokenSha256Hex("a") +
+                  "\n  - name: bob\n    token_sha256: " + test::TokenSha256Hex("b") + "\n");
   options.auth_file = path;
   std::string id;
   const auto get = [](VantageServer& server, const std::string& token,
@@ -420,7 +410,7 @@ TEST(Auth, SessionsKeepTheirTenantAcrossARestart) {
 }
 
 TEST(Auth, BadAuthFilesAreRefusedNamingTheEntry) {
-  const std::string good = Hex(Sha256("x"));
+  const std::string good = test::TokenSha256Hex("x");
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"tenants: [", "not valid YAML"},
       {"users: []\n", "expected a mapping with a `tenants` list"},
@@ -429,7 +419,7 @@ TEST(Auth, BadAuthFilesAreRefusedNamingTheEntry) {
       {"tenants:\n  - name: a\n    token_sha256: abc\n", "tenants[0] (a): token_sha256 must be 64"},
       {"tenants:\n  - name: a b\n    token_sha256: " + good + "\n", "name must be"},
       {"tenants:\n  - name: a\n    token_sha256: " + good +
-           "\n  - name: a\n    token_sha256: " + Hex(Sha256("y")) + "\n",
+           "\n  - name: a\n    token_sha256: " + test::TokenSha256Hex("y") + "\n",
        "tenants[1]: the name 'a' is taken"},
       {"tenants:\n  - name: a\n    token_sha256: " + good +
            "\n  - name: b\n    token_sha256: " + good + "\n",

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "scenes.h"
+#include "security/auth.h"
 #include "server.h"
 #include "vantage/v1/planner.grpc.pb.h"
 #include "vantage/wire/conversions.h"
@@ -30,6 +31,17 @@ using wire::ToProto;
 namespace vantage::server::test {
 
 namespace v1 = ::vantage::v1;
+
+// The token_sha256 an auth file holds for `token`: 64 hex digits.
+inline std::string TokenSha256Hex(std::string_view token) {
+  static const char* digits = "0123456789abcdef";
+  std::string hex;
+  for (std::uint8_t byte : Sha256(token)) {
+    hex += digits[byte >> 4];
+    hex += digits[byte & 15];
+  }
+  return hex;
+}
 
 // A small, quick session: 2 cm voxels, 32 x 24 rays.
 inline v1::SessionConfig SmallConfig() {

@@ -193,12 +193,14 @@ class PartialModel {
   // At most how much a scan can make the octree grow, known before it is integrated: every voxel
   // its rays could pass (the ray's length over the resolution, sqrt(3)-fold for the diagonal, and
   // the end voxels) as a new leaf of kBytesPerNewVoxel, but in `region` kWorkspace never more than
-  // a full workspace box and its ring. For refusing work up front, not for accounting.
+  // a full workspace box and its ring less `current_bytes` (MemoryBytes() now, which the caller
+  // keeps: it is a walk of the tree). For refusing work up front, not for accounting.
   static constexpr std::size_t kBytesPerNewVoxel = 128;
   std::uint64_t GrowthBoundBytes(const std::vector<Vec3>& points_world,
                                  const std::vector<Vec3>& miss_directions,
                                  const Vec3& sensor_origin, double max_range,
-                                 std::optional<IntegrationRegion> region) const;
+                                 std::optional<IntegrationRegion> region,
+                                 std::size_t current_bytes) const;
 
   // Sets one voxel's occupancy directly: prior knowledge (a known table top), or a hand-built
   // scene. probability in (0, 1), clamped like a measurement.

@@ -32,10 +32,11 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
     if (!prepared.ok()) return prepared.status();
     // What the model could grow by is set aside first: a scan that could pass a budget changes
     // nothing.
-    StatusOr<SessionStore::Reservation> reserved = call.sessions().Reserve(
-        session, call.tenant(),
-        planning->model().GrowthBoundBytes(prepared->points, prepared->misses, prepared->origin,
-                                           prepared->max_range, prepared->region));
+    StatusOr<SessionStore::Reservation> reserved =
+        call.sessions().Reserve(session, call.tenant(),
+                                planning->model().GrowthBoundBytes(
+                                    prepared->points, prepared->misses, prepared->origin,
+                                    prepared->max_range, prepared->region, session.model_bytes()));
     if (!reserved.ok()) return reserved.status();
     // Journaled before it changes the model: what is acknowledged is in the journal, and a failed
     // write leaves the model as it was.
