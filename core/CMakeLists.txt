@@ -4,6 +4,7 @@ vantage_strategy_sources(strategy_sources strategy_list_dir ${CMAKE_CURRENT_SOUR
 add_library(vantage_core
   src/geometry.cc
   src/metric.cc
+  src/octomap_file.cc
   src/parameters.cc
   src/partial_model.cc
   src/planner.cc

@@ -6,12 +6,16 @@
 #include <atomic>
 #include <cmath>
 #include <istream>
+#include <iterator>
 #include <limits>
 #include <mutex>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
+#include <string_view>
 
 #include "neighbourhood.h"
+#include "octomap_file.h"
 #include "simd/ray_walker.h"
 #include "vantage/thread_pool.h"
 #include "vantage/workspace_grid.h"
@@ -143,26 +147,24 @@ StatusOr<PartialModel> PartialModel::Create(const PartialModelConfig& config) {
 
 StatusOr<PartialModel> PartialModel::Load(std::istream& in, ModelFormat format,
                                           PartialModelConfig config) {
-  std::unique_ptr<octomap::OcTree> tree;
-  if (format == ModelFormat::kBinary) {
-    tree = std::make_unique<octomap::OcTree>(0.1);
-    if (!tree->readBinary(in)) {
-      return Status::InvalidArgument("model data is not a valid OctoMap .bt stream");
+  const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) return Status::InvalidArgument("model data could not be read");
+  // OctoMap reads only what has been checked whole (octomap_file.h says why).
+  StatusOr<OctomapFileHeader> header = ReadOctomapFileHeader(file, format);
+  if (!header.ok()) return header.status();
+  const std::string_view data = std::string_view(file).substr(header->data_offset);
+  VANTAGE_RETURN_IF_ERROR(CheckOctomapNodes(data, format, header->size));
+  auto tree = std::make_unique<octomap::OcTree>(header->resolution);
+  if (header->size > 0) {
+    std::istringstream nodes{std::string(data)};
+    if (format == ModelFormat::kBinary) {
+      tree->readBinaryData(nodes);
+    } else {
+      tree->readData(nodes);
     }
-  } else {
-    std::unique_ptr<octomap::AbstractOcTree> read(octomap::AbstractOcTree::read(in));
-    auto* as_occupancy = dynamic_cast<octomap::OcTree*>(read.get());
-    if (as_occupancy == nullptr) {
-      return Status::InvalidArgument("model data is not a valid OctoMap .ot stream of an OcTree");
+    if (!nodes || tree->size() != header->size) {
+      throw std::logic_error("OctoMap read a checked model file differently");
     }
-    read.release();
-    tree.reset(as_occupancy);
-  }
-  // OctoMap returns what it read before the data ran out: a stream that failed is a bad file.
-  if (in.fail()) {
-    return Status::InvalidArgument(
-        "model data is cut short or damaged: OctoMap could not read it "
-        "to its end");
   }
   config.resolution = tree->getResolution();
   VANTAGE_RETURN_IF_ERROR(ValidateModelConfig(config));
@@ -605,7 +607,9 @@ std::vector<VoxelKey> PartialModel::FrontierUnknownVoxels() const {
 
 bool PartialModel::RayKeys(const Vec3& from, const Vec3& to, std::vector<VoxelKey>* keys) const {
   keys->clear();
-  octomap::KeyRay ray;
+  // OctoMap's KeyRay allocates and fills room for 100000 keys when made: one per thread, not per
+  // ray (computeRayKeys resets it).
+  thread_local octomap::KeyRay ray;
   const octomap::point3d a(static_cast<float>(from.x()), static_cast<float>(from.y()),
                            static_cast<float>(from.z()));
   const octomap::point3d b(static_cast<float>(to.x()), static_cast<float>(to.y()),

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <type_traits>
 
@@ -258,9 +259,18 @@ Status ValidateServerOptions(const ServerOptions& options) {
 }
 
 Status LoadServerOptionsYaml(const std::string& path, ServerOptions* options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::InvalidArgument("config file " + path + ": could not be opened");
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseServerOptionsYaml(text.str(), path, options);
+}
+
+Status ParseServerOptionsYaml(const std::string& text, const std::string& path,
+                              ServerOptions* options) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& error) {
     return Status::InvalidArgument("config file " + path + ": " + error.what());
   }

@@ -65,6 +65,9 @@ Status ValidateServerOptions(const ServerOptions& options);
 // Reads a YAML mapping of option names over `options`. Unknown keys and bad values are
 // invalid_argument naming the file and the key.
 Status LoadServerOptionsYaml(const std::string& path, ServerOptions* options);
+// The same from the file's text (`path` names it in messages).
+Status ParseServerOptionsYaml(const std::string& text, const std::string& path,
+                              ServerOptions* options);
 
 // The flags that are not options of a running server (the command line's own).
 struct CommandLineFlag {

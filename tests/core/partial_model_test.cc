@@ -258,5 +258,57 @@ TEST(PartialModelFiles, GarbageIsRejected) {
   EXPECT_EQ(ModelFormatFromName(".bt").value(), ModelFormat::kBinary);
 }
 
+TEST(PartialModelFiles, DamagedFilesAreRefusedWithoutReadingPastTheirEnd) {
+  // OctoMap's readers read on past the end of damaged data (a cut .bt grew a tree without end):
+  // the file is checked whole before OctoMap reads it.
+  PartialModel model = Corridor();
+  (void)model.Integrate({OnAxis(1.05)}, OnAxis(0.05), -1).value();
+  for (const ModelFormat format : {ModelFormat::kBinary, ModelFormat::kFull}) {
+    std::stringstream saved;
+    ASSERT_TRUE(model.Save(saved, format).ok());
+    const std::string file = saved.str();
+    const std::size_t data = file.find("data\n") + 5;
+    ASSERT_GT(file.size(), data + 10);
+    // Cut anywhere: refused, never read on.
+    for (std::size_t length = 0; length < file.size(); ++length) {
+      std::istringstream cut(file.substr(0, length));
+      const Status status = PartialModel::Load(cut, format, model.config()).status();
+      ASSERT_EQ(status.code(), StatusCode::kInvalidArgument) << "cut at " << length;
+    }
+    auto refused = [&](const std::string& damaged, const std::string& expected) {
+      std::istringstream in(damaged);
+      const Status status = PartialModel::Load(in, format, model.config()).status();
+      EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
+      EXPECT_THAT(status.message(), HasSubstr(expected));
+    };
+    refused(file + "x", "bytes follow the end of the tree");
+    std::string wrong_size = file;
+    wrong_size.replace(wrong_size.find("size "), 5, "size 1");  // "size 1NNN": more nodes
+    refused(wrong_size, "the header says");
+    std::string bad_res = file;
+    bad_res.replace(bad_res.find("res "), 4, "res -");
+    refused(bad_res, "resolution must be a positive number");
+    std::string other_tree = file;
+    other_tree.replace(other_tree.find("id OcTree"), 9, "id ColorOcTree");
+    refused(other_tree, "not an OcTree");
+    // Nesting past the tree's 16 levels: every node says "one inner child".
+    const std::string header = file.substr(0, file.find("size "));
+    if (format == ModelFormat::kBinary) {
+      std::string nodes;
+      for (int level = 0; level < 17; ++level) nodes += std::string("\x03\0", 2);
+      refused(header + "size 17\nres 0.1\ndata\n" + nodes, "16 levels");
+    } else {
+      std::string nodes;
+      for (int level = 0; level < 18; ++level) nodes += std::string("\0\0\0\0\x01", 5);
+      refused(header + "size 18\nres 0.1\ndata\n" + nodes, "16 levels");
+      // A value that is not a number.
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      std::string not_a_number(reinterpret_cast<const char*>(&nan), sizeof(float));
+      refused(header + "size 1\nres 0.1\ndata\n" + not_a_number + std::string(1, '\0'),
+              "not a finite number");
+    }
+  }
+}
+
 }  // namespace
 }  // namespace vantage

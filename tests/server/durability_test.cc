@@ -240,6 +240,33 @@ TEST(StateDirectory, SessionsComeBackLeafForLeafAfterARestart) {
   EXPECT_TRUE(again.Get(ids[0]).ok());
 }
 
+TEST(StateDirectory, AScanCutToMaxRayReplaysAsItWasIntegrated) {
+  // Rays outside the workspace are cut to max_ray_m; the journal keeps the cut, so a restart
+  // with another max_ray_m rebuilds the model that was acknowledged.
+  const std::string dir = FreshDir("max_ray");
+  std::string id, model;
+  {
+    ServerOptions options;
+    options.listen = "127.0.0.1:0";
+    options.threads = 2;
+    options.state_dir = dir;
+    options.max_ray_m = 0.5;
+    auto server = VantageServer::Start(options).value();
+    Client client(server->InProcessChannel());
+    id = client.Create();
+    v1::IntegrateScanRequest scan = ScanNumber(id, 0);
+    scan.set_integration_region(v1::INTEGRATION_REGION_EVERYWHERE);
+    scan.set_max_range(-1);  // unlimited, as the client asks: the server cuts it to 0.5 m
+    ASSERT_TRUE(client.Integrate(scan).ok());
+    model = client.Export(id);
+    scan.set_max_range(0.5);
+    EXPECT_EQ(model, ModelOf({scan}));
+  }
+  auto server = StartWith(dir);  // max_ray_m back at its default
+  Client client(server->InProcessChannel());
+  EXPECT_EQ(client.Export(id), model);
+}
+
 TEST(StateDirectory, ATornLastRecordIsDroppedAndDamageIsPutAside) {
   const std::string dir = FreshDir("damage");
   std::string torn_id, damaged_id, missing_id, good_id;

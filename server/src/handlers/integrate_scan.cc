@@ -19,9 +19,13 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
                                           call.limits().max_points, &scan));
   // Rays are bounded before any work: in the workspace by the box, elsewhere by max_ray_m.
   const IntegrationRegion region = scan.region.value_or(session.config().model.integration_region);
+  bool range_cut = false;
   if (region == IntegrationRegion::kEverywhere) {
     const double range = scan.max_range.value_or(session.config().sensor.max_depth);
-    if (!(range > 0) || range > call.limits().max_ray_m) scan.max_range = call.limits().max_ray_m;
+    if (!(range > 0) || range > call.limits().max_ray_m) {
+      scan.max_range = call.limits().max_ray_m;
+      range_cut = true;
+    }
   }
   const Session::WriteAccess planning = session.Write();
   if (request.sequence() > 0 && request.sequence() <= session.last_sequence()) {
@@ -41,7 +45,16 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
     // Journaled before it changes the model: what is acknowledged is in the journal, and a failed
     // write leaves the model as it was.
     if (session.files() != nullptr) {
-      VANTAGE_RETURN_IF_ERROR(session.files()->Append(request.SerializeAsString()));
+      // With the range it was integrated with, so that a replay gives the same model whatever
+      // max_ray_m the server restarts with: a later value of a field wins when messages are
+      // concatenated, so the cut range is appended rather than the request copied.
+      std::string record = request.SerializeAsString();
+      if (range_cut) {
+        v1::IntegrateScanRequest cut;
+        cut.set_max_range(*scan.max_range);
+        record += cut.SerializeAsString();
+      }
+      VANTAGE_RETURN_IF_ERROR(session.files()->Append(record));
     }
     IntegrationOptions options;
     options.pool = &call.services().pool;

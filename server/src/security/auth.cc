@@ -5,7 +5,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
+
+#include "vantage/wire/status_mapping.h"
 
 namespace vantage::server {
 namespace {
@@ -52,9 +56,17 @@ StatusOr<Authenticator> Authenticator::Load(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, error)) {
     return Status::InvalidArgument(where + ": no such file");
   }
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) return Status::InvalidArgument(where + ": could not be read");
+  return Parse(text.str(), where);
+}
+
+StatusOr<Authenticator> Authenticator::Parse(const std::string& text, const std::string& where) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     return Status::InvalidArgument(where + ": not valid YAML: " + e.what());
   }
@@ -62,8 +74,11 @@ StatusOr<Authenticator> Authenticator::Load(const std::string& path) {
     return Status::InvalidArgument(where + ": expected a mapping with a `tenants` list");
   }
   for (const auto& entry : root) {
-    if (entry.first.as<std::string>() != "tenants") {
-      return Status::InvalidArgument(where + ": unknown key '" + entry.first.as<std::string>() +
+    // A key may be any YAML node (a list, a mapping): only a plain text key can be known.
+    if (!entry.first.IsScalar() || entry.first.Scalar() != "tenants") {
+      return Status::InvalidArgument(where + ": unknown key '" +
+                                     (entry.first.IsScalar() ? wire::Bounded(entry.first.Scalar())
+                                                             : std::string("(not text)")) +
                                      "'; the only key is: tenants");
     }
   }

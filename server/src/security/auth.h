@@ -42,6 +42,8 @@ class Authenticator {
   // Reads the auth file; a missing file, bad YAML, an unknown key, a bad hash, a repeated name or
   // hash are invalid_argument naming the file and the entry.
   static StatusOr<Authenticator> Load(const std::string& path);
+  // The same from the file's text; `where` begins every message ("auth-file PATH").
+  static StatusOr<Authenticator> Parse(const std::string& text, const std::string& where);
   explicit Authenticator(std::vector<std::pair<Tenant, TokenHash>> tenants);
 
   // The tenant whose token `authorization` carries ("Bearer <token>"); unauthenticated, with one

@@ -1,0 +1,1 @@
+{tenants: [{name: x, token_sha256: 2d711642b726b04401627ca9fbac32f5c8530fb1903cc4db02258717921a4881}]}

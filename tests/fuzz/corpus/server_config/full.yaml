@@ -1,0 +1,15 @@
+listen: 127.0.0.1:0
+max_sessions: 8
+session-ttl-s: 60
+max_message_mb: 16
+threads: 2
+log_level: warn
+max_points: 100000
+max_memory_mb: 2048
+max_session_mb: 512
+max_ray_m: 10
+max_plan_rays: 1000000
+engine: reference
+fsync: interval
+journal_codec: zstd
+compact_records: 4

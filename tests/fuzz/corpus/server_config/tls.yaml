@@ -1,0 +1,2 @@
+tls_cert: /nonexistent/cert.pem
+tls_key: /nonexistent/key.pem
