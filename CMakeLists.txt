@@ -28,6 +28,13 @@ find_package(octomap 1.9 REQUIRED)
 find_package(dynamicEDT3D 1.9 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
+# Arms: URDF parsing (urdfdom, kdl_parser) and kinematics (KDL), linked by path (kdl_parser's
+# pkg-config file and CMake config pull in what Debian does not ship; see docs of robots.h).
+find_path(KDL_INCLUDE_DIR kdl/chain.hpp REQUIRED)
+find_library(KDL_LIBRARY orocos-kdl REQUIRED)
+find_library(KDL_PARSER_LIBRARY kdl_parser REQUIRED)
+find_library(URDFDOM_MODEL_LIBRARY urdfdom_model REQUIRED)
+find_library(CONSOLE_BRIDGE_LIBRARY console_bridge REQUIRED)
 
 add_subdirectory(core)
 

@@ -11,6 +11,11 @@ add_library(vantage_core
   src/reconstructor.cc
   src/registry.cc
   src/robot.cc
+  src/robots/arm.cc
+  src/robots/chain.cc
+  src/robots/composed.cc
+  src/robots/mobile_base.cc
+  src/robots/turntable.cc
   src/sensor.cc
   src/session.cc
   src/simd/ray_walker.cc
@@ -31,7 +36,8 @@ target_include_directories(vantage_core
 # The public headers need Eigen only; OctoMap and dynamicEDT3D stay inside.
 target_link_libraries(vantage_core
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE octomap octomath dynamicedt3d)
+  PRIVATE octomap octomath dynamicedt3d ${KDL_PARSER_LIBRARY} ${URDFDOM_MODEL_LIBRARY}
+          ${KDL_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY})
 set_target_properties(vantage_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 # The AVX-512 walk exists for x86-64 only; robot computers are often ARM boards, where the scalar
 # walk runs alone. VANTAGE_AVX512_WALK=OFF leaves it out on x86-64 too (the portable build's test).

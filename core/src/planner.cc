@@ -247,7 +247,7 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
     std::optional<RobotState> state = robot.StateForSensorPose((*poses)[i]);
     if (!state) continue;
     ScoredView candidate;
-    candidate.view = View{(*poses)[i], std::move(*state)};
+    candidate.view = View{robot.ReachedSensorPose(*state, (*poses)[i]), std::move(*state)};
     candidate.candidate_index = static_cast<std::uint32_t>(i);
     if (IsFeasibleView(model, robot, candidate.view)) scored.push_back(std::move(candidate));
   }

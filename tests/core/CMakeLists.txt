@@ -8,6 +8,7 @@ add_executable(vantage_core_tests
   planner_test.cc
   reconstructor_test.cc
   registration_test.cc
+  robots_test.cc
   sensor_robot_test.cc
   strategy_contract_test.cc
   synthesis_test.cc

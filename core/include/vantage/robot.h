@@ -14,14 +14,32 @@ namespace vantage {
 // A robot configuration; its meaning belongs to the robot (a free flyer: x y z qw qx qy qz).
 using RobotState = std::vector<double>;
 
+// One variable of a robot's state, for sampling its state space.
+struct StateVariable {
+  std::string name;
+  double min = 0;
+  double max = 0;
+  bool wraps = false;  // an angle without end stops: min and max are the same pose
+};
+
 class Robot {
  public:
   virtual ~Robot() = default;
   virtual std::string name() const = 0;
+  // The state's variables with their limits; empty for a robot whose states are not sampled
+  // (the free flyer: any pose).
+  virtual std::vector<StateVariable> StateSpace() const { return {}; }
   // H(x): the sensor-to-world transform at state x. The state must be well-formed.
   virtual Pose SensorPose(const RobotState& state) const = 0;
   // A state that puts the sensor at `sensor_pose`, if the robot can reach one.
   virtual std::optional<RobotState> StateForSensorPose(const Pose& sensor_pose) const = 0;
+  // The sensor pose that state (from StateForSensorPose(requested)) gives: `requested` for a robot
+  // that reaches views exactly, the reached pose for one that meets the position and optical axis
+  // within tolerances and picks its own roll about the axis.
+  virtual Pose ReachedSensorPose(const RobotState& state, const Pose& requested) const {
+    (void)state;
+    return requested;
+  }
   // OK when the state is well-formed; invalid_argument naming `field` otherwise.
   virtual Status ValidateState(const RobotState& state, const std::string& field) const = 0;
   // Within the robot's limits.

@@ -1,0 +1,59 @@
+// A serial kinematic chain (KDL inside, Eigen outside): forward kinematics to the sensor's optical
+// frame, and inverse kinematics for a view, position and optical axis within tolerances with the
+// roll about the axis left free, joint limits respected.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/robot.h"
+#include "vantage/robots.h"
+#include "vantage/status.h"
+
+namespace vantage::robots {
+
+class Chain {
+ public:
+  // From the arm's URDF or DH rows, with the sensor mount after the tip. Errors name the field
+  // under `field` ("arm").
+  static StatusOr<Chain> Make(const ArmConfig& config, const std::string& field);
+  Chain(Chain&&) noexcept;
+  Chain& operator=(Chain&&) noexcept;
+  Chain(const Chain& other);
+  ~Chain();
+
+  std::size_t joints() const { return variables_.size(); }
+  const std::vector<StateVariable>& variables() const { return variables_; }
+  // The optical frame in the chain's base frame.
+  Pose Forward(const std::vector<double>& q) const;
+  // Joint values that put the optical frame at `target` (base frame): position within
+  // tolerance.position_m, optical axis within tolerance.axis_deg, inside the limits. The first
+  // seed is `first_seed` when given (e.g. the current state), then the limits' middle, then
+  // seeded random states.
+  std::optional<std::vector<double>> Inverse(const Pose& target, const ViewTolerance& tolerance,
+                                             int attempts,
+                                             const std::vector<double>* first_seed = nullptr) const;
+  bool WithinLimits(const std::vector<double>& q) const;
+
+ private:
+  struct Kdl;
+  Chain(std::unique_ptr<Kdl> kdl, std::vector<StateVariable> variables);
+  std::unique_ptr<Kdl> kdl_;
+  std::vector<StateVariable> variables_;
+};
+
+// invalid_argument naming `field` unless `pose` is finite and rigid.
+Status CheckRigidPose(const Pose& pose, const std::string& field);
+
+// Whether `reached` is `target` within the tolerance (position, and the angle between the
+// optical axes).
+bool ViewWithin(const Pose& reached, const Pose& target, const ViewTolerance& tolerance);
+
+// Weighted Euclidean joint distance; a wrapping variable takes the short way round.
+double JointDistance(const std::vector<StateVariable>& variables,
+                     const std::vector<double>& weights, const std::vector<double>& from,
+                     const std::vector<double>& to);
+
+}  // namespace vantage::robots
