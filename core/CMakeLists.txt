@@ -15,6 +15,7 @@ add_library(vantage_core
   src/robots/chain.cc
   src/robots/composed.cc
   src/robots/mobile_base.cc
+  src/robots/robot_kinds.cc
   src/robots/turntable.cc
   src/sensor.cc
   src/session.cc

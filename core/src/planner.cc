@@ -297,13 +297,22 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   return result;
 }
 
+namespace {
+
+std::vector<View> ViewsOfPoses(const std::vector<Pose>& sensor_poses) {
+  std::vector<View> views(sensor_poses.size());
+  for (std::size_t i = 0; i < sensor_poses.size(); ++i) views[i].sensor_pose = sensor_poses[i];
+  return views;
+}
+
+}  // namespace
+
 StatusOr<Planner::Evaluation> Planner::Evaluate(
     const PartialModel& model, const Sensor& sensor, const Robot& robot,
     const std::vector<Pose>& sensor_poses, const std::string& metric_name,
     const ParamMap& metric_params, EngineKind engine_kind, const StopCheck& stop) const {
-  StatusOr<std::unique_ptr<Metric>> metric = MakeMetric(metric_name, metric_params);
-  if (!metric.ok()) return metric.status();
-  return Evaluate(model, sensor, robot, sensor_poses, **metric, engine_kind, stop);
+  return Evaluate(model, sensor, robot, ViewsOfPoses(sensor_poses), metric_name, metric_params,
+                  engine_kind, stop);
 }
 
 StatusOr<Planner::Evaluation> Planner::Evaluate(const PartialModel& model, const Sensor& sensor,
@@ -311,6 +320,29 @@ StatusOr<Planner::Evaluation> Planner::Evaluate(const PartialModel& model, const
                                                 const std::vector<Pose>& sensor_poses,
                                                 Metric& metric, EngineKind engine_kind,
                                                 const StopCheck& stop) const {
+  return Evaluate(model, sensor, robot, ViewsOfPoses(sensor_poses), metric, engine_kind, stop);
+}
+
+StatusOr<Planner::Evaluation> Planner::Evaluate(const PartialModel& model, const Sensor& sensor,
+                                                const Robot& robot, std::vector<View> views,
+                                                const std::string& metric_name,
+                                                const ParamMap& metric_params,
+                                                EngineKind engine_kind,
+                                                const StopCheck& stop) const {
+  StatusOr<std::unique_ptr<Metric>> metric = MakeMetric(metric_name, metric_params);
+  if (!metric.ok()) return metric.status();
+  return Evaluate(model, sensor, robot, std::move(views), **metric, engine_kind, stop);
+}
+
+StatusOr<Planner::Evaluation> Planner::Evaluate(const PartialModel& model, const Sensor& sensor,
+                                                const Robot& robot, std::vector<View> views,
+                                                Metric& metric, EngineKind engine_kind,
+                                                const StopCheck& stop) const {
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    if (views[i].state.empty()) continue;
+    VANTAGE_RETURN_IF_ERROR(
+        robot.ValidateState(views[i].state, "views[" + std::to_string(i) + "].state"));
+  }
   const WorkspaceGrid grid(model);
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
   StatusOr<std::unique_ptr<VisibilityEngine>> engine = MakeEngine(engine_kind, grid, sensor);
@@ -319,10 +351,18 @@ StatusOr<Planner::Evaluation> Planner::Evaluate(const PartialModel& model, const
   VANTAGE_RETURN_IF_ERROR(
       metric.Prepare(EvaluationContext{grid, sensor, model.config().band}, stop));
   Evaluation evaluation;
-  for (std::size_t i = 0; i < sensor_poses.size(); ++i) {
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    if (i % 256 == 255) VANTAGE_RETURN_IF_ERROR(PollStop(stop));
     ScoredView view;
-    view.view.sensor_pose = sensor_poses[i];
-    view.view.state = robot.StateForSensorPose(sensor_poses[i]).value_or(RobotState{});
+    if (!views[i].state.empty()) {
+      view.view.state = std::move(views[i].state);
+      view.view.sensor_pose = robot.SensorPose(view.view.state);
+    } else {
+      view.view.state = robot.StateForSensorPose(views[i].sensor_pose).value_or(RobotState{});
+      view.view.sensor_pose = view.view.state.empty()
+                                  ? views[i].sensor_pose
+                                  : robot.ReachedSensorPose(view.view.state, views[i].sensor_pose);
+    }
     view.candidate_index = static_cast<std::uint32_t>(i);
     evaluation.feasible.push_back(!view.view.state.empty() &&
                                   IsFeasibleView(model, robot, view.view));

@@ -5,29 +5,36 @@ namespace vantage {
 Status ValidateSessionConfig(const SessionConfig& config) {
   VANTAGE_RETURN_IF_ERROR(ValidateModelConfig(config.model));
   VANTAGE_RETURN_IF_ERROR(ValidateSensorConfig(config.sensor));
-  return ValidateFreeFlyerConfig(config.robot);
+  return MakeRobot(config.robot).status();
 }
 
 StatusOr<PlanningSession> PlanningSession::Create(const SessionConfig& config) {
-  VANTAGE_RETURN_IF_ERROR(ValidateSessionConfig(config));
+  VANTAGE_RETURN_IF_ERROR(ValidateModelConfig(config.model));
+  VANTAGE_RETURN_IF_ERROR(ValidateSensorConfig(config.sensor));
+  StatusOr<std::shared_ptr<const Robot>> robot = MakeRobot(config.robot);
+  if (!robot.ok()) return robot.status();
   StatusOr<PartialModel> model = PartialModel::Create(config.model);
   if (!model.ok()) return model.status();
-  return PlanningSession(config, std::move(*model));
+  return PlanningSession(config, std::move(*model), std::move(*robot));
 }
 
-PlanningSession::PlanningSession(SessionConfig config, PartialModel model)
+PlanningSession::PlanningSession(SessionConfig config, PartialModel model,
+                                 std::shared_ptr<const Robot> robot)
     : config_(std::move(config)),
       model_(std::move(model)),
       sensor_(config_.sensor),
-      robot_(config_.robot) {}
+      robot_(std::move(robot)) {}
 
 StatusOr<PlanningSession> PlanningSession::Restore(
     SessionConfig config, PartialModel model, std::map<std::string, double> first_best_scores) {
-  VANTAGE_RETURN_IF_ERROR(ValidateSessionConfig(config));
+  VANTAGE_RETURN_IF_ERROR(ValidateModelConfig(config.model));
+  VANTAGE_RETURN_IF_ERROR(ValidateSensorConfig(config.sensor));
+  StatusOr<std::shared_ptr<const Robot>> robot = MakeRobot(config.robot);
+  if (!robot.ok()) return robot.status();
   if (model.resolution() != config.model.resolution) {
     return Status::InvalidArgument("the model's resolution differs from model.resolution");
   }
-  PlanningSession session(std::move(config), std::move(model));
+  PlanningSession session(std::move(config), std::move(model), std::move(*robot));
   session.stop_tracker_ = StopTracker(std::move(first_best_scores));
   return session;
 }
@@ -76,7 +83,7 @@ StatusOr<PlannedViews> PlanningSession::Plan(const Planner& planner, const PlanR
                                              const StopCriteria& criteria,
                                              const StopCheck& stop) const {
   VANTAGE_RETURN_IF_ERROR(ValidateStopCriteria(criteria));
-  StatusOr<PlanResult> plan = planner.Plan(model_, sensor_, robot_, request, stop);
+  StatusOr<PlanResult> plan = planner.Plan(model_, sensor_, *robot_, request, stop);
   if (!plan.ok()) return plan.status();
   PlannedViews planned;
   planned.stop = stop_tracker_.Suggest(*plan, request.metric, model_.scans_integrated(), criteria);

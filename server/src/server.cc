@@ -120,8 +120,8 @@ Status VantageServer::RestoreSessions() {
     if (found.snapshot.empty()) {
       model = PartialModel::Create(config.model);
     } else {
-      std::istringstream snapshot(found.snapshot);
-      model = PartialModel::Load(snapshot, ModelFormat::kFull, config.model);
+      model =
+          PartialModel::Load(std::string_view(found.snapshot), ModelFormat::kFull, config.model);
     }
     if (!model.ok()) {
       fail("its snapshot does not load: " + model.status().message());

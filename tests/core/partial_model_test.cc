@@ -294,10 +294,21 @@ TEST(PartialModelFiles, DamagedFilesAreRefusedWithoutReadingPastTheirEnd) {
     // Nesting past the tree's 16 levels: every node says "one inner child".
     const std::string header = file.substr(0, file.find("size "));
     if (format == ModelFormat::kBinary) {
+      // 16 levels are a tree: the depth-15 node has a leaf child; one more level is not.
+      std::string deepest;
+      for (int level = 0; level < 15; ++level) deepest += std::string("\x03\0", 2);
+      std::istringstream sixteen(header + "size 17\nres 0.1\ndata\n" + deepest +
+                                 std::string("\x01\0", 2));
+      EXPECT_TRUE(PartialModel::Load(sixteen, format, model.config()).ok());
       std::string nodes;
       for (int level = 0; level < 17; ++level) nodes += std::string("\x03\0", 2);
       refused(header + "size 17\nres 0.1\ndata\n" + nodes, "16 levels");
     } else {
+      std::string deepest;
+      for (int level = 0; level < 16; ++level) deepest += std::string("\0\0\0\0\x01", 5);
+      std::istringstream sixteen(header + "size 17\nres 0.1\ndata\n" + deepest +
+                                 std::string(5, '\0'));
+      EXPECT_TRUE(PartialModel::Load(sixteen, format, model.config()).ok());
       std::string nodes;
       for (int level = 0; level < 18; ++level) nodes += std::string("\0\0\0\0\x01", 5);
       refused(header + "size 18\nres 0.1\ndata\n" + nodes, "16 levels");

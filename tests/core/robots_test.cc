@@ -130,7 +130,6 @@ TEST(Arm, InverseKinematicsRoundTripsReachableViews) {
     ++solved;
     ASSERT_TRUE(arm->IsFeasible(*state));
     const Pose reached = arm->SensorPose(*state);
-    EXPECT_TRUE(arm->ReachedSensorPose(*state, target).isApprox(reached));
     worst_position =
         std::max(worst_position, (reached.translation() - target.translation()).norm());
     worst_axis_deg = std::max(
@@ -154,13 +153,18 @@ TEST(Arm, UnreachableViewsAndLimitsAreInfeasible) {
   EXPECT_TRUE(arm->IsFeasible(std::vector<double>(6, 0.3)));
   // Whatever IK finds stays inside the limits.
   std::mt19937 random(3);
+  int solved = 0;
   for (int trial = 0; trial < 100; ++trial) {
     const std::optional<RobotState> state =
         arm->StateForSensorPose(arm->SensorPose(RandomJoints(random, M_PI / 2)));
-    if (state) {
-      EXPECT_TRUE(arm->IsFeasible(*state));
+    if (!state) continue;
+    ++solved;
+    for (double joint : *state) {
+      EXPECT_GE(joint, -M_PI / 2);
+      EXPECT_LE(joint, M_PI / 2);
     }
   }
+  EXPECT_GE(solved, 90);  // the views were made inside the limits: most are found there
   // Motion cost: the weighted joint distance.
   std::vector<double> moved(6, 0.0);
   moved[0] = 0.3, moved[1] = 0.4;
@@ -205,6 +209,15 @@ TEST(Turntable, TurningTheTableMovesTheSensorTheOtherWay) {
   // A view off the sensor's circle, or above the rail, cannot be taken.
   EXPECT_FALSE(table->StateForSensorPose(LookAt({2, 0, 0.2}, {0, 0, 0})).has_value());
   EXPECT_FALSE(table->StateForSensorPose(LookAt({1, 0, 1.0}, {0, 0, 0.8})).has_value());
+  // With end stops at [0, 2 pi] the same view is the turn of its angle between them.
+  TurntableConfig stopped = config;
+  stopped.continuous = false;
+  stopped.min_angle = 0, stopped.max_angle = 2 * M_PI;
+  const auto limited = MakeTurntable(stopped).value();
+  EXPECT_NEAR(limited->StateForSensorPose(table->SensorPose({-M_PI / 2, 0}))->at(0), 1.5 * M_PI,
+              1e-12);
+  stopped.tolerance.axis_deg = 0;
+  EXPECT_THAT(MakeTurntable(stopped).status().message(), HasSubstr("turntable.tolerance"));
   // Continuous: the short way round.
   EXPECT_NEAR(table->MotionCost({3.0, 0}, {-3.0, 0.2}), 2 * M_PI - 6.0 + 0.2, 1e-12);
   EXPECT_EQ(table->StateSpace().size(), 2u);

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "vantage/partial_model.h"
 
@@ -10,7 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1) return 0;
   const auto format =
       data[0] % 2 == 0 ? vantage::ModelFormat::kBinary : vantage::ModelFormat::kFull;
-  std::istringstream file(std::string(reinterpret_cast<const char*>(data + 1), size - 1));
+  const std::string_view file(reinterpret_cast<const char*>(data + 1), size - 1);
   vantage::StatusOr<vantage::PartialModel> model =
       vantage::PartialModel::Load(file, format, vantage::PartialModelConfig{});
   if (!model.ok()) return 0;

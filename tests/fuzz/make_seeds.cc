@@ -86,6 +86,31 @@ void RpcSeeds() {
   create.mutable_config()->mutable_robot()->set_rotation_weight(0.5);
   create.set_session_id("00112233445566778899aabbccddeeff");
   WriteRpc(0, "create_workspace_id", create);
+  // Robots: a two-joint DH arm, a URDF arm, a turntable with a rail.
+  v1::CreateSessionRequest arm;
+  *arm.mutable_config() = SmallConfig();
+  for (int i = 0; i < 2; ++i) {
+    v1::DhRow* row = arm.mutable_config()->mutable_robot()->mutable_arm()->add_dh();
+    row->set_a(0.4), row->set_alpha(i == 0 ? M_PI / 2 : 0), row->set_d(0.1);
+  }
+  WriteRpc(0, "create_dh_arm", arm);
+  v1::ArmRobot* urdf = arm.mutable_config()->mutable_robot()->mutable_arm();
+  urdf->Clear();
+  urdf->set_urdf(
+      "<robot name=\"r\"><link name=\"base\"/><link name=\"tool\"/><joint name=\"j\" "
+      "type=\"revolute\"><parent link=\"base\"/><child link=\"tool\"/><origin xyz=\"0 0 "
+      "0.5\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
+      "velocity=\"1\"/></joint></robot>");
+  urdf->set_base_link("base");
+  urdf->set_tip_link("tool");
+  WriteRpc(0, "create_urdf_arm", arm);
+  v1::CreateSessionRequest table;
+  *table.mutable_config() = SmallConfig();
+  v1::TurntableRobot* turntable = table.mutable_config()->mutable_robot()->mutable_turntable();
+  vantage::wire::ToProto(vantage::LookAt({0.8, 0, 0.3}, {0, 0, 0}),
+                         turntable->mutable_sensor_pose());
+  turntable->set_rail_max(0.2);
+  WriteRpc(0, "create_turntable", table);
   WriteRpc(1, "get", v1::GetSessionRequest());
   WriteRpc(2, "list", v1::ListSessionsRequest());
   WriteRpc(3, "delete", v1::DeleteSessionRequest());

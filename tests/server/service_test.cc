@@ -512,7 +512,8 @@ TEST_F(ServiceTest, BadEvaluateAndVoxelRequestsNameTheField) {
   };
   v1::EvaluateViewsRequest request;
   request.set_session_id(id);
-  ExpectStatus(evaluate(request), grpc::StatusCode::INVALID_ARGUMENT, "sensor_poses is empty");
+  ExpectStatus(evaluate(request), grpc::StatusCode::INVALID_ARGUMENT,
+               "sensor_poses and robot_states are empty");
   ToProto(LookAt(Vec3(1, 0, 0), Vec3::Zero()), request.add_sensor_poses());
   ToProto(LookAt(Vec3(1, 0, 0), Vec3::Zero()), request.add_sensor_poses());
   request.mutable_sensor_poses(1)->mutable_position()->set_z(std::nan(""));

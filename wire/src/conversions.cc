@@ -125,16 +125,7 @@ Status FromProto(const v1::SessionConfig& proto, SessionConfig* config) {
   if (sensor.has_min_depth()) s.min_depth = sensor.min_depth();
   if (sensor.has_max_depth()) s.max_depth = sensor.max_depth();
 
-  const v1::RobotConfig& robot = proto.robot();
-  FreeFlyerConfig& r = config->robot;
-  if (robot.has_position_limits()) {
-    VANTAGE_RETURN_IF_ERROR(
-        FromProto(robot.position_limits(), "robot.position_limits", &r.position_limits));
-  }
-  if (robot.has_sensor_mount()) {
-    VANTAGE_RETURN_IF_ERROR(FromProto(robot.sensor_mount(), "robot.sensor_mount", &r.sensor_mount));
-  }
-  if (robot.has_rotation_weight()) r.rotation_weight = robot.rotation_weight();
+  VANTAGE_RETURN_IF_ERROR(FromProto(proto.robot(), &config->robot));
   return ValidateSessionConfig(*config);
 }
 
@@ -160,10 +151,7 @@ void ToProto(const SessionConfig& config, v1::SessionConfig* proto) {
   sensor->set_min_depth(s.min_depth);
   sensor->set_max_depth(s.max_depth);
 
-  v1::RobotConfig* robot = proto->mutable_robot();
-  ToProto(config.robot.position_limits, robot->mutable_position_limits());
-  ToProto(config.robot.sensor_mount, robot->mutable_sensor_mount());
-  robot->set_rotation_weight(config.robot.rotation_weight);
+  ToProto(config.robot, proto->mutable_robot());
 }
 
 Status PointsFromBytes(const std::string& bytes, const std::string& field, std::size_t max_points,
@@ -355,10 +343,17 @@ Status FromProto(const v1::PlanViewsRequest& proto, EngineKind default_engine, P
   StatusOr<EngineKind> engine = FromProto(proto.engine(), default_engine);
   if (!engine.ok()) return engine.status();
   request->engine = *engine;
+  if (proto.has_current_robot_pose() && proto.current_robot_state_size() > 0) {
+    return Status::InvalidArgument(
+        "current_robot_pose and current_robot_state: give one (the pose is a free flyer's)");
+  }
   if (proto.has_current_robot_pose()) {
     Pose body;
     VANTAGE_RETURN_IF_ERROR(FromProto(proto.current_robot_pose(), "current_robot_pose", &body));
     request->current_state = FreeFlyer::StateOfBodyPose(body);
+  } else if (proto.current_robot_state_size() > 0) {
+    request->current_state =
+        RobotState(proto.current_robot_state().begin(), proto.current_robot_state().end());
   }
   request->motion_cost_weight = proto.motion_cost_weight();
   request->min_overlap = proto.min_overlap();
@@ -376,8 +371,8 @@ void ToProto(const PlanRequest& request, const StopCriteria& criteria,
   StrategyToProto(request.metric, request.metric_params, proto->mutable_metric());
   proto->set_top_k(request.top_k);
   proto->set_engine(ToProto(request.engine));
-  if (request.current_state && request.current_state->size() == 7) {
-    ToProto(FreeFlyer::BodyPose(*request.current_state), proto->mutable_current_robot_pose());
+  if (request.current_state) {
+    for (double value : *request.current_state) proto->add_current_robot_state(value);
   }
   proto->set_motion_cost_weight(request.motion_cost_weight);
   proto->set_min_overlap(request.min_overlap);
@@ -387,9 +382,9 @@ void ToProto(const PlanRequest& request, const StopCriteria& criteria,
   stop->set_min_relative_information(criteria.min_relative_information);
 }
 
-void ToProto(const PlannedViews& planned, v1::PlanViewsResponse* proto) {
+void ToProto(const PlannedViews& planned, RobotKind robot, v1::PlanViewsResponse* proto) {
   const PlanResult& plan = planned.plan;
-  for (const ScoredView& view : plan.views) ToProto(view, true, proto->add_views());
+  for (const ScoredView& view : plan.views) ToProto(view, true, robot, proto->add_views());
   proto->set_candidates(plan.candidates);
   proto->set_feasible(plan.feasible);
   proto->set_voxel_visits(plan.voxel_visits);
@@ -416,11 +411,12 @@ Status FromProto(const v1::PlanViewsResponse& proto, PlannedViews* planned) {
   return Status::Ok();
 }
 
-void ToProto(const ScoredView& view, bool feasible, v1::ScoredView* proto) {
+void ToProto(const ScoredView& view, bool feasible, RobotKind robot, v1::ScoredView* proto) {
   ToProto(view.view.sensor_pose, proto->mutable_sensor_pose());
-  if (view.view.state.size() == 7) {
+  if (robot == RobotKind::kFreeFlyer && view.view.state.size() == 7) {
     ToProto(FreeFlyer::BodyPose(view.view.state), proto->mutable_robot_pose());
   }
+  for (double value : view.view.state) proto->add_robot_state(value);
   proto->set_score(view.score);
   proto->set_utility(view.utility);
   proto->set_motion_cost(view.motion_cost);
@@ -440,7 +436,9 @@ Status FromProto(const v1::ScoredView& proto, const std::string& field, ScoredVi
   *view = ScoredView{};
   VANTAGE_RETURN_IF_ERROR(
       FromProto(proto.sensor_pose(), field + ".sensor_pose", &view->view.sensor_pose));
-  if (proto.has_robot_pose()) {
+  if (proto.robot_state_size() > 0) {
+    view->view.state = RobotState(proto.robot_state().begin(), proto.robot_state().end());
+  } else if (proto.has_robot_pose()) {
     Pose body;
     VANTAGE_RETURN_IF_ERROR(FromProto(proto.robot_pose(), field + ".robot_pose", &body));
     view->view.state = FreeFlyer::StateOfBodyPose(body);

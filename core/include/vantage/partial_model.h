@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vantage/geometry.h"
@@ -150,6 +151,9 @@ class PartialModel {
   // Reads a .bt or .ot stream; the file's resolution replaces config.resolution. The loaded
   // model counts no scans of its own, but has measurements.
   static StatusOr<PartialModel> Load(std::istream& in, ModelFormat format,
+                                     PartialModelConfig config);
+  // The same from the file's bytes, read in place.
+  static StatusOr<PartialModel> Load(std::string_view file, ModelFormat format,
                                      PartialModelConfig config);
   // The count of scans a restored model holds (a snapshot's).
   void set_scans_integrated(std::uint64_t scans) { scans_ = scans; }

@@ -101,6 +101,16 @@ class Planner {
   StatusOr<Evaluation> Evaluate(const PartialModel& model, const Sensor& sensor, const Robot& robot,
                                 const std::vector<Pose>& sensor_poses, Metric& metric,
                                 EngineKind engine, const StopCheck& stop = {}) const;
+  // The same for views given as robot states or sensor poses: a view with a state (checked with
+  // the robot's ValidateState) is scored where that state puts the sensor; one without gets a
+  // state from StateForSensorPose(sensor_pose).
+  StatusOr<Evaluation> Evaluate(const PartialModel& model, const Sensor& sensor, const Robot& robot,
+                                std::vector<View> views, const std::string& metric,
+                                const ParamMap& metric_params, EngineKind engine,
+                                const StopCheck& stop = {}) const;
+  StatusOr<Evaluation> Evaluate(const PartialModel& model, const Sensor& sensor, const Robot& robot,
+                                std::vector<View> views, Metric& metric, EngineKind engine,
+                                const StopCheck& stop = {}) const;
 
   // Frees the buffers kept from plan to plan, the ray walks' too (a server with no sessions left).
   void ReleaseScratch() const;

@@ -93,4 +93,30 @@ struct ComposedConfig {
 };
 StatusOr<std::unique_ptr<Robot>> MakeComposed(const ComposedConfig& config);
 
+// ---- A session's robot ----------------------------------------------------------------------
+
+enum class RobotKind { kFreeFlyer, kArm, kTurntable, kMobileBase, kComposed };
+const char* RobotKindName(RobotKind kind);
+
+// The free flyer's fields (the default robot), or another kind's configuration.
+struct RobotConfig : FreeFlyerConfig {
+  RobotKind kind = RobotKind::kFreeFlyer;
+  ArmConfig arm;
+  TurntableConfig turntable;
+  MobileBaseConfig mobile_base;
+  ComposedConfig composed;
+};
+
+// The configured robot; invalid_argument naming the field under "robot." otherwise.
+StatusOr<std::shared_ptr<const Robot>> MakeRobot(const RobotConfig& config);
+
+// What ListMethods says of each kind.
+struct RobotKindInfo {
+  std::string name;
+  std::string description;
+  std::vector<std::string> state;   // the state's variables, in order
+  std::vector<std::string> fields;  // "arm.urdf: the URDF's text", ...
+};
+std::vector<RobotKindInfo> RobotKinds();
+
 }  // namespace vantage

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "vantage/partial_model.h"
 #include "vantage/planner.h"
 #include "vantage/robot.h"
+#include "vantage/robots.h"
 #include "vantage/sensor.h"
 #include "vantage/stop_policy.h"
 
@@ -20,7 +22,7 @@ namespace vantage {
 struct SessionConfig {
   PartialModelConfig model;
   SensorConfig sensor;
-  FreeFlyerConfig robot;
+  RobotConfig robot;
 };
 
 // OK or the first invalid_argument, naming the field ("model.resolution ...").
@@ -80,7 +82,7 @@ class PlanningSession {
   const SessionConfig& config() const { return config_; }
   const PartialModel& model() const { return model_; }
   const Sensor& sensor() const { return sensor_; }
-  const FreeFlyer& robot() const { return robot_; }
+  const Robot& robot() const { return *robot_; }
   StopTracker& stop_tracker() const { return stop_tracker_; }
 
   // The scan into the model; invalid input (named) leaves the model unchanged. Not to overlap any
@@ -98,12 +100,12 @@ class PlanningSession {
                               const StopCriteria& criteria, const StopCheck& stop = {}) const;
 
  private:
-  PlanningSession(SessionConfig config, PartialModel model);
+  PlanningSession(SessionConfig config, PartialModel model, std::shared_ptr<const Robot> robot);
 
   SessionConfig config_;
   PartialModel model_;
   Sensor sensor_;
-  FreeFlyer robot_;
+  std::shared_ptr<const Robot> robot_;  // shared by copies; robots are immutable
   mutable StopTracker stop_tracker_;
 };
 

@@ -9,6 +9,7 @@
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 #include <random>
+#include <stdexcept>
 
 namespace vantage::robots {
 namespace {
@@ -32,9 +33,15 @@ Pose FromKdl(const KDL::Frame& frame) {
 
 // The URDF's chain from base_link to tip_link, with each joint's limits.
 Status ChainFromUrdf(const ArmConfig& config, const std::string& field, KDL::Chain* chain,
-                     std::vector<StateVariable>* variables) {
+                     std::vector<StateVariable>* variables, std::vector<bool>* revolute) {
   if (config.urdf.empty()) return Status::InvalidArgument(field + ".urdf is empty");
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(config.urdf);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(config.urdf);
+  } catch (const std::exception& error) {
+    return Status::InvalidArgument(
+        field + ".urdf does not parse as a URDF: " + std::string(error.what()).substr(0, 200));
+  }
   if (!model) return Status::InvalidArgument(field + ".urdf does not parse as a URDF");
   for (const auto& [link, name] :
        {std::pair{&config.base_link, "base_link"}, std::pair{&config.tip_link, "tip_link"}}) {
@@ -69,12 +76,15 @@ Status ChainFromUrdf(const ArmConfig& config, const std::string& field, KDL::Cha
                                      "' has a lower limit above its upper");
     }
     variables->push_back(variable);
+    revolute->push_back(
+        joint.getType() != KDL::Joint::TransAxis && joint.getType() != KDL::Joint::TransX &&
+        joint.getType() != KDL::Joint::TransY && joint.getType() != KDL::Joint::TransZ);
   }
   return Status::Ok();
 }
 
 Status ChainFromDh(const ArmConfig& config, const std::string& field, KDL::Chain* chain,
-                   std::vector<StateVariable>* variables) {
+                   std::vector<StateVariable>* variables, std::vector<bool>* revolute) {
   for (std::size_t i = 0; i < config.dh.size(); ++i) {
     const DhJoint& row = config.dh[i];
     const std::string at = field + ".dh[" + std::to_string(i) + "]";
@@ -94,6 +104,7 @@ Status ChainFromDh(const ArmConfig& config, const std::string& field, KDL::Chain
       chain->addSegment(KDL::Segment(joint, KDL::Frame::DH(row.a, row.alpha, row.d, row.theta)));
     }
     variables->push_back({"joint" + std::to_string(i + 1), row.min, row.max, false});
+    revolute->push_back(!row.prismatic);
   }
   return Status::Ok();
 }
@@ -106,12 +117,15 @@ struct Chain::Kdl {
   KDL::Chain chain;  // base -> tip -> optical frame
 };
 
-Chain::Chain(std::unique_ptr<Kdl> kdl, std::vector<StateVariable> variables)
-    : kdl_(std::move(kdl)), variables_(std::move(variables)) {}
+Chain::Chain(std::unique_ptr<Kdl> kdl, std::vector<StateVariable> variables,
+             std::vector<bool> revolute)
+    : kdl_(std::move(kdl)), variables_(std::move(variables)), revolute_(std::move(revolute)) {}
 Chain::Chain(Chain&&) noexcept = default;
 Chain& Chain::operator=(Chain&&) noexcept = default;
 Chain::Chain(const Chain& other)
-    : kdl_(std::make_unique<Kdl>(*other.kdl_)), variables_(other.variables_) {}
+    : kdl_(std::make_unique<Kdl>(*other.kdl_)),
+      variables_(other.variables_),
+      revolute_(other.revolute_) {}
 Chain::~Chain() = default;
 
 StatusOr<Chain> Chain::Make(const ArmConfig& config, const std::string& field) {
@@ -125,8 +139,10 @@ StatusOr<Chain> Chain::Make(const ArmConfig& config, const std::string& field) {
   VANTAGE_RETURN_IF_ERROR(CheckRigidPose(config.sensor_mount, field + ".sensor_mount"));
   auto kdl = std::make_unique<Kdl>();
   std::vector<StateVariable> variables;
-  VANTAGE_RETURN_IF_ERROR(has_urdf ? ChainFromUrdf(config, field, &kdl->chain, &variables)
-                                   : ChainFromDh(config, field, &kdl->chain, &variables));
+  std::vector<bool> revolute;
+  VANTAGE_RETURN_IF_ERROR(has_urdf
+                              ? ChainFromUrdf(config, field, &kdl->chain, &variables, &revolute)
+                              : ChainFromDh(config, field, &kdl->chain, &variables, &revolute));
   if (variables.empty()) return Status::InvalidArgument(field + ": the chain has no joints");
   if (!config.joint_weights.empty() && config.joint_weights.size() != variables.size()) {
     return Status::InvalidArgument(field + ".joint_weights must have one weight per joint (" +
@@ -137,14 +153,12 @@ StatusOr<Chain> Chain::Make(const ArmConfig& config, const std::string& field) {
       return Status::InvalidArgument(field + ".joint_weights must be >= 0 and finite");
     }
   }
-  if (!(config.tolerance.position_m > 0) || !(config.tolerance.axis_deg > 0)) {
-    return Status::InvalidArgument(field + ".tolerance values must be > 0");
-  }
+  VANTAGE_RETURN_IF_ERROR(CheckTolerance(config.tolerance, field + ".tolerance"));
   if (config.ik_attempts < 1 || config.ik_attempts > 64) {
     return Status::InvalidArgument(field + ".ik_attempts must be in [1, 64]");
   }
   kdl->chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), ToKdl(config.sensor_mount)));
-  return Chain(std::move(kdl), std::move(variables));
+  return Chain(std::move(kdl), std::move(variables), std::move(revolute));
 }
 
 Pose Chain::Forward(const std::vector<double>& q) const {
@@ -201,14 +215,14 @@ std::optional<std::vector<double>> Chain::Inverse(const Pose& target,
     for (unsigned int i = 0; i < n; ++i) {
       q[i] = solved(i);
       const StateVariable& v = variables_[i];
-      // A revolute joint's angle may be a turn away from where its limits are.
+      if (!std::isfinite(q[i]) || !revolute_[i]) continue;
       if (v.wraps) {
         q[i] = WrapToPi(q[i]);
-      } else if (!std::isfinite(q[i])) {
-        break;
-      } else {
-        while (q[i] > v.max && q[i] - 2 * M_PI >= v.min) q[i] -= 2 * M_PI;
-        while (q[i] < v.min && q[i] + 2 * M_PI <= v.max) q[i] += 2 * M_PI;
+      } else if (q[i] < v.min || q[i] > v.max) {
+        // A revolute joint's angle may be a turn away from its limits: the turn of it just
+        // above the lower limit.
+        q[i] = WrapToPi(q[i]);
+        q[i] += 2 * M_PI * std::ceil((v.min - q[i]) / (2 * M_PI));
       }
     }
     if (!WithinLimits(q)) continue;
@@ -222,6 +236,14 @@ Status CheckRigidPose(const Pose& pose, const std::string& field) {
   const Eigen::Matrix3d r = pose.linear();
   if (!(r * r.transpose()).isIdentity(1e-6) || r.determinant() < 0) {
     return Status::InvalidArgument(field + " must be a rigid transform");
+  }
+  return Status::Ok();
+}
+
+Status CheckTolerance(const ViewTolerance& tolerance, const std::string& field) {
+  if (!(tolerance.position_m > 0) || !(tolerance.axis_deg > 0) ||
+      !std::isfinite(tolerance.position_m) || !std::isfinite(tolerance.axis_deg)) {
+    return Status::InvalidArgument(field + " values must be > 0 and finite");
   }
   return Status::Ok();
 }

@@ -39,13 +39,17 @@ class Chain {
 
  private:
   struct Kdl;
-  Chain(std::unique_ptr<Kdl> kdl, std::vector<StateVariable> variables);
+  Chain(std::unique_ptr<Kdl> kdl, std::vector<StateVariable> variables, std::vector<bool> revolute);
   std::unique_ptr<Kdl> kdl_;
   std::vector<StateVariable> variables_;
+  std::vector<bool> revolute_;  // per joint: an angle (a turn away is the same pose) or a length
 };
 
 // invalid_argument naming `field` unless `pose` is finite and rigid.
 Status CheckRigidPose(const Pose& pose, const std::string& field);
+
+// invalid_argument naming `field` unless both tolerances are positive and finite.
+Status CheckTolerance(const ViewTolerance& tolerance, const std::string& field);
 
 // Whether `reached` is `target` within the tolerance (position, and the angle between the
 // optical axes).

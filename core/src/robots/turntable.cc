@@ -39,8 +39,11 @@ class Turntable final : public Robot {
       a = sensor_in_table_.linear().col(2);
       b = target.linear().col(2);
     }
-    const double angle =
-        std::remainder(std::atan2(a.y(), a.x()) - std::atan2(b.y(), b.x()), 2 * M_PI);
+    double angle = std::remainder(std::atan2(a.y(), a.x()) - std::atan2(b.y(), b.x()), 2 * M_PI);
+    // A table with end stops takes the turn of this angle that lies above its lower stop.
+    if (!config_.continuous) {
+      angle += 2 * M_PI * std::ceil((config_.min_angle - angle) / (2 * M_PI));
+    }
     RobotState state = {angle};
     if (has_rail()) state.push_back(to.z() - from.z());
     if (!IsFeasible(state) ||
@@ -99,6 +102,7 @@ StatusOr<std::unique_ptr<Robot>> MakeTurntable(const TurntableConfig& config) {
   if (!(config.rail_weight >= 0) || !std::isfinite(config.rail_weight)) {
     return Status::InvalidArgument("turntable.rail_weight must be >= 0 and finite");
   }
+  VANTAGE_RETURN_IF_ERROR(robots::CheckTolerance(config.tolerance, "turntable.tolerance"));
   return std::unique_ptr<Robot>(std::make_unique<Turntable>(config));
 }
 

@@ -35,8 +35,8 @@ class ModelImport final : public MessageSink<v1::ImportModelChunk, v1::Session> 
     v1::SessionConfig proto = header_.config();
     proto.mutable_model()->clear_resolution();
     VANTAGE_RETURN_IF_ERROR(wire::FromProto(proto, &config));
-    std::istringstream file(data_);
-    StatusOr<PartialModel> model = PartialModel::Load(file, *format, config.model);
+    StatusOr<PartialModel> model =
+        PartialModel::Load(std::string_view(data_), *format, config.model);
     if (!model.ok()) return model.status();
     config.model = model->config();
     StatusOr<PlanningSession> planning = PlanningSession::Restore(config, std::move(*model), {});

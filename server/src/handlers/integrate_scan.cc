@@ -14,6 +14,11 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
       call.sessions().Get(request.session_id(), call.tenant());
   if (!found.ok()) return found.status();
   Session& session = **found;
+  if (request.has_robot_pose() && session.config().robot.kind != RobotKind::kFreeFlyer) {
+    return Status::InvalidArgument(
+        std::string("robot_pose is a free flyer's body pose; this session's robot is ") +
+        RobotKindName(session.config().robot.kind) + ": send sensor_pose");
+  }
   Scan scan;
   VANTAGE_RETURN_IF_ERROR(wire::FromProto(request, session.config().robot.sensor_mount,
                                           call.limits().max_points, &scan));

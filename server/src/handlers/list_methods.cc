@@ -14,6 +14,7 @@ Status ListMethods(Call& call, const v1::ListMethodsRequest&, v1::ListMethodsRes
   for (const MetricInfo& info : RegisteredMetrics()) {
     wire::ToProto(info, response->add_metrics());
   }
+  for (const RobotKindInfo& info : RobotKinds()) wire::ToProto(info, response->add_robot_kinds());
   return Status::Ok();
 }
 

@@ -11,18 +11,29 @@ Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsR
   StatusOr<std::shared_ptr<Session>> session =
       call.sessions().Get(request.session_id(), call.tenant());
   if (!session.ok()) return session.status();
+  const RobotKind robot = (*session)->config().robot.kind;
+  if (request.has_current_robot_pose() && robot != RobotKind::kFreeFlyer) {
+    return Status::InvalidArgument(
+        std::string("current_robot_pose is a free flyer's body pose; this session's robot is ") +
+        RobotKindName(robot) + ": send current_robot_state");
+  }
   PlanRequest plan_request;
   StopCriteria criteria;
   VANTAGE_RETURN_IF_ERROR(
       wire::FromProto(request, call.limits().default_engine, &plan_request, &criteria));
   plan_request.max_traced_rays = call.limits().max_plan_rays;
-  static const std::size_t view_bytes = MaxElementBytes(v1::ScoredView());
+  // The widest view: with a robot state of 16 values (a composed robot's base and a 12-joint arm).
+  static const std::size_t view_bytes = [] {
+    v1::ScoredView widest;
+    widest.mutable_robot_state()->Resize(16, 0.0);
+    return MaxElementBytes(widest);
+  }();
   VANTAGE_RETURN_IF_ERROR(CheckAnswerFits("top_k", std::size_t(std::max(plan_request.top_k, 0)),
                                           view_bytes, 4096, call.limits().max_message_bytes));
   StatusOr<PlannedViews> planned =
       (*session)->Read()->Plan(call.services().planner, plan_request, criteria, call.stop());
   if (!planned.ok()) return planned.status();
-  wire::ToProto(*planned, response);
+  wire::ToProto(*planned, robot, response);
   response->mutable_timings()->set_queue_ms(queue_ms);
   return Status::Ok();
 }

@@ -27,6 +27,10 @@ void ToProto(const Box& box, v1::Box* proto);
 // Unset fields take the core defaults; the result is validated.
 Status FromProto(const v1::SessionConfig& proto, SessionConfig* config);
 void ToProto(const SessionConfig& config, v1::SessionConfig* proto);
+// The robot's part (robot_conversions.cc): the free flyer's fields and the chosen kind's.
+Status FromProto(const v1::RobotConfig& proto, RobotConfig* config);
+void ToProto(const RobotConfig& config, v1::RobotConfig* proto);
+void ToProto(const RobotKindInfo& info, v1::RobotKindInfo* proto);
 
 // Packed little-endian float32 xyz: the length must be a positive multiple of 12 and hold at
 // most max_points points (resource_exhausted beyond).
@@ -63,10 +67,11 @@ Status FromProto(const v1::PlanViewsRequest& proto, EngineKind default_engine, P
                  StopCriteria* criteria);
 void ToProto(const PlanRequest& request, const StopCriteria& criteria, v1::PlanViewsRequest* proto);
 // Its answer.
-void ToProto(const PlannedViews& planned, v1::PlanViewsResponse* proto);
+// Views carry their robot states; a free flyer's also its body pose (robot_pose).
+void ToProto(const PlannedViews& planned, RobotKind robot, v1::PlanViewsResponse* proto);
 Status FromProto(const v1::PlanViewsResponse& proto, PlannedViews* planned);
 
-void ToProto(const ScoredView& view, bool feasible, v1::ScoredView* proto);
+void ToProto(const ScoredView& view, bool feasible, RobotKind robot, v1::ScoredView* proto);
 // The view's robot state is the free flyer's state of its robot pose.
 Status FromProto(const v1::ScoredView& proto, const std::string& field, ScoredView* view);
 void ToProto(const PlanTimings& timings, v1::PlanTimings* proto);

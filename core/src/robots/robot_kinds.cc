@@ -1,0 +1,90 @@
+// The robot a session's configuration names, and the kinds ListMethods lists.
+#include "vantage/robots.h"
+
+namespace vantage {
+
+const char* RobotKindName(RobotKind kind) {
+  switch (kind) {
+    case RobotKind::kFreeFlyer:
+      return "free_flyer";
+    case RobotKind::kArm:
+      return "arm";
+    case RobotKind::kTurntable:
+      return "turntable";
+    case RobotKind::kMobileBase:
+      return "mobile_base";
+    case RobotKind::kComposed:
+      return "composed";
+  }
+  return "invalid";
+}
+
+StatusOr<std::shared_ptr<const Robot>> MakeRobot(const RobotConfig& config) {
+  StatusOr<std::unique_ptr<Robot>> robot = Status::Internal("no robot kind");
+  switch (config.kind) {
+    case RobotKind::kFreeFlyer: {
+      // Its messages already say "robot.".
+      VANTAGE_RETURN_IF_ERROR(ValidateFreeFlyerConfig(config));
+      return std::shared_ptr<const Robot>(
+          std::make_shared<FreeFlyer>(static_cast<const FreeFlyerConfig&>(config)));
+    }
+    case RobotKind::kArm:
+      robot = MakeArm(config.arm);
+      break;
+    case RobotKind::kTurntable:
+      robot = MakeTurntable(config.turntable);
+      break;
+    case RobotKind::kMobileBase:
+      robot = MakeMobileBase(config.mobile_base);
+      break;
+    case RobotKind::kComposed:
+      robot = MakeComposed(config.composed);
+      break;
+  }
+  if (!robot.ok()) {
+    const Status& status = robot.status();
+    if (status.code() != StatusCode::kInvalidArgument) return status;
+    return Status::InvalidArgument("robot." + status.message());
+  }
+  return std::shared_ptr<const Robot>(std::move(*robot));
+}
+
+std::vector<RobotKindInfo> RobotKinds() {
+  return {
+      {"free_flyer",
+       "a body that takes any pose inside its position limits (a drone, a free-floating sensor)",
+       {"x", "y", "z", "qw", "qx", "qy", "qz"},
+       {"position_limits: box of the body position", "sensor_mount: the sensor in the body frame",
+        "rotation_weight: motion cost per radian"}},
+      {"arm",
+       "a serial chain from a URDF or DH rows on a fixed base; views by inverse kinematics "
+       "(position and optical axis within tolerance, roll free, limits respected)",
+       {"one value per joint, base to tip"},
+       {"arm.urdf, arm.base_link, arm.tip_link: the URDF's text and the chain's ends",
+        "arm.dh, arm.modified_dh: DH rows instead of a URDF",
+        "arm.base_pose: the base in the world",
+        "arm.sensor_mount: the optical frame in the tip link's",
+        "arm.joint_weights: motion cost weights", "arm.tolerance, arm.ik_attempts"}},
+      {"turntable",
+       "the object turns on a table in front of a fixed sensor, optionally on a vertical rail",
+       {"table_angle", "rail_height (with a rail)"},
+       {"turntable.table_pose: the table frame (turns about its z)",
+        "turntable.sensor_pose: the sensor at angle 0",
+        "turntable.min_angle, max_angle, continuous", "turntable.rail_min, rail_max, rail_weight",
+        "turntable.tolerance"}},
+      {"mobile_base",
+       "a base driving in the plane, turning about z, with a sensor on an optional mast",
+       {"x", "y", "yaw", "mast_height (with a mast)"},
+       {"mobile_base.min, max: x and y limits", "mobile_base.mast_min, mast_max",
+        "mobile_base.sensor_mount: the optical frame in the base's", "mobile_base.yaw_weight",
+        "mobile_base.tolerance"}},
+      {"composed",
+       "a mobile base carrying an arm; the base is placed reach_m from a view, the arm's inverse "
+       "kinematics does the rest",
+       {"the base's variables", "then the arm's joints"},
+       {"composed.base: a mobile_base (its sensor_mount is the arm's base)",
+        "composed.arm: an arm (its base_pose unused)", "composed.reach_m, composed.placements"}},
+  };
+}
+
+}  // namespace vantage
