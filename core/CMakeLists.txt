@@ -24,6 +24,7 @@ add_library(vantage_core
   src/status.cc
   src/stop_policy.cc
   src/thread_pool.cc
+  src/visiting_order.cc
   src/visibility.cc
   src/voxel_query.cc
   src/workspace_grid.cc

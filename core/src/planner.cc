@@ -4,7 +4,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <mutex>
+#include <stdexcept>
 
 #include "simd/ray_walker.h"
 #include "vantage/metric.h"
@@ -125,7 +127,84 @@ Status CountDistinctVoxels(ThreadPool& pool, const WorkspaceGrid& grid,
   return stopped ? PollStop(stop) : Status::Ok();
 }
 
+// The greedy set (Selection::kGreedySet), lazily: `scored` (sorted best first, scored alone) is
+// left holding the views chosen, in the order chosen, each with its marginal score. A candidate's
+// last marginal utility bounds its next (for a submodular metric), so only the candidate with the
+// best bound is scored again, and it is taken once its fresh value is still the best.
+Status SelectGreedySet(const WorkspaceGrid& grid, const Sensor& sensor,
+                       const VisibilityEngine& engine, const Metric& metric,
+                       const PlanRequest& request, const StopCheck& stop,
+                       internal::PlanScratch& scratch, std::vector<ScoredView>* scored) {
+  const EvaluationContext context{grid, sensor, grid.model().config().band};
+  if (scratch.metric_marks.size() != grid.size()) scratch.metric_marks.Resize(grid.size());
+  std::vector<std::uint8_t> seen(grid.size(), 0);
+  auto trace = [&](const ScoredView& view) {
+    engine.Trace(view.view.sensor_pose, &scratch.trace, stop ? &stop : nullptr);
+    return scratch.trace.stopped ? PollStop(stop) : Status::Ok();
+  };
+  auto take = [&](ScoredView view, std::vector<ScoredView>* chosen) {
+    VANTAGE_RETURN_IF_ERROR(trace(view));
+    for (const TracedVoxel& voxel : scratch.trace.voxels) {
+      if (voxel.voxel_class == VoxelClass::kUnknown) seen[voxel.index] = 1;
+    }
+    chosen->push_back(std::move(view));
+    return Status::Ok();
+  };
+  std::vector<ScoredView> chosen;
+  std::vector<ScoredView> rest(std::make_move_iterator(scored->begin() + 1),
+                               std::make_move_iterator(scored->end()));
+  VANTAGE_RETURN_IF_ERROR(take(std::move(scored->front()), &chosen));
+  std::vector<bool> fresh(rest.size(), false);
+  const std::size_t k = std::size_t(request.top_k);
+  while (chosen.size() < k && !rest.empty()) {
+    VANTAGE_RETURN_IF_ERROR(PollStop(stop));
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < rest.size(); ++i) {
+      if (rest[i].utility > rest[best].utility ||
+          (rest[i].utility == rest[best].utility &&
+           rest[i].candidate_index < rest[best].candidate_index)) {
+        best = i;
+      }
+    }
+    if (fresh[best]) {
+      VANTAGE_RETURN_IF_ERROR(take(std::move(rest[best]), &chosen));
+      rest.erase(rest.begin() + long(best));
+      fresh.erase(fresh.begin() + long(best));
+      std::fill(fresh.begin(), fresh.end(), false);
+      continue;
+    }
+    // Its gain given the chosen views: the voxels they see, where unknown, count as known.
+    ScoredView& view = rest[best];
+    if (!view.overlap_rejected) {
+      VANTAGE_RETURN_IF_ERROR(trace(view));
+      for (TracedVoxel& voxel : scratch.trace.voxels) {
+        if (voxel.voxel_class == VoxelClass::kUnknown && seen[voxel.index] != 0) {
+          voxel.voxel_class = VoxelClass::kFree;
+        }
+      }
+      scratch.metric_marks.Reset();
+      view.score = metric.Score(scratch.trace, context, scratch.metric_marks);
+      if (!std::isfinite(view.score)) throw std::logic_error("metric returned a non-finite score");
+    }
+    view.utility = view.score - request.motion_cost_weight * view.motion_cost;
+    fresh[best] = true;
+  }
+  *scored = std::move(chosen);
+  return Status::Ok();
+}
+
 }  // namespace
+
+const char* SelectionName(Selection selection) {
+  return selection == Selection::kGreedySet ? "greedy_set" : "independent";
+}
+
+StatusOr<Selection> SelectionFromName(const std::string& name) {
+  if (name == "independent" || name.empty()) return Selection::kIndependent;
+  if (name == "greedy_set") return Selection::kGreedySet;
+  return Status::InvalidArgument("selection must be one of: independent, greedy_set; got '" +
+                                 name.substr(0, 40) + "'");
+}
 
 Planner::Planner(ThreadPool& pool) : pool_(pool) {}
 Planner::~Planner() = default;
@@ -285,6 +364,14 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
     if (a.utility != b.utility) return a.utility > b.utility;
     return a.candidate_index < b.candidate_index;
   });
+  if (request.selection == Selection::kGreedySet && request.top_k > 1 && scored.size() > 1) {
+    const Status selected =
+        SelectGreedySet(grid, sensor, **engine, metric, request, stop, (*scratch)[0], &scored);
+    if (!selected.ok()) {
+      GiveBack(std::move(scratch));
+      return selected;
+    }
+  }
   if (scored.size() > std::size_t(request.top_k)) scored.resize(std::size_t(request.top_k));
   const Status counted = returns_all
                              ? Status::Ok()
@@ -292,6 +379,11 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   GiveBack(std::move(scratch));
   VANTAGE_RETURN_IF_ERROR(counted);
   result.views = std::move(scored);
+  // Costs between every two views: up to a thousand views (a million costs).
+  if (result.views.size() <= 1000) {
+    result.visiting_order =
+        VisitingOrder(robot, request.current_state, result.views, &result.visiting_cost);
+  }
   result.timings.evaluation_ms = MillisecondsSince(phase);
   result.timings.total_ms = MillisecondsSince(start);
   return result;

@@ -1,6 +1,7 @@
 add_executable(vantage_core_tests
   dda_test.cc
   engine_equivalence_test.cc
+  greedy_set_test.cc
   integration_test.cc
   metrics_test.cc
   parameters_test.cc

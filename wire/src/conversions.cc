@@ -357,6 +357,18 @@ Status FromProto(const v1::PlanViewsRequest& proto, EngineKind default_engine, P
   }
   request->motion_cost_weight = proto.motion_cost_weight();
   request->min_overlap = proto.min_overlap();
+  switch (proto.selection()) {
+    case v1::SELECTION_UNSPECIFIED:
+    case v1::SELECTION_INDEPENDENT:
+      request->selection = Selection::kIndependent;
+      break;
+    case v1::SELECTION_GREEDY_SET:
+      request->selection = Selection::kGreedySet;
+      break;
+    default:
+      return Status::InvalidArgument("selection " + std::to_string(int(proto.selection())) +
+                                     " is not one of the Selection values");
+  }
   *criteria = StopCriteria{};
   const v1::StopCriteria& stop = proto.stop_criteria();
   criteria->max_scans = stop.max_scans();
@@ -376,6 +388,8 @@ void ToProto(const PlanRequest& request, const StopCriteria& criteria,
   }
   proto->set_motion_cost_weight(request.motion_cost_weight);
   proto->set_min_overlap(request.min_overlap);
+  proto->set_selection(request.selection == Selection::kGreedySet ? v1::SELECTION_GREEDY_SET
+                                                                  : v1::SELECTION_INDEPENDENT);
   v1::StopCriteria* stop = proto->mutable_stop_criteria();
   stop->set_max_scans(std::uint32_t(criteria.max_scans));
   stop->set_min_information(criteria.min_information);
@@ -388,6 +402,8 @@ void ToProto(const PlannedViews& planned, RobotKind robot, v1::PlanViewsResponse
   proto->set_candidates(plan.candidates);
   proto->set_feasible(plan.feasible);
   proto->set_voxel_visits(plan.voxel_visits);
+  for (std::uint32_t index : plan.visiting_order) proto->add_visiting_order(index);
+  proto->set_visiting_cost(plan.visiting_cost);
   ToProto(plan.timings, proto->mutable_timings());
   v1::StopSuggestion* stop = proto->mutable_stop();
   stop->set_stop(planned.stop.stop());
@@ -405,6 +421,14 @@ Status FromProto(const v1::PlanViewsResponse& proto, PlannedViews* planned) {
   plan.candidates = proto.candidates();
   plan.feasible = proto.feasible();
   plan.voxel_visits = proto.voxel_visits();
+  for (std::uint32_t index : proto.visiting_order()) {
+    if (index >= plan.views.size()) {
+      return Status::InvalidArgument("visiting_order holds " + std::to_string(index) +
+                                     ", past the views");
+    }
+    plan.visiting_order.push_back(index);
+  }
+  plan.visiting_cost = proto.visiting_cost();
   FromProto(proto.timings(), &plan.timings);
   planned->stop.reason = FromProto(proto.stop().reason());
   planned->stop.detail = proto.stop().detail();

@@ -25,6 +25,18 @@ namespace internal {
 struct PlanScratch;
 }
 
+// How the top_k views are chosen.
+enum class Selection {
+  kIndependent,  // the k best views, each scored alone (they may see the same voxels)
+  // One by one, each by its marginal gain given the voxels the views already chosen see: the
+  // candidate's trace is scored with those voxels, where unknown, counted as known (see README
+  // for each metric's rule). Lazy greedy: for a submodular metric (fig, vuv) within 1 - 1/e of
+  // the best set. The views' scores are then their marginal gains.
+  kGreedySet,
+};
+const char* SelectionName(Selection selection);
+StatusOr<Selection> SelectionFromName(const std::string& name);
+
 struct PlanRequest {
   std::string synthesis = "view_sphere";
   ParamMap synthesis_params;
@@ -41,6 +53,7 @@ struct PlanRequest {
   // The work a plan may take: feasible candidates times the sensor's rays; more is
   // resource_exhausted before any view is traced. 0: no cap.
   std::uint64_t max_traced_rays = 0;
+  Selection selection = Selection::kIndependent;
 };
 
 struct ScoredView {
@@ -66,7 +79,16 @@ struct PlanResult {
   std::uint32_t feasible = 0;     // after the feasibility filter
   std::uint64_t voxel_visits = 0;
   PlanTimings timings;
+  // The views in an order to visit them that keeps the robot's motion cost low: indices into
+  // `views`, from the current state (or the first view) by nearest neighbour, then 2-opt (up to
+  // 200 views; nearest neighbour alone up to 1000; empty beyond).
+  std::vector<std::uint32_t> visiting_order;
+  double visiting_cost = 0;  // the robot's motion cost along that order
 };
+
+// The visiting order of `views` (see PlanResult) and its cost.
+std::vector<std::uint32_t> VisitingOrder(const Robot& robot, const std::optional<RobotState>& start,
+                                         const std::vector<ScoredView>& views, double* cost);
 
 class Planner {
  public:
