@@ -58,6 +58,10 @@ PlanRequest MakeRequest(const SimConfig& config, int view) {
   }
   query.metric = config.metric;
   query.metric_params = config.metric_params;
+  if (config.views_per_plan > 1) {
+    query.top_k = config.views_per_plan;
+    query.selection = Selection::kGreedySet;
+  }
   return query;
 }
 
@@ -161,6 +165,7 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
   // A free flyer is wherever it is asked to be.
   Reconstructor reconstructor(
       backend, [](const View&) { return Status::Ok(); }, sense);
+  reconstructor.set_views_per_plan(config.views_per_plan);
   StatusOr<ReconstructionResult> run = reconstructor.Run(
       initial, [&](std::uint32_t iteration) { return MakeRequest(config, int(iteration) + 1); },
       criteria, record_step);

@@ -43,6 +43,8 @@ struct SimConfig {
   std::string resume_session;
   double min_relative_information = 0.0;  // stop when the NBV's score falls below this share
   EngineKind engine = EngineKind::kFast;
+  // Views taken from each plan (a greedy set of this many, visited in its order) before the next.
+  int views_per_plan = 1;
   std::size_t coverage_samples = 20000;
   double coverage_tolerance = 0;  // 0: the resolution
 };

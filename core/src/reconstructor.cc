@@ -1,6 +1,8 @@
 #include "vantage/reconstructor.h"
 
+#include <algorithm>
 #include <chrono>
+#include <deque>
 
 namespace vantage {
 namespace {
@@ -24,6 +26,7 @@ StatusOr<ReconstructionResult> Reconstructor::Run(const View& initial_view,
   ReconstructionResult result;
   View view = initial_view;
   double expected_score = 0;
+  std::deque<ScoredView> planned_views;  // views of the last plan still to take
   for (std::uint32_t iteration = 0;; ++iteration) {
     VANTAGE_RETURN_IF_ERROR(PollStop(stop));
     VANTAGE_RETURN_IF_ERROR(position_(view));
@@ -50,6 +53,8 @@ StatusOr<ReconstructionResult> Reconstructor::Run(const View& initial_view,
       suggestion.reason = StopReason::kMaxScans;
       suggestion.detail = std::to_string(iteration + 1) + " views taken, the budget is " +
                           std::to_string(criteria.max_scans);
+    } else if (!planned_views.empty()) {
+      // The last plan's set is not all taken yet.
     } else {
       PlanRequest request = request_for(iteration);
       request.current_state = view.state;
@@ -63,6 +68,32 @@ StatusOr<ReconstructionResult> Reconstructor::Run(const View& initial_view,
       step.plan_ms = plan->plan.timings.total_ms;
       suggestion = plan->stop;
       planned = std::move(*plan);
+      // The plan's first views_per_plan views by its visiting order (its ranking without one).
+      const PlanResult& set = planned->plan;
+      const std::size_t take = std::min(set.views.size(), std::size_t(views_per_plan_));
+      std::vector<std::uint32_t> order = set.visiting_order;
+      if (order.size() != set.views.size()) {
+        order.resize(set.views.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::uint32_t(i);
+      }
+      if (take < set.views.size()) {
+        // Only the set's best `take` views are taken: visited in the order's sequence.
+        std::vector<std::uint32_t> kept;
+        for (std::uint32_t index : order) {
+          if (index < take) kept.push_back(index);
+        }
+        order = std::move(kept);
+      }
+      // A view where the sensor already is would add nothing: the set's others go first.
+      for (std::uint32_t index : order) {
+        const Pose& pose = set.views[index].view.sensor_pose;
+        const bool here = (pose.translation() - view.sensor_pose.translation()).norm() < 1e-6 &&
+                          pose.linear().col(2).dot(view.sensor_pose.linear().col(2)) > 1 - 1e-9;
+        if (!here || take == 1) planned_views.push_back(set.views[index]);
+      }
+      if (planned_views.empty() && !order.empty()) {
+        planned_views.push_back(set.views[order.front()]);
+      }
     }
     if (on_step) VANTAGE_RETURN_IF_ERROR(on_step(step));
     result.steps.push_back(std::move(step));
@@ -70,8 +101,12 @@ StatusOr<ReconstructionResult> Reconstructor::Run(const View& initial_view,
       result.stop = std::move(suggestion);
       return result;
     }
-    view = planned->plan.views.front().view;
-    expected_score = planned->plan.views.front().score;
+    if (planned_views.empty()) {
+      return Status::Internal("a plan that does not suggest stopping returned no view");
+    }
+    view = planned_views.front().view;
+    expected_score = planned_views.front().score;
+    planned_views.pop_front();
   }
 }
 

@@ -21,7 +21,8 @@ class ReconstructorTest : public ::testing::Test {
   }
 
   StatusOr<ReconstructionResult> Run(const StopCriteria& criteria,
-                                     Reconstructor::PositionFn position = {}) {
+                                     Reconstructor::PositionFn position = {},
+                                     int views_per_plan = 1) {
     session_.emplace(PlanningSession::Create(config_).value());
     LocalBackend backend(*session_, planner_);
     if (!position)
@@ -40,6 +41,7 @@ class ReconstructorTest : public ::testing::Test {
           scan.points = world.points;
           return scan;
         });
+    reconstructor.set_views_per_plan(views_per_plan);
     return reconstructor.Run(initial_, request_, criteria, [this](const ReconstructionStep& step) {
       steps_.push_back(step);
       models_.push_back(session_->model().Stats());
@@ -81,6 +83,32 @@ TEST_F(ReconstructorTest, StopsAtTheBudgetWithGrowingKnowledge) {
   EXPECT_GT(result.steps[0].plan_ms, 0);
   EXPECT_EQ(result.steps.back().plan_ms, 0);  // no plan after the last view
   EXPECT_EQ(models_.back().scans, 4u);
+}
+
+TEST_F(ReconstructorTest, TakesAWholeSetOfViewsBeforePlanningAgain) {
+  request_.top_k = 3;
+  request_.selection = Selection::kGreedySet;
+  StopCriteria criteria;
+  criteria.max_scans = 7;
+  const ReconstructionResult result = Run(criteria, {}, /*views_per_plan=*/3).value();
+  ASSERT_EQ(result.steps.size(), 7u);
+  // A plan after the first view, then one once its set is taken: at most 3 views a plan (fewer
+  // when a set holds the view the sensor is at, which is not taken again).
+  std::vector<std::size_t> planned_at;
+  for (std::size_t i = 0; i + 1 < result.steps.size(); ++i) {
+    if (result.steps[i].plan_ms > 0) planned_at.push_back(i);
+  }
+  ASSERT_GE(planned_at.size(), 2u);
+  EXPECT_LE(planned_at.size(), 4u);
+  EXPECT_EQ(planned_at[0], 0u);
+  for (std::size_t i = 1; i < planned_at.size(); ++i) {
+    EXPECT_LE(planned_at[i] - planned_at[i - 1], 3u);
+    EXPECT_GE(planned_at[i] - planned_at[i - 1], 2u);
+  }
+  for (std::size_t i = 1; i < visited_.size(); ++i) {
+    EXPECT_GT((visited_[i] - visited_[i - 1]).norm(), 0.1) << i;  // each view of a set is new
+  }
+  EXPECT_EQ(models_.back().scans, 7u);
 }
 
 TEST_F(ReconstructorTest, StopsWhenTheExpectedInformationIsTooLow) {

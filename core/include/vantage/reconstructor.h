@@ -42,6 +42,10 @@ class Reconstructor {
 
   Reconstructor(ReconstructionBackend& backend, PositionFn position, SenseFn sense)
       : backend_(backend), position_(std::move(position)), sense_(std::move(sense)) {}
+  // Views taken from each plan before the next (>= 1), in the plan's visiting order: with K > 1
+  // the request's top_k should be at least K (a greedy set, say). Steps that take a view planned
+  // earlier have no plan of their own (plan_ms 0).
+  void set_views_per_plan(int views) { views_per_plan_ = views < 1 ? 1 : views; }
 
   // Runs until the stop policy says so; criteria.max_scans (>= 1) is the budget of views, the
   // initial one included. Each plan's current_state is the view the sensor is at.
@@ -59,6 +63,7 @@ class Reconstructor {
   ReconstructionBackend& backend_;
   PositionFn position_;
   SenseFn sense_;
+  int views_per_plan_ = 1;
 };
 
 }  // namespace vantage
