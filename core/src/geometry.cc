@@ -36,6 +36,15 @@ Status ValidateFinite(const Vec3& v, const std::string& field) {
   return Status::Ok();
 }
 
+Status ValidateRigidPose(const Pose& pose, const std::string& field) {
+  if (!pose.matrix().allFinite()) return Status::InvalidArgument(field + " must be finite");
+  const Eigen::Matrix3d r = pose.linear();
+  if (!(r * r.transpose()).isIdentity(1e-6) || r.determinant() < 0) {
+    return Status::InvalidArgument(field + " must be a rigid transform");
+  }
+  return Status::Ok();
+}
+
 Status ValidateBox(const Box& box, const std::string& field) {
   VANTAGE_RETURN_IF_ERROR(ValidateFinite(box.min, field + ".min"));
   VANTAGE_RETURN_IF_ERROR(ValidateFinite(box.max, field + ".max"));

@@ -15,13 +15,7 @@ Pose FreeFlyerConfig::DefaultSensorMount() {
 
 Status ValidateFreeFlyerConfig(const FreeFlyerConfig& config) {
   VANTAGE_RETURN_IF_ERROR(ValidateBox(config.position_limits, "robot.position_limits"));
-  if (!config.sensor_mount.matrix().allFinite()) {
-    return Status::InvalidArgument("robot.sensor_mount must be finite");
-  }
-  const Eigen::Matrix3d r = config.sensor_mount.linear();
-  if (!(r * r.transpose()).isIdentity(1e-6) || r.determinant() < 0) {
-    return Status::InvalidArgument("robot.sensor_mount must be a rigid transform");
-  }
+  VANTAGE_RETURN_IF_ERROR(ValidateRigidPose(config.sensor_mount, "robot.sensor_mount"));
   if (!(config.rotation_weight >= 0) || !std::isfinite(config.rotation_weight)) {
     return Status::InvalidArgument("robot.rotation_weight must be >= 0 and finite");
   }

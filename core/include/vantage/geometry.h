@@ -29,6 +29,8 @@ struct Box {
 Status ValidateBox(const Box& box, const std::string& field);
 // OK when every component is finite.
 Status ValidateFinite(const Vec3& v, const std::string& field);
+// invalid_argument naming `field` unless `pose` is finite and rigid (a rotation, no reflection).
+Status ValidateRigidPose(const Pose& pose, const std::string& field);
 
 Pose MakePose(const Vec3& position, const Eigen::Quaterniond& orientation);
 

@@ -135,8 +135,8 @@ StatusOr<Chain> Chain::Make(const ArmConfig& config, const std::string& field) {
     return Status::InvalidArgument(field +
                                    ": give either urdf (with base_link and tip_link) or dh");
   }
-  VANTAGE_RETURN_IF_ERROR(CheckRigidPose(config.base_pose, field + ".base_pose"));
-  VANTAGE_RETURN_IF_ERROR(CheckRigidPose(config.sensor_mount, field + ".sensor_mount"));
+  VANTAGE_RETURN_IF_ERROR(ValidateRigidPose(config.base_pose, field + ".base_pose"));
+  VANTAGE_RETURN_IF_ERROR(ValidateRigidPose(config.sensor_mount, field + ".sensor_mount"));
   auto kdl = std::make_unique<Kdl>();
   std::vector<StateVariable> variables;
   std::vector<bool> revolute;
@@ -229,15 +229,6 @@ std::optional<std::vector<double>> Chain::Inverse(const Pose& target,
     if (ViewWithin(Forward(q), target, tolerance)) return q;
   }
   return std::nullopt;
-}
-
-Status CheckRigidPose(const Pose& pose, const std::string& field) {
-  if (!pose.matrix().allFinite()) return Status::InvalidArgument(field + " must be finite");
-  const Eigen::Matrix3d r = pose.linear();
-  if (!(r * r.transpose()).isIdentity(1e-6) || r.determinant() < 0) {
-    return Status::InvalidArgument(field + " must be a rigid transform");
-  }
-  return Status::Ok();
 }
 
 Status CheckTolerance(const ViewTolerance& tolerance, const std::string& field) {

@@ -45,9 +45,6 @@ class Chain {
   std::vector<bool> revolute_;  // per joint: an angle (a turn away is the same pose) or a length
 };
 
-// invalid_argument naming `field` unless `pose` is finite and rigid.
-Status CheckRigidPose(const Pose& pose, const std::string& field);
-
 // invalid_argument naming `field` unless both tolerances are positive and finite.
 Status CheckTolerance(const ViewTolerance& tolerance, const std::string& field);
 

@@ -20,7 +20,7 @@ Status BaseKinematics::Validate(const MobileBaseConfig& config, const std::strin
   }
   if (!(config.yaw_weight >= 0)) return Status::InvalidArgument(field + ".yaw_weight must be >= 0");
   VANTAGE_RETURN_IF_ERROR(CheckTolerance(config.tolerance, field + ".tolerance"));
-  return CheckRigidPose(config.sensor_mount, field + ".sensor_mount");
+  return ValidateRigidPose(config.sensor_mount, field + ".sensor_mount");
 }
 
 std::vector<StateVariable> BaseKinematics::variables() const {

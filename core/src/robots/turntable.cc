@@ -90,8 +90,8 @@ class Turntable final : public Robot {
 }  // namespace
 
 StatusOr<std::unique_ptr<Robot>> MakeTurntable(const TurntableConfig& config) {
-  VANTAGE_RETURN_IF_ERROR(robots::CheckRigidPose(config.table_pose, "turntable.table_pose"));
-  VANTAGE_RETURN_IF_ERROR(robots::CheckRigidPose(config.sensor_pose, "turntable.sensor_pose"));
+  VANTAGE_RETURN_IF_ERROR(ValidateRigidPose(config.table_pose, "turntable.table_pose"));
+  VANTAGE_RETURN_IF_ERROR(ValidateRigidPose(config.sensor_pose, "turntable.sensor_pose"));
   if (!config.continuous && !(config.min_angle <= config.max_angle)) {
     return Status::InvalidArgument("turntable.min_angle must be <= max_angle");
   }
