@@ -317,16 +317,23 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   phase = Clock::now();
   const SynthesisContext synthesis_context{model, grid, sensor, robot,
                                            model.config().workspace.Center()};
-  StatusOr<std::vector<Pose>> poses = synthesis.Generate(synthesis_context, stop);
-  if (!poses.ok()) return poses.status();
-  result.candidates = static_cast<std::uint32_t>(poses->size());
+  StatusOr<std::vector<View>> candidates = synthesis.GenerateViews(synthesis_context, stop);
+  if (!candidates.ok()) return candidates.status();
+  result.candidates = static_cast<std::uint32_t>(candidates->size());
   std::vector<ScoredView> scored;
-  for (std::size_t i = 0; i < poses->size(); ++i) {
+  for (std::size_t i = 0; i < candidates->size(); ++i) {
     if (i % 256 == 255) VANTAGE_RETURN_IF_ERROR(PollStop(stop));
-    std::optional<RobotState> state = robot.StateForSensorPose((*poses)[i]);
-    if (!state) continue;
+    View& view = (*candidates)[i];
     ScoredView candidate;
-    candidate.view = View{robot.ReachedSensorPose(*state, (*poses)[i]), std::move(*state)};
+    if (!view.state.empty()) {
+      // A sampled state: its pose is the robot's own, nothing to solve.
+      VANTAGE_RETURN_IF_ERROR(robot.ValidateState(view.state, "synthesis state"));
+      candidate.view = std::move(view);
+    } else {
+      std::optional<RobotState> state = robot.StateForSensorPose(view.sensor_pose);
+      if (!state) continue;
+      candidate.view = View{robot.ReachedSensorPose(*state, view.sensor_pose), std::move(*state)};
+    }
     candidate.candidate_index = static_cast<std::uint32_t>(i);
     if (IsFeasibleView(model, robot, candidate.view)) scored.push_back(std::move(candidate));
   }

@@ -8,6 +8,7 @@
 #include "scenes.h"
 #include "vantage/planner.h"
 #include "vantage/registry.h"
+#include "vantage/robots.h"
 
 namespace vantage {
 namespace {
@@ -42,6 +43,22 @@ std::vector<Scene> Scenes() {
   return scenes;
 }
 
+// The robots every synthesis method is run with: most place views anywhere (the free flyer), some
+// sample a robot's states (a turntable with a rail, 1 m from the centre).
+std::vector<std::shared_ptr<const Robot>> Robots() {
+  RobotConfig turntable;
+  turntable.kind = RobotKind::kTurntable;
+  turntable.turntable.sensor_pose = LookAt(Vec3(1, 0, 0.2), Vec3::Zero());
+  turntable.turntable.rail_min = -0.3, turntable.turntable.rail_max = 0.3;
+  return {std::make_shared<FreeFlyer>(), MakeRobot(turntable).value()};
+}
+
+// Every method plans with at least one of Robots(); the others it may refuse with a clear
+// invalid_argument, never anything else.
+bool Refuses(const Status& status) {
+  return status.code() == StatusCode::kInvalidArgument && !status.message().empty();
+}
+
 std::vector<Pose> Views() {
   return {LookAt(Vec3(1, 0, 0), Vec3::Zero()), LookAt(Vec3(-0.7, 0.7, 0.2), Vec3::Zero()),
           LookAt(Vec3(0, 0, 1.2), Vec3(0.05, 0, 0)), LookAt(Vec3(0.4, 0.4, 0.4), Vec3::Zero())};
@@ -72,7 +89,6 @@ TEST_P(EveryMetric, ScoresZeroWhenTheViewSeesNothing) {
 
 TEST_P(EveryMetric, PlansWithEverySynthesisMethod) {
   const Sensor sensor(SensorConfig{16, 12, 58, 45, 0.1, 3.0});
-  const FreeFlyer robot;
   ThreadPool pool(2);
   const Planner planner(pool);
   const std::vector<Scene> scenes = Scenes();
@@ -84,10 +100,21 @@ TEST_P(EveryMetric, PlansWithEverySynthesisMethod) {
     for (const ParamSpec& spec : synthesis.params) {
       if (spec.name == "count") request.synthesis_params["count"] = "12";
     }
-    const StatusOr<PlanResult> result = planner.Plan(scenes[0].model, sensor, robot, request);
-    ASSERT_TRUE(result.ok()) << synthesis.name << ": " << result.status().ToString();
-    EXPECT_FALSE(result->views.empty()) << synthesis.name;
-    for (const ScoredView& view : result->views) EXPECT_TRUE(std::isfinite(view.utility));
+    int planned = 0;
+    for (const auto& robot : Robots()) {
+      const StatusOr<PlanResult> result = planner.Plan(scenes[0].model, sensor, *robot, request);
+      if (!result.ok()) {
+        EXPECT_TRUE(Refuses(result.status()))
+            << synthesis.name << " with " << robot->name() << ": " << result.status().ToString();
+        continue;
+      }
+      if (!result->views.empty()) ++planned;
+      for (const ScoredView& view : result->views) {
+        EXPECT_TRUE(std::isfinite(view.utility));
+        EXPECT_TRUE(robot->IsFeasible(view.view.state)) << synthesis.name;
+      }
+    }
+    EXPECT_GE(planned, 1) << synthesis.name << " planned no view with any robot";
   }
 }
 
@@ -101,24 +128,38 @@ class EverySynthesisMethod : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EverySynthesisMethod, GivesDeterministicRigidPoses) {
   const Sensor sensor(SensorConfig{});
-  const FreeFlyer robot;
-  for (const Scene& scene : Scenes()) {
-    const WorkspaceGrid grid(scene.model);
-    const SynthesisContext context{scene.model, grid, sensor, robot, Vec3::Zero()};
-    const auto method = MakeSynthesisMethod(GetParam(), {}).value();
-    const std::vector<Pose> a = method->Generate(context, {}).value();
-    const std::vector<Pose> b = method->Generate(context, {}).value();
-    ASSERT_EQ(a.size(), b.size());
-    if (scene.name == "sphere") {
-      EXPECT_FALSE(a.empty());
-    }
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      EXPECT_TRUE(a[i].matrix().allFinite());
-      EXPECT_TRUE(a[i].linear().isUnitary(1e-9));
-      EXPECT_NEAR(a[i].linear().determinant(), 1.0, 1e-9);
-      EXPECT_TRUE(a[i].isApprox(b[i], 0.0));
+  int views_of_the_sphere = 0;
+  for (const auto& robot : Robots()) {
+    for (const Scene& scene : Scenes()) {
+      const WorkspaceGrid grid(scene.model);
+      const SynthesisContext context{scene.model, grid, sensor, *robot, Vec3::Zero()};
+      const auto method = MakeSynthesisMethod(GetParam(), {}).value();
+      const StatusOr<std::vector<View>> a = method->GenerateViews(context, {});
+      if (!a.ok()) {
+        EXPECT_TRUE(Refuses(a.status())) << robot->name() << ": " << a.status().ToString();
+        continue;
+      }
+      const std::vector<View> b = method->GenerateViews(context, {}).value();
+      const std::vector<Pose> poses = method->Generate(context, {}).value();
+      ASSERT_EQ(a->size(), b.size());
+      ASSERT_EQ(a->size(), poses.size());
+      if (scene.name == "sphere") views_of_the_sphere += int(a->size());
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        const Pose& pose = (*a)[i].sensor_pose;
+        EXPECT_TRUE(pose.matrix().allFinite());
+        EXPECT_TRUE(pose.linear().isUnitary(1e-9));
+        EXPECT_NEAR(pose.linear().determinant(), 1.0, 1e-9);
+        EXPECT_TRUE(pose.isApprox(b[i].sensor_pose, 0.0));
+        EXPECT_TRUE(pose.isApprox(poses[i], 0.0));
+        EXPECT_EQ((*a)[i].state, b[i].state);
+        // A state given with a view is the robot's state for that pose.
+        if (!(*a)[i].state.empty()) {
+          EXPECT_TRUE(robot->SensorPose((*a)[i].state).isApprox(pose, 1e-12));
+        }
+      }
     }
   }
+  EXPECT_GT(views_of_the_sphere, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Registry, EverySynthesisMethod, [] {

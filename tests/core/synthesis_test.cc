@@ -3,7 +3,10 @@
 #include <cmath>
 
 #include "scenes.h"
+#include "ur5.h"
+#include "vantage/planner.h"
 #include "vantage/registry.h"
+#include "vantage/robots.h"
 
 namespace vantage {
 namespace {
@@ -139,6 +142,144 @@ TEST(FrontierNormals, ClusteringMergesNeighbouringFrontierVoxels) {
   EXPECT_EQ(count({{"cluster_size", "0"}, {"max_candidates", "100000"}}), frontier);
   EXPECT_LT(count({{"cluster_size", "0.2"}}), frontier / 2);
   EXPECT_EQ(count({{"cluster_size", "0"}, {"max_candidates", "5"}}), 5u);
+}
+
+
+// state_space: a turntable 1 m from the centre, a UR5 on a base 0.5 m from it.
+class StateSpaceTest : public ::testing::Test {
+ protected:
+  StateSpaceTest()
+      : model_(MakeModel(0.05, Box{Vec3(-0.3, -0.3, -0.3), Vec3(0.3, 0.3, 0.3)})),
+        grid_(model_),
+        sensor_(SensorConfig{16, 12, 58, 45, 0.1, 3.0}) {}
+
+  StatusOr<std::vector<View>> Generate(const Robot& robot, const ParamMap& params) {
+    const SynthesisContext context{model_, grid_, sensor_, robot, Vec3::Zero()};
+    StatusOr<std::unique_ptr<SynthesisMethod>> method = MakeSynthesisMethod("state_space", params);
+    if (!method.ok()) return method.status();
+    return (*method)->GenerateViews(context, {});
+  }
+
+  static std::shared_ptr<const Robot> Turntable(double rail_min, double rail_max) {
+    RobotConfig config;
+    config.kind = RobotKind::kTurntable;
+    config.turntable.sensor_pose = LookAt(Vec3(1, 0, 0), Vec3::Zero());
+    config.turntable.rail_min = rail_min, config.turntable.rail_max = rail_max;
+    return MakeRobot(config).value();
+  }
+
+  static std::shared_ptr<const Robot> Ur5InFrontOfTheObject() {
+    RobotConfig config;
+    config.kind = RobotKind::kArm;
+    config.arm = test::Ur5Dh(M_PI);
+    config.arm.base_pose.translation() = Vec3(-0.5, 0, -0.3);
+    return MakeRobot(config).value();
+  }
+
+  static double OffAxisDeg(const Pose& pose) {
+    const Vec3 to_centre = (Vec3::Zero() - pose.translation()).normalized();
+    return std::acos(std::clamp(pose.linear().col(2).dot(to_centre), -1.0, 1.0)) * 180 / M_PI;
+  }
+
+  PartialModel model_;
+  WorkspaceGrid grid_;
+  Sensor sensor_;
+};
+
+TEST_F(StateSpaceTest, ALatticeOfTableAnglesCirclesTheObject) {
+  const auto table = Turntable(0, 0);
+  const std::vector<View> views =
+      Generate(*table, {{"sampling", "lattice"}, {"count", "8"}}).value();
+  ASSERT_EQ(views.size(), 8u);
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    // A turn has no end: 8 angles 45 degrees apart from -180, the last short of +180.
+    ASSERT_EQ(views[i].state.size(), 1u);
+    EXPECT_NEAR(views[i].state[0], -M_PI + double(i) * M_PI / 4, 1e-12);
+    // The sensor turns the other way round the object, 1 m out, looking at it.
+    const double angle = -views[i].state[0];
+    EXPECT_TRUE(
+        views[i].sensor_pose.translation().isApprox(Vec3(std::cos(angle), std::sin(angle), 0),
+                                                    1e-12));
+    EXPECT_NEAR(OffAxisDeg(views[i].sensor_pose), 0.0, 1e-6);
+  }
+}
+
+TEST_F(StateSpaceTest, ALatticeWithARailTakesBothEndsOfTheRail) {
+  const auto table = Turntable(-0.2, 0.4);
+  // 16 = 4 x 4: 4 angles, and 4 rail heights from the bottom to the top; the rail lifts the
+  // sensor off the centre line, so any angle to the centre is allowed here.
+  const std::vector<View> views =
+      Generate(*table, {{"sampling", "lattice"}, {"count", "17"}, {"max_off_axis_deg", "180"}})
+          .value();
+  ASSERT_EQ(views.size(), 16u);
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    EXPECT_NEAR(views[i].state[0], -M_PI + double(i % 4) * M_PI / 2, 1e-12);
+    EXPECT_NEAR(views[i].state[1], -0.2 + double(i / 4) * 0.2, 1e-12);
+    EXPECT_NEAR(views[i].sensor_pose.translation().z(), views[i].state[1], 1e-12);
+  }
+  // Within 10 degrees of the axis only the heights within atan(0.176) of the centre stay: 0.
+  const std::vector<View> near_axis =
+      Generate(*table, {{"sampling", "lattice"}, {"count", "16"}, {"max_off_axis_deg", "10"}})
+          .value();
+  ASSERT_EQ(near_axis.size(), 4u);
+  for (const View& view : near_axis) EXPECT_NEAR(view.state[1], 0.0, 1e-12);
+}
+
+TEST_F(StateSpaceTest, RandomArmStatesLookAtTheObjectAndRepeat) {
+  const auto arm = Ur5InFrontOfTheObject();
+  const ParamMap params = {{"count", "40"}, {"seed", "7"}, {"max_off_axis_deg", "20"},
+                           {"min_distance", "0.2"}, {"max_distance", "0.9"}};
+  const std::vector<View> views = Generate(*arm, params).value();
+  ASSERT_EQ(views.size(), 40u);
+  for (const View& view : views) {
+    ASSERT_EQ(view.state.size(), 6u);
+    EXPECT_TRUE(arm->IsFeasible(view.state));
+    EXPECT_TRUE(arm->SensorPose(view.state).isApprox(view.sensor_pose, 1e-12));
+    EXPECT_LE(OffAxisDeg(view.sensor_pose), 20.0 + 1e-9);
+    const double distance = view.sensor_pose.translation().norm();
+    EXPECT_GE(distance, 0.2);
+    EXPECT_LE(distance, 0.9);
+  }
+  const std::vector<View> again = Generate(*arm, params).value();
+  ASSERT_EQ(again.size(), views.size());
+  for (std::size_t i = 0; i < views.size(); ++i) EXPECT_EQ(again[i].state, views[i].state);
+  ParamMap other = params;
+  other["seed"] = "8";
+  EXPECT_NE(Generate(*arm, other)->front().state, views.front().state);
+  // A cone no state meets gives no view once the draws run out, not a loop without end.
+  EXPECT_TRUE(Generate(*arm, {{"max_off_axis_deg", "0"}, {"draws_per_view", "3"}})->empty());
+}
+
+TEST_F(StateSpaceTest, ARobotWithoutAStateSpaceIsRefusedByName) {
+  const FreeFlyer flyer;
+  const Status status = Generate(flyer, {}).status();
+  EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(status.message().find("free_flyer"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("view_sphere"), std::string::npos) << status.message();
+}
+
+TEST_F(StateSpaceTest, ThePlannerScoresTheSampledStatesAsTheyAre) {
+  // The sphere scanned once from the arm's side; the plan's views keep their sampled joints.
+  const test::WorldScan scan =
+      test::ScanSphere(sensor_, LookAt(Vec3(-0.6, 0, 0.1), Vec3::Zero()), Vec3::Zero(), 0.15);
+  ASSERT_TRUE(model_.Integrate(scan.points, scan.origin, 3.0).ok());
+  const auto arm = Ur5InFrontOfTheObject();
+  ThreadPool pool(2);
+  const Planner planner(pool);
+  PlanRequest request;
+  request.synthesis = "state_space";
+  request.synthesis_params = {{"count", "24"}, {"min_distance", "0.3"}};
+  request.metric = "fig";
+  request.top_k = 24;
+  const PlanResult result = planner.Plan(model_, sensor_, *arm, request).value();
+  EXPECT_EQ(result.candidates, 24u);
+  ASSERT_FALSE(result.views.empty());
+  const std::vector<View> sampled = Generate(*arm, request.synthesis_params).value();
+  for (const ScoredView& view : result.views) {
+    const View& candidate = sampled[view.candidate_index];
+    EXPECT_EQ(view.view.state, candidate.state);
+    EXPECT_TRUE(view.view.sensor_pose.isApprox(candidate.sensor_pose, 0.0));
+  }
 }
 
 }  // namespace

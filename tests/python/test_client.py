@@ -43,7 +43,7 @@ class ServerTest(unittest.TestCase):
         # The first scan came from +x; the best view looks at the other side.
         best_x = float(views[0].split("at (")[1].split(",")[0])
         self.assertLess(best_x, 0)
-        self.assertIn("server offers 3 synthesis methods and 10 metrics", lines[0])
+        self.assertIn("server offers 4 synthesis methods and 10 metrics", lines[0])
 
     def test_health_is_serving(self):
         # grpc.health.v1.Health/Check with an empty request; SERVING is field 1 = 1.

@@ -6,6 +6,7 @@
 #include "vantage/partial_model.h"
 #include "vantage/robot.h"
 #include "vantage/sensor.h"
+#include "vantage/view.h"
 #include "vantage/workspace_grid.h"
 
 namespace vantage {
@@ -24,6 +25,20 @@ class SynthesisMethod {
   // Candidate sensor poses, in a deterministic order.
   virtual StatusOr<std::vector<Pose>> Generate(const SynthesisContext& context,
                                                const StopCheck& stop) const = 0;
+  // The same candidates as views. A view whose state is empty is solved by the robot (inverse
+  // kinematics); a method that samples robot states gives them, so none is solved again.
+  virtual StatusOr<std::vector<View>> GenerateViews(const SynthesisContext& context,
+                                                    const StopCheck& stop) const;
 };
+
+inline StatusOr<std::vector<View>> SynthesisMethod::GenerateViews(const SynthesisContext& context,
+                                                                  const StopCheck& stop) const {
+  StatusOr<std::vector<Pose>> poses = Generate(context, stop);
+  if (!poses.ok()) return poses.status();
+  std::vector<View> views;
+  views.reserve(poses->size());
+  for (const Pose& pose : *poses) views.push_back(View{pose, {}});
+  return views;
+}
 
 }  // namespace vantage
