@@ -17,13 +17,13 @@
 namespace vantage {
 namespace {
 
-using ::testing::HasSubstr;
 using test::kA;
 using test::kAlpha;
 using test::kD;
 using test::Ur5Dh;
 using test::Ur5FromUrdf;
 using test::Ur5Urdf;
+using ::testing::HasSubstr;
 
 // The DH product by hand.
 Pose DhProduct(const std::vector<double>& q) {

@@ -144,7 +144,6 @@ TEST(FrontierNormals, ClusteringMergesNeighbouringFrontierVoxels) {
   EXPECT_EQ(count({{"cluster_size", "0"}, {"max_candidates", "5"}}), 5u);
 }
 
-
 // state_space: a turntable 1 m from the centre, a UR5 on a base 0.5 m from it.
 class StateSpaceTest : public ::testing::Test {
  protected:
@@ -197,9 +196,8 @@ TEST_F(StateSpaceTest, ALatticeOfTableAnglesCirclesTheObject) {
     EXPECT_NEAR(views[i].state[0], -M_PI + double(i) * M_PI / 4, 1e-12);
     // The sensor turns the other way round the object, 1 m out, looking at it.
     const double angle = -views[i].state[0];
-    EXPECT_TRUE(
-        views[i].sensor_pose.translation().isApprox(Vec3(std::cos(angle), std::sin(angle), 0),
-                                                    1e-12));
+    EXPECT_TRUE(views[i].sensor_pose.translation().isApprox(
+        Vec3(std::cos(angle), std::sin(angle), 0), 1e-12));
     EXPECT_NEAR(OffAxisDeg(views[i].sensor_pose), 0.0, 1e-6);
   }
 }
@@ -227,8 +225,11 @@ TEST_F(StateSpaceTest, ALatticeWithARailTakesBothEndsOfTheRail) {
 
 TEST_F(StateSpaceTest, RandomArmStatesLookAtTheObjectAndRepeat) {
   const auto arm = Ur5InFrontOfTheObject();
-  const ParamMap params = {{"count", "40"}, {"seed", "7"}, {"max_off_axis_deg", "20"},
-                           {"min_distance", "0.2"}, {"max_distance", "0.9"}};
+  const ParamMap params = {{"count", "40"},
+                           {"seed", "7"},
+                           {"max_off_axis_deg", "20"},
+                           {"min_distance", "0.2"},
+                           {"max_distance", "0.9"}};
   const std::vector<View> views = Generate(*arm, params).value();
   ASSERT_EQ(views.size(), 40u);
   for (const View& view : views) {

@@ -182,6 +182,66 @@ TEST_F(RobotsServiceTest, ATurntableScoresTheViewsOfItsAngles) {
   EXPECT_TRUE(session.config().robot().turntable().continuous());
 }
 
+TEST_F(RobotsServiceTest, ATurntableOnARailPlansItsStatesWithinTheSensorLimits) {
+  v1::SessionConfig config = SmallConfig();
+  v1::TurntableRobot* table = config.mutable_robot()->mutable_turntable();
+  ToProto(LookAt(Vec3(0.8, 0, 0), Vec3::Zero()), table->mutable_sensor_pose());
+  table->set_rail_min(-0.4);
+  table->set_rail_max(0.4);
+  // The sensor may not go below 0.05 m under the centre (a table top, say).
+  v1::Box* limits = config.mutable_robot()->mutable_sensor_limits();
+  ToProto(Box{Vec3(-2, -2, -0.05), Vec3(2, 2, 2)}, limits);
+  std::string id;
+  ASSERT_TRUE(Create(config, &id).ok());
+  ASSERT_TRUE(Integrate(SphereScan(id, Vec3(0.8, 0, 0))).ok());
+  v1::PlanViewsRequest plan;
+  plan.set_session_id(id);
+  plan.mutable_synthesis()->set_name("state_space");
+  auto& params = *plan.mutable_synthesis()->mutable_params();
+  params["sampling"] = "lattice";
+  params["count"] = "25";  // 5 angles x 5 rail heights: -0.4, -0.2, 0, 0.2, 0.4
+  params["max_off_axis_deg"] = "180";
+  plan.set_top_k(25);
+  v1::PlanViewsResponse planned;
+  ASSERT_TRUE(Plan(plan, &planned).ok());
+  // The lattice keeps the states the robot may take: the two lower heights are under the limit.
+  EXPECT_EQ(planned.candidates(), 15u);
+  EXPECT_EQ(planned.feasible(), 15u);
+  for (const v1::ScoredView& view : planned.views()) {
+    ASSERT_EQ(view.robot_state_size(), 2);
+    EXPECT_GE(view.robot_state(1), -1e-12);
+    EXPECT_GE(view.sensor_pose().position().z(), -0.05);
+  }
+  // A state below the limit is scored but said infeasible.
+  v1::EvaluateViewsRequest evaluate;
+  evaluate.set_session_id(id);
+  v1::RobotState* low = evaluate.add_robot_states();
+  low->add_values(0.0);
+  low->add_values(-0.3);
+  v1::EvaluateViewsResponse evaluated;
+  ASSERT_TRUE(Evaluate(evaluate, &evaluated).ok());
+  EXPECT_FALSE(evaluated.views(0).feasible());
+  // The limits are part of the session's configuration.
+  grpc::ClientContext context;
+  v1::GetSessionRequest get;
+  get.set_session_id(id);
+  v1::Session session;
+  ASSERT_TRUE(stub_->GetSession(&context, get, &session).ok());
+  EXPECT_DOUBLE_EQ(session.config().robot().sensor_limits().min().z(), -0.05);
+
+  // Refused: limits whose min is above their max, and limits on a free flyer.
+  limits->mutable_min()->set_z(3);
+  ExpectInvalid(Create(config, &id), "robot.sensor_limits");
+  config = SmallConfig();
+  ToProto(Box{Vec3(-1, -1, -1), Vec3(1, 1, 1)}, config.mutable_robot()->mutable_sensor_limits());
+  ExpectInvalid(Create(config, &id), "a free flyer's position is bounded by robot.position_limits");
+  // state_space asks for a robot with states to sample.
+  ASSERT_TRUE(Create(SmallConfig(), &id).ok());
+  ASSERT_TRUE(Integrate(SphereScan(id, Vec3(0.8, 0, 0))).ok());
+  plan.set_session_id(id);
+  ExpectInvalid(Plan(plan, &planned), "robot 'free_flyer' has no bounded state space");
+}
+
 TEST_F(RobotsServiceTest, ListMethodsListsTheRobotKinds) {
   grpc::ClientContext context;
   v1::ListMethodsResponse methods;

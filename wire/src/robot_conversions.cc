@@ -95,6 +95,16 @@ Status FromProto(const v1::RobotConfig& proto, RobotConfig* config) {
         FromProto(proto.sensor_mount(), "robot.sensor_mount", &config->sensor_mount));
   }
   if (proto.has_rotation_weight()) config->rotation_weight = proto.rotation_weight();
+  if (proto.has_sensor_limits()) {
+    if (proto.kind_case() == v1::RobotConfig::KIND_NOT_SET) {
+      return Status::InvalidArgument(
+          "robot.sensor_limits is for an arm, turntable, mobile_base or composed robot; a free "
+          "flyer's position is bounded by robot.position_limits");
+    }
+    Box limits;
+    VANTAGE_RETURN_IF_ERROR(FromProto(proto.sensor_limits(), "robot.sensor_limits", &limits));
+    config->sensor_limits = limits;
+  }
   switch (proto.kind_case()) {
     case v1::RobotConfig::KIND_NOT_SET:
       config->kind = RobotKind::kFreeFlyer;
@@ -144,6 +154,7 @@ void ToProto(const RobotConfig& config, v1::RobotConfig* proto) {
   ToProto(config.position_limits, proto->mutable_position_limits());
   ToProto(config.sensor_mount, proto->mutable_sensor_mount());
   proto->set_rotation_weight(config.rotation_weight);
+  if (config.sensor_limits) ToProto(*config.sensor_limits, proto->mutable_sensor_limits());
   switch (config.kind) {
     case RobotKind::kFreeFlyer:
       break;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,10 @@ struct RobotConfig : FreeFlyerConfig {
   TurntableConfig turntable;
   MobileBaseConfig mobile_base;
   ComposedConfig composed;
+  // Where the sensor may be, in the world (above a table top, inside a cell's fence): a state
+  // that puts it outside is infeasible. None: wherever the robot reaches. Any kind but the free
+  // flyer, whose position_limits already bound it.
+  std::optional<Box> sensor_limits;
 };
 
 // The configured robot; invalid_argument naming the field under "robot." otherwise.

@@ -19,12 +19,55 @@ const char* RobotKindName(RobotKind kind) {
   return "invalid";
 }
 
+namespace {
+
+// A robot whose sensor must stay inside a box: the same robot, with the views outside infeasible.
+class SensorBounded final : public Robot {
+ public:
+  SensorBounded(std::unique_ptr<Robot> robot, const Box& limits)
+      : robot_(std::move(robot)), limits_(limits) {}
+
+  std::string name() const override { return robot_->name(); }
+  std::vector<StateVariable> StateSpace() const override { return robot_->StateSpace(); }
+  Pose SensorPose(const RobotState& state) const override { return robot_->SensorPose(state); }
+  std::optional<RobotState> StateForSensorPose(const Pose& sensor_pose) const override {
+    if (!limits_.Contains(sensor_pose.translation())) return std::nullopt;
+    std::optional<RobotState> state = robot_->StateForSensorPose(sensor_pose);
+    // The reached pose may lie a tolerance away from the requested one: check it too.
+    if (state && !IsFeasible(*state)) return std::nullopt;
+    return state;
+  }
+  Pose ReachedSensorPose(const RobotState& state, const Pose& requested) const override {
+    return robot_->ReachedSensorPose(state, requested);
+  }
+  Status ValidateState(const RobotState& state, const std::string& field) const override {
+    return robot_->ValidateState(state, field);
+  }
+  bool IsFeasible(const RobotState& state) const override {
+    return robot_->IsFeasible(state) && limits_.Contains(robot_->SensorPose(state).translation());
+  }
+  double MotionCost(const RobotState& from, const RobotState& to) const override {
+    return robot_->MotionCost(from, to);
+  }
+
+ private:
+  std::unique_ptr<Robot> robot_;
+  Box limits_;
+};
+
+}  // namespace
+
 StatusOr<std::shared_ptr<const Robot>> MakeRobot(const RobotConfig& config) {
   StatusOr<std::unique_ptr<Robot>> robot = Status::Internal("no robot kind");
   switch (config.kind) {
     case RobotKind::kFreeFlyer: {
       // Its messages already say "robot.".
       VANTAGE_RETURN_IF_ERROR(ValidateFreeFlyerConfig(config));
+      if (config.sensor_limits) {
+        return Status::InvalidArgument(
+            "robot.sensor_limits is for an arm, turntable, mobile_base or composed robot; a free "
+            "flyer's position is bounded by robot.position_limits");
+      }
       return std::shared_ptr<const Robot>(
           std::make_shared<FreeFlyer>(static_cast<const FreeFlyerConfig&>(config)));
     }
@@ -45,6 +88,11 @@ StatusOr<std::shared_ptr<const Robot>> MakeRobot(const RobotConfig& config) {
     const Status& status = robot.status();
     if (status.code() != StatusCode::kInvalidArgument) return status;
     return Status::InvalidArgument("robot." + status.message());
+  }
+  if (config.sensor_limits) {
+    VANTAGE_RETURN_IF_ERROR(ValidateBox(*config.sensor_limits, "robot.sensor_limits"));
+    return std::shared_ptr<const Robot>(
+        std::make_shared<SensorBounded>(std::move(*robot), *config.sensor_limits));
   }
   return std::shared_ptr<const Robot>(std::move(*robot));
 }

@@ -38,8 +38,7 @@ class StateSpaceImpl final : public SynthesisMethod {
     const std::vector<StateVariable> space = context.robot.StateSpace();
     if (space.empty()) {
       return Status::InvalidArgument(
-          "synthesis 'state_space' samples the robot's states, and robot '" +
-          context.robot.name() +
+          "synthesis 'state_space' samples the robot's states, and robot '" + context.robot.name() +
           "' has no bounded state space (any pose is a state): use view_sphere, random or "
           "frontier_normals");
     }
@@ -125,23 +124,24 @@ class StateSpaceImpl final : public SynthesisMethod {
 }  // namespace
 
 SynthesisInfo StateSpaceSynthesis() {
-  return {"state_space",
-          "robot states sampled within the robot's limits (seeded, or a lattice), mapped to views "
-          "by forward kinematics; those looking at the object are kept (arm, turntable, base)",
-          {ParamSpec::Int("count", 64, 1, 100000, "number of views (lattice: at most)"),
-           ParamSpec::Int("seed", 1, 0, 2147483647, "random seed"),
-           ParamSpec::Choice("sampling", "random", {"random", "lattice"},
-                             "uniform draws, or n evenly spaced values per variable (n^d <= count)"),
-           ParamSpec::Double("max_off_axis_deg", 30.0, 0.0, 180.0,
-                             "largest angle between the optical axis and the object centre (deg)"),
-           ParamSpec::Double("min_distance", 0.0, 0.0, 100.0,
-                             "nearest the sensor may be to the object centre (m)"),
-           ParamSpec::Double("max_distance", 0.0, 0.0, 100.0,
-                             "farthest the sensor may be from the object centre (m); 0: the "
-                             "sensor's max depth"),
-           ParamSpec::Int("draws_per_view", 200, 1, 100000,
-                          "random: states drawn at most per view asked for, then fewer views")},
-          [](const ParamValues& values) { return std::make_unique<StateSpaceImpl>(values); }};
+  return {
+      "state_space",
+      "robot states sampled within the robot's limits (seeded, or a lattice), mapped to views "
+      "by forward kinematics; those looking at the object are kept (arm, turntable, base)",
+      {ParamSpec::Int("count", 64, 1, 100000, "number of views (lattice: at most)"),
+       ParamSpec::Int("seed", 1, 0, 2147483647, "random seed"),
+       ParamSpec::Choice("sampling", "random", {"random", "lattice"},
+                         "uniform draws, or n evenly spaced values per variable (n^d <= count)"),
+       ParamSpec::Double("max_off_axis_deg", 30.0, 0.0, 180.0,
+                         "largest angle between the optical axis and the object centre (deg)"),
+       ParamSpec::Double("min_distance", 0.0, 0.0, 100.0,
+                         "nearest the sensor may be to the object centre (m)"),
+       ParamSpec::Double("max_distance", 0.0, 0.0, 100.0,
+                         "farthest the sensor may be from the object centre (m); 0: the "
+                         "sensor's max depth"),
+       ParamSpec::Int("draws_per_view", 200, 1, 100000,
+                      "random: states drawn at most per view asked for, then fewer views")},
+      [](const ParamValues& values) { return std::make_unique<StateSpaceImpl>(values); }};
 }
 
 }  // namespace vantage
