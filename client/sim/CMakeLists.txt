@@ -4,10 +4,12 @@ add_library(vantage_sim_client
   grpc_backend.cc
   in_process_backend.cc
   reconstruction.cc
+  robot_setup.cc
 )
 target_include_directories(vantage_sim_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vantage_sim_client
-  PUBLIC vantage::core vantage::sim vantage::wire nlohmann_json::nlohmann_json)
+  PUBLIC vantage::core vantage::sim vantage::wire nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp)
 vantage_target_options(vantage_sim_client)
 
 add_executable(vantage-sim main.cc)

@@ -172,6 +172,18 @@ int main(int argc, char** argv) {
   app.add_option("--stop-relative", config.min_relative_information,
                  "stop when the NBV's score falls below this share of the first (0: never)")
       ->capture_default_str();
+  std::string robot = "free_flyer", robot_config, up = "z";
+  app.add_option("--robot", robot,
+                 "free_flyer, arm or turntable; an arm or a turntable stands the object on a table")
+      ->capture_default_str();
+  app.add_option("--robot-config", robot_config,
+                 "the arm's or turntable's YAML file (client/sim/robots/ has examples)");
+  app.add_option("--up", up, "the mesh's up axis, turned to z (the Stanford meshes are y up)")
+      ->capture_default_str();
+  std::size_t reachable = 0;
+  app.add_option("--reachable", reachable,
+                 "first measure the share of the surface N sampled reachable views see at all")
+      ->capture_default_str();
   AddCommonOptions(app, config, sensor, engine, region);
 
   CompareConfig compare;
@@ -214,9 +226,28 @@ int main(int argc, char** argv) {
     return Fail(Status::InvalidArgument("give exactly one of --server HOST:PORT or --in-process"));
   if (Status status = FinishConfig(sensor, engine, region, &config); !status.ok())
     return Fail(status);
+  StatusOr<SimRobot> sim_robot = LoadSimRobot(robot, robot_config);
+  if (!sim_robot.ok()) return Fail(sim_robot.status());
+  config.robot = *sim_robot;
+  if (config.robot.kind != RobotKind::kFreeFlyer && app.count("--synthesis") == 0) {
+    // A robot's views are its states': an arm's drawn at random, a turntable's on a lattice.
+    config.synthesis = "state_space";
+    if (config.robot.kind == RobotKind::kArm) {
+      config.synthesis_params = {{"min_distance", "0.25"}, {"max_distance", "0.8"}};
+    } else {
+      config.synthesis_params = {{"sampling", "lattice"}};
+    }
+  }
   if (Status status = RouteParams(params, &config); !status.ok()) return Fail(status);
   StatusOr<sim::Mesh> mesh = sim::LoadObject(config.object, config.size);
   if (!mesh.ok()) return Fail(mesh.status());
+  if (Status status = TurnUpright(up, &*mesh); !status.ok()) return Fail(status);
+  if (reachable > 0) {
+    StatusOr<double> bound = ReachableCoverage(config, *mesh, reachable);
+    if (!bound.ok()) return Fail(bound.status());
+    std::printf("reachable: %zu sampled views of the %s see %.1f %% of the surface\n", reachable,
+                RobotKindName(config.robot.kind), 100.0 * *bound);
+  }
   if (!token_file.empty()) {
     std::ifstream file(token_file);
     if (!file || !std::getline(file, security.token) || security.token.empty()) {
@@ -235,8 +266,9 @@ int main(int argc, char** argv) {
     backend = std::move(*remote);
   }
   std::cout << "vantage-sim: " << config.object << " (" << mesh->triangles.size() << " triangles, "
-            << config.size << " m), " << config.synthesis << " + " << config.metric << ", up to "
-            << config.max_views << " views, "
+            << config.size << " m), " << RobotKindName(config.robot.kind) << ", "
+            << config.synthesis << " + " << config.metric << ", up to " << config.max_views
+            << " views, "
             << (in_process ? std::string("in process, ray walk ") + RayWalkName(DefaultRayWalk())
                            : "server " + server)
             << "\n";
@@ -257,6 +289,10 @@ int main(int argc, char** argv) {
     std::cout << "session " << backend->SessionId() << " kept on the server\n";
   } else {
     backend->Close();
+  }
+  if (result->samples_on_table > 0) {
+    std::printf("coverage leaves out the %zu of %zu surface samples resting on the table\n",
+                result->samples_on_table, config.coverage_samples);
   }
   std::printf(
       "final coverage %.1f %% after %zu views (%s), %.1f s\nresults in %s: summary.json, "

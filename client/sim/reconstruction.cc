@@ -1,13 +1,17 @@
 #include "reconstruction.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
+#include "vantage/registry.h"
 #include "vantage/sim/coverage.h"
 #include "vantage/sim/range_simulator.h"
 
@@ -28,26 +32,87 @@ SessionConfig MakeSessionConfig(const SimConfig& config, const sim::Mesh& mesh) 
   const double margin = std::max(3 * config.resolution, 0.1 * bounds.Size().maxCoeff());
   spec.model.workspace =
       Box{bounds.min - Vec3::Constant(margin), bounds.max + Vec3::Constant(margin)};
+  if (config.robot.kind != RobotKind::kFreeFlyer) {
+    // The object stands on a table: the workspace starts a voxel above its top, as a real
+    // setup's would, so the table is not modelled (rays grazing it would flip its voxels).
+    spec.model.workspace.min.z() = bounds.min.z() + config.resolution;
+  }
   spec.sensor = SensorConfig{
       config.width,     config.height,   config.horizontal_fov_deg, config.vertical_fov_deg,
       config.min_depth, config.max_depth};
   const double reach = 2.5 * config.view_radius;
-  spec.robot.position_limits = Box{Vec3::Constant(-reach), Vec3::Constant(reach)};
+  FreeFlyerConfig flyer;
+  flyer.position_limits = Box{Vec3::Constant(-reach), Vec3::Constant(reach)};
+  spec.robot = PlaceRobot(config.robot, bounds, bounds.min.z(), flyer);
   return spec;
+}
+
+// The object's surface samples, less those within a voxel of the table top: below the workspace
+// (and resting on the table, most of them), no model holds them.
+std::vector<Vec3> CoverageSamples(const SimConfig& config, const sim::Mesh& mesh,
+                                  const SimScene& scene, std::size_t* dropped) {
+  std::vector<Vec3> samples = sim::SampleSurface(mesh, config.coverage_samples, config.seed);
+  const double lowest = scene.table_top + config.resolution;
+  const std::size_t all = samples.size();
+  samples.erase(std::remove_if(samples.begin(), samples.end(),
+                               [&](const Vec3& sample) { return sample.z() < lowest; }),
+                samples.end());
+  *dropped = all - samples.size();
+  return samples;
+}
+
+double CoverageTolerance(const SimConfig& config) {
+  return config.coverage_tolerance > 0 ? config.coverage_tolerance : config.resolution;
+}
+
+// Where the sensor starts: on the view sphere for the free flyer, at the table's zero for a
+// turntable, looking at the object from above the arm's side for an arm.
+StatusOr<View> InitialView(const SimConfig& config, const SessionConfig& session,
+                           const Robot& robot) {
+  const Vec3 centre = session.model.workspace.Center();
+  if (config.robot.kind == RobotKind::kTurntable) {
+    RobotState zero = {0.0};
+    if (session.robot.turntable.rail_min != session.robot.turntable.rail_max) zero.push_back(0.0);
+    return View{robot.SensorPose(zero), zero};
+  }
+  Pose first = LookAt(centre + config.view_radius * Vec3(1, 0, 0.3).normalized(), centre);
+  if (config.robot.kind == RobotKind::kArm) {
+    Vec3 toward = session.robot.arm.base_pose.translation() - centre;
+    toward.z() = 0;
+    if (toward.norm() < 1e-6) toward = Vec3::UnitX();
+    const Vec3 eye = centre + 0.45 * (toward.normalized() + Vec3(0, 0, 0.8)).normalized();
+    first = LookAt(eye, centre);
+  }
+  std::optional<RobotState> state = robot.StateForSensorPose(first);
+  if (!state) {
+    return Status::InvalidArgument(
+        "the first view (looking at the object from its robot's side) is out of the robot's "
+        "reach; move the robot closer");
+  }
+  return View{robot.ReachedSensorPose(*state, first), *state};
 }
 
 PlanRequest MakeRequest(const SimConfig& config, int view) {
   PlanRequest query;
   query.engine = config.engine;
   query.top_k = 1;
+  const std::string seed = std::to_string((config.seed * 1000 + view) % 2147483647);
+  if (config.metric == "random_views" && config.robot.kind != RobotKind::kFreeFlyer) {
+    // The baseline for a robot: one random state of those that look at the object.
+    query.synthesis = "state_space";
+    query.synthesis_params = config.synthesis_params;
+    query.synthesis_params["count"] = "1";
+    query.synthesis_params["seed"] = seed;
+    query.synthesis_params.erase("sampling");
+    query.metric = "fig";
+    return query;
+  }
   if (config.metric == "random_views") {
     // The baseline: one random view on the sphere, a new draw each time.
     query.synthesis = "random";
     const std::string radius = std::to_string(config.view_radius);
-    query.synthesis_params = {{"count", "1"},
-                              {"min_radius", radius},
-                              {"max_radius", radius},
-                              {"seed", std::to_string((config.seed * 1000 + view) % 2147483647)}};
+    query.synthesis_params = {
+        {"count", "1"}, {"min_radius", radius}, {"max_radius", radius}, {"seed", seed}};
     query.metric = "fig";
     return query;
   }
@@ -98,11 +163,13 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
     VANTAGE_RETURN_IF_ERROR(backend.CreateSession(session));
   }
   const Sensor sensor(session.sensor);
-  const FreeFlyer robot(session.robot);
-  const sim::RangeSimulator simulator(mesh);
-  const std::vector<Vec3> samples = sim::SampleSurface(mesh, config.coverage_samples, config.seed);
-  const double tolerance =
-      config.coverage_tolerance > 0 ? config.coverage_tolerance : config.resolution;
+  StatusOr<std::shared_ptr<const Robot>> robot = MakeRobot(session.robot);
+  if (!robot.ok()) return robot.status();
+  const SimScene scene = MakeScene(mesh, config.robot);
+  const sim::RangeSimulator simulator(scene.mesh);
+  const double tolerance = CoverageTolerance(config);
+  SimResult result;
+  const std::vector<Vec3> samples = CoverageSamples(config, mesh, scene, &result.samples_on_table);
   const sim::NoiseConfig noise{config.noise_stddev, config.seed};
 
   // Sensing: the simulated camera at the view. Rays without a return go as misses, which clear
@@ -136,7 +203,6 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
     return scan;
   };
 
-  SimResult result;
   // After each view: the coverage of the model so far, and the progress line.
   const Reconstructor::StepFn record_step = [&](const ReconstructionStep& step) -> Status {
     StatusOr<std::vector<Vec3>> occupied = backend.OccupiedCentres();
@@ -156,24 +222,77 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
     return Status::Ok();
   };
 
-  const Vec3 centre = session.model.workspace.Center();
-  const Pose first = LookAt(centre + config.view_radius * Vec3(1, 0, 0.3).normalized(), centre);
-  const View initial{first, robot.StateForSensorPose(first).value_or(RobotState{})};
+  StatusOr<View> initial = InitialView(config, session, **robot);
+  if (!initial.ok()) return initial.status();
   StopCriteria criteria;
   criteria.max_scans = std::uint64_t(config.max_views);
   criteria.min_relative_information = config.min_relative_information;
-  // A free flyer is wherever it is asked to be.
+  // The simulated robot is wherever it is asked to be.
   Reconstructor reconstructor(
       backend, [](const View&) { return Status::Ok(); }, sense);
   reconstructor.set_views_per_plan(config.views_per_plan);
   StatusOr<ReconstructionResult> run = reconstructor.Run(
-      initial, [&](std::uint32_t iteration) { return MakeRequest(config, int(iteration) + 1); },
+      *initial, [&](std::uint32_t iteration) { return MakeRequest(config, int(iteration) + 1); },
       criteria, record_step);
   if (!run.ok()) return run.status();
   result.stop_reason =
       run->stop.reason == StopReason::kMaxScans ? "max_views" : StopReasonName(run->stop.reason);
   result.total_s = MillisecondsSince(start) / 1000.0;
   return result;
+}
+
+StatusOr<double> ReachableCoverage(const SimConfig& config, const sim::Mesh& mesh,
+                                   std::size_t views) {
+  const SessionConfig session = MakeSessionConfig(config, mesh);
+  StatusOr<std::shared_ptr<const Robot>> robot = MakeRobot(session.robot);
+  if (!robot.ok()) return robot.status();
+  StatusOr<PartialModel> model = PartialModel::Create(session.model);
+  if (!model.ok()) return model.status();
+  const Sensor sensor(session.sensor);
+  const SimScene scene = MakeScene(mesh, config.robot);
+  const double tolerance = CoverageTolerance(config);
+  std::size_t on_table = 0;
+  const std::vector<Vec3> samples = CoverageSamples(config, mesh, scene, &on_table);
+
+  ParamMap params = {{"count", std::to_string(views)}};
+  std::string synthesis = "view_sphere";
+  if (config.robot.kind == RobotKind::kFreeFlyer) {
+    params["radius"] = std::to_string(config.view_radius);
+  } else {
+    synthesis = "state_space";
+    for (const auto& [key, value] : config.synthesis_params) params.emplace(key, value);
+    params["count"] = std::to_string(views);
+    params["seed"] = std::to_string(config.seed);
+  }
+  StatusOr<std::unique_ptr<SynthesisMethod>> method = MakeSynthesisMethod(synthesis, params);
+  if (!method.ok()) return method.status();
+  const WorkspaceGrid grid(*model);
+  const SynthesisContext context{*model, grid, sensor, **robot, session.model.workspace.Center()};
+  StatusOr<std::vector<View>> candidates = (*method)->GenerateViews(context, {});
+  if (!candidates.ok()) return candidates.status();
+
+  // Every hit as the centre of its voxel, as the model's occupied voxels would hold it.
+  const sim::RangeSimulator simulator(scene.mesh);
+  const double resolution = config.resolution;
+  std::set<std::array<std::int64_t, 3>> voxels;
+  for (const View& view : *candidates) {
+    if (view.state.empty() && !(*robot)->StateForSensorPose(view.sensor_pose)) continue;
+    if (!view.state.empty() && !(*robot)->IsFeasible(view.state)) continue;
+    for (const Vec3& point : simulator.Scan(sensor, view.sensor_pose).points) {
+      const Vec3 world = view.sensor_pose * point;
+      voxels.insert({std::int64_t(std::floor(world.x() / resolution)),
+                     std::int64_t(std::floor(world.y() / resolution)),
+                     std::int64_t(std::floor(world.z() / resolution))});
+    }
+  }
+  std::vector<Vec3> centres;
+  centres.reserve(voxels.size());
+  for (const auto& key : voxels) {
+    const Vec3 corner(static_cast<double>(key[0]), static_cast<double>(key[1]),
+                      static_cast<double>(key[2]));
+    centres.push_back((corner + Vec3::Constant(0.5)) * resolution);
+  }
+  return sim::Coverage(samples, centres, tolerance);
 }
 
 Status WriteReports(const std::string& dir, const SimConfig& config, const SimResult& result) {
@@ -183,6 +302,8 @@ Status WriteReports(const std::string& dir, const SimConfig& config, const SimRe
   nlohmann::json summary;
   summary["final_coverage"] = result.steps.empty() ? 0.0 : result.steps.back().coverage;
   summary["stop_reason"] = result.stop_reason;
+  summary["robot"] = RobotKindName(config.robot.kind);
+  summary["samples_on_table"] = result.samples_on_table;
   nlohmann::json coverage = nlohmann::json::array(), views = nlohmann::json::array();
   nlohmann::json plan_ms = nlohmann::json::array(), scan_ms = nlohmann::json::array(),
                  integrate_ms = nlohmann::json::array();

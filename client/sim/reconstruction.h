@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "backend.h"
+#include "robot_setup.h"
 #include "vantage/reconstructor.h"
 #include "vantage/sim/mesh.h"
 
@@ -45,6 +46,8 @@ struct SimConfig {
   EngineKind engine = EngineKind::kFast;
   // Views taken from each plan (a greedy set of this many, visited in its order) before the next.
   int views_per_plan = 1;
+  // The robot that moves the sensor; an arm or a turntable puts the object on a table.
+  SimRobot robot;
   std::size_t coverage_samples = 20000;
   double coverage_tolerance = 0;  // 0: the resolution
 };
@@ -63,6 +66,9 @@ struct StepRecord {
 
 struct SimResult {
   std::vector<StepRecord> steps;
+  // Surface samples left out of the coverage: those within a voxel of the table top, below the
+  // workspace (an arm or a turntable's scene).
+  std::size_t samples_on_table = 0;
   std::string stop_reason;
   double total_s = 0;
 };
@@ -72,6 +78,13 @@ using ProgressFn = std::function<void(const StepRecord&, const SimConfig&)>;
 
 StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& mesh,
                                       Backend& backend, const ProgressFn& progress = {});
+
+// The share of the object's surface (its samples off the table) that at least one of `views`
+// reachable views sees: the state_space synthesis's draws (its parameters from config, seeded by
+// config.seed) for an arm or a turntable, the view sphere's for the free flyer. An upper bound, up
+// to sampling, of what any plan can cover with this robot.
+StatusOr<double> ReachableCoverage(const SimConfig& config, const sim::Mesh& mesh,
+                                   std::size_t views);
 
 // The line printed per view: "view  3/12  score ...  coverage  71.2 %  plan ...".
 std::string ProgressLine(const StepRecord& step, const SimConfig& config);

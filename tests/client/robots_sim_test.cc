@@ -1,0 +1,162 @@
+// vantage-sim's robots: the object on a table, a turntable's and an arm's views, what they can
+// reach at all, and the robot configuration files.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "reconstruction.h"
+#include "robot_setup.h"
+#include "server.h"
+#include "vantage/sim/objects.h"
+
+namespace vantage::sim_client {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kRobots = std::string(VANTAGE_SOURCE_DIR) + "/client/sim/robots";
+
+// The box (0.3 x 0.21 x 0.15 m) on the table, coarse and quick.
+SimConfig BoxOnATable(RobotKind kind) {
+  SimConfig config;
+  config.object = "box";
+  config.size = 0.3;
+  config.resolution = 0.02;
+  config.width = 48;
+  config.height = 36;
+  config.max_views = 4;
+  config.coverage_samples = 5000;
+  config.synthesis = "state_space";
+  config.robot.kind = kind;
+  return config;
+}
+
+sim::Mesh Box(const SimConfig& config) { return sim::LoadObject("box", config.size).value(); }
+
+TEST(RobotsSim, ATurntableCirclesTheBoxOnItsTable) {
+  SimConfig config = BoxOnATable(RobotKind::kTurntable);
+  config.synthesis_params = {{"sampling", "lattice"}, {"count", "16"}};
+  const sim::Mesh mesh = Box(config);
+  std::unique_ptr<Backend> backend = MakeInProcessBackend(2);
+  const SimResult result = RunReconstruction(config, mesh, *backend).value();
+  ASSERT_EQ(result.steps.size(), 4u);
+  for (const StepRecord& step : result.steps) {
+    // Every view is 0.9 m from the table's axis, between the rail's ends.
+    const Vec3 p = step.sensor_pose.translation();
+    EXPECT_NEAR(p.head<2>().norm(), 0.9, 1e-9);
+    EXPECT_GE(p.z(), 0.3 - 0.25 - 1e-9);
+    EXPECT_LE(p.z(), 0.3 + 0.35 + 1e-9);
+  }
+  EXPECT_GT(result.steps.back().coverage, result.steps.front().coverage);
+  EXPECT_GT(result.steps.back().coverage, 0.8);
+  // Left out: the bottom (0.063 of 0.279 m^2) and a 2 cm strip of the sides (1.02 m x 0.02 m).
+  EXPECT_NEAR(double(result.samples_on_table) / double(config.coverage_samples),
+              (0.063 + 1.02 * 0.02) / 0.279, 0.02);
+}
+
+TEST(RobotsSim, AnArmStaysAboveTheTableAndAgreesOverGrpc) {
+  SimConfig config = BoxOnATable(RobotKind::kArm);
+  config.robot = LoadSimRobot("arm", kRobots + "/ur5_on_table.yaml").value();
+  config.synthesis_params = {{"count", "24"}, {"min_distance", "0.25"}, {"max_distance", "0.8"}};
+  const sim::Mesh mesh = Box(config);
+  const double table_top = mesh.Bounds().min.z();
+  std::unique_ptr<Backend> local = MakeInProcessBackend(2);
+  const SimResult in_process = RunReconstruction(config, mesh, *local).value();
+
+  server::ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.threads = 2;
+  auto server = server::VantageServer::Start(options).value();
+  std::unique_ptr<Backend> remote = MakeGrpcBackend("127.0.0.1:" + std::to_string(server->port()));
+  const SimResult over_grpc = RunReconstruction(config, mesh, *remote).value();
+  remote->Close();
+
+  ASSERT_EQ(in_process.steps.size(), 4u);
+  ASSERT_EQ(over_grpc.steps.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Vec3 p = in_process.steps[i].sensor_pose.translation();
+    EXPECT_GE(p.z(), table_top + 0.03 - 1e-6) << i;  // min_sensor_height
+    // The arm stands at -0.55 m: nothing beyond its reach of about 1 m.
+    EXPECT_LT((p - Vec3(-0.55, 0, table_top)).norm(), 1.0) << i;
+    EXPECT_TRUE(over_grpc.steps[i].sensor_pose.isApprox(in_process.steps[i].sensor_pose, 1e-6))
+        << i;
+    EXPECT_NEAR(over_grpc.steps[i].coverage, in_process.steps[i].coverage, 0.01) << i;
+  }
+  EXPECT_GT(in_process.steps.back().coverage, in_process.steps.front().coverage);
+}
+
+TEST(RobotsSim, WhatATurntableCanSeeDependsOnItsCameraHeight) {
+  // A fixed camera level with the box's centre never sees its top; one 0.3 m above does.
+  SimConfig config = BoxOnATable(RobotKind::kTurntable);
+  config.robot.rail_min = config.robot.rail_max = 0;
+  config.robot.sensor_height = 0;
+  const sim::Mesh mesh = Box(config);
+  const double level = ReachableCoverage(config, mesh, 64).value();
+  // The sides less their 2 cm strip, of all but the bottom and strip (0.1326 of 0.1956 m^2),
+  // plus the top's rim within the 2 cm tolerance of the sides (up to 0.0204 m^2 more).
+  EXPECT_GT(level, 0.1326 / 0.1956 - 0.03);
+  EXPECT_LT(level, (0.1326 + 0.0204) / 0.1956 + 0.03);
+  config.robot.sensor_height = 0.3;
+  EXPECT_GT(ReachableCoverage(config, mesh, 64).value(), 0.97);
+}
+
+TEST(RobotsSim, RobotFilesAreCheckedKeyByKey) {
+  const std::string dir = ::testing::TempDir() + "/vantage_robot_files_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir + "/" + name) << text;
+    return dir + "/" + name;
+  };
+  const auto message = [](const StatusOr<SimRobot>& robot) {
+    return robot.ok() ? std::string("ok") : robot.status().message();
+  };
+  // The shipped files load, and the URDF is the published DH table's arm.
+  const SimRobot ur5 = LoadSimRobot("arm", kRobots + "/ur5_on_table.yaml").value();
+  EXPECT_EQ(ur5.arm.base_link, "base");
+  EXPECT_TRUE(LoadSimRobot("turntable", kRobots + "/turntable.yaml").ok());
+  EXPECT_TRUE(LoadSimRobot("turntable", "").ok());  // the defaults
+  EXPECT_THAT(message(LoadSimRobot("arm", "")), HasSubstr("--robot arm needs --robot-config"));
+  EXPECT_THAT(message(LoadSimRobot("drone", "")), HasSubstr("free_flyer, arm or turntable"));
+  EXPECT_THAT(message(LoadSimRobot("free_flyer", "x.yaml")), HasSubstr("--robot-config is for"));
+  EXPECT_THAT(message(LoadSimRobot("arm", dir + "/missing.yaml")), HasSubstr("cannot be read"));
+  EXPECT_THAT(message(LoadSimRobot("arm", write("a.yaml", "urdf: [1"))), HasSubstr("not YAML"));
+  EXPECT_THAT(message(LoadSimRobot("arm", write("b.yaml", "urdf: ur5.urdf\nreach: 2\n"))),
+              HasSubstr("reach is not a key of this robot; the keys are base_link"));
+  EXPECT_THAT(message(LoadSimRobot("arm", write("c.yaml", "urdf: none.urdf\n"))),
+              HasSubstr("urdf " + dir + "/none.urdf cannot be read"));
+  EXPECT_THAT(message(LoadSimRobot("arm", write("d.yaml", "base_yaw_deg: 0\n"))),
+              HasSubstr("exactly one of urdf"));
+  EXPECT_THAT(message(LoadSimRobot("arm", write("e.yaml", "dh:\n  - {a: 0.1, d: x}\n"))),
+              HasSubstr("dh[0].d must be a number"));
+  EXPECT_THAT(message(LoadSimRobot("arm", write("f.yaml", "dh:\n  - {a: 0.1, zeta: 1}\n"))),
+              HasSubstr("dh[0] zeta is not a key"));
+  EXPECT_THAT(message(LoadSimRobot("arm", write("g.yaml", "dh:\n  - {a: 0.1, min: 1, max: 0}\n"))),
+              HasSubstr("dh[0].min must be <= max"));
+  EXPECT_THAT(message(LoadSimRobot("turntable", write("h.yaml", "rail: [0.5, 0.1]\n"))),
+              HasSubstr("rail must be [min, max]"));
+  EXPECT_THAT(message(LoadSimRobot("turntable", write("i.yaml", "base_position: [0, 0, 0]\n"))),
+              HasSubstr("base_position is not a key"));
+  EXPECT_THAT(message(LoadSimRobot("turntable", write("j.yaml", "rail: [0.1]\n"))),
+              HasSubstr("rail must be a list of 2 numbers"));
+  // A DH arm loads as well as a URDF one.
+  EXPECT_TRUE(
+      LoadSimRobot("arm", write("k.yaml", "dh:\n  - {a: 0.3, d: 0.1}\n  - {a: 0.2}\n")).ok());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RobotsSim, TurnUprightTurnsTheUpAxisToZ) {
+  sim::Mesh mesh;
+  mesh.vertices = {Eigen::Vector3f(0, 1, 0), Eigen::Vector3f(1, 0, 0)};
+  ASSERT_TRUE(TurnUpright("y", &mesh).ok());
+  EXPECT_TRUE(mesh.vertices[0].isApprox(Eigen::Vector3f(0, 0, 1), 1e-6f));
+  EXPECT_TRUE(mesh.vertices[1].isApprox(Eigen::Vector3f(1, 0, 0), 1e-6f));
+  ASSERT_TRUE(TurnUpright("x", &mesh).ok());
+  EXPECT_TRUE(mesh.vertices[1].isApprox(Eigen::Vector3f(0, 0, 1), 1e-6f));
+  EXPECT_THAT(TurnUpright("w", &mesh).message(), HasSubstr("--up must be x, y or z"));
+}
+
+}  // namespace
+}  // namespace vantage::sim_client
