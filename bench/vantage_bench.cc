@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <set>
 #include <memory>
 #include <new>
 #include <string>
@@ -437,6 +438,45 @@ int main(int argc, char** argv) {
   // snapshot and a batch, not the answer.
   spdlog::set_level(spdlog::level::warn);  // the servers' call lines would drown the tables
   const VoxelStreamFigures voxels = MeasureVoxelStream(simulator, quick ? 64 : 256);
+  // 7. View sets: the distinct unknown voxels k views see together, the independent top k
+  // against the greedy set, on the bunny scanned once (the first scene).
+  struct SetFigures {
+    std::string metric;
+    int k;
+    std::size_t independent, greedy;
+  };
+  std::vector<SetFigures> sets;
+  {
+    const WorkspaceGrid grid(stage_scene.model);
+    const auto engine = MakeEngine(EngineKind::kFast, grid, stage_scene.sensor).value();
+    const auto distinct_unknown = [&](const PlanResult& result) {
+      std::set<std::uint32_t> unknown;
+      ViewTrace trace;
+      for (const ScoredView& view : result.views) {
+        engine->Trace(view.view.sensor_pose, &trace);
+        for (const TracedVoxel& voxel : trace.voxels) {
+          if (voxel.voxel_class == VoxelClass::kUnknown) unknown.insert(voxel.index);
+        }
+      }
+      return unknown.size();
+    };
+    for (const char* metric : {"fig", "vuv"}) {
+      for (const int k : {3, 5, 10}) {
+        PlanRequest request;
+        request.synthesis = "view_sphere";
+        request.synthesis_params = {{"count", std::to_string(candidates)}};
+        request.metric = metric;
+        request.top_k = std::uint32_t(k);
+        const PlanResult independent =
+            planner.Plan(stage_scene.model, stage_scene.sensor, robot, request).value();
+        request.selection = Selection::kGreedySet;
+        const PlanResult greedy =
+            planner.Plan(stage_scene.model, stage_scene.sensor, robot, request).value();
+        sets.push_back({metric, k, distinct_unknown(independent), distinct_unknown(greedy)});
+      }
+    }
+  }
+
   // 5. The loop, and 6. a plan through the server against the same plan in process.
   const std::vector<LoopFigures> loops = MeasureLoops(*mesh, quick);
   const bench::ServerOverhead overhead = bench::MeasureServerOverhead(quick ? 2 : 9);
@@ -479,6 +519,14 @@ int main(int argc, char** argv) {
       "integrate the same scan with its %zu misses, clipped to the workspace: %.1f ms, %.2fx the "
       "hits-only dense path\n",
       misses.size(), misses_ms, misses_ms / dense_ms);
+  std::printf("\n%s, %d view-sphere candidates: distinct unknown voxels the k views see\n",
+              stage_scene.name.c_str(), candidates);
+  for (const SetFigures& set : sets) {
+    std::printf("  %-4s k = %2d: independent top k %8zu, greedy set %8zu (%+.1f %%)\n",
+                set.metric.c_str(), set.k, set.independent, set.greedy,
+                100.0 * (double(set.greedy) / double(std::max<std::size_t>(1, set.independent)) -
+                         1.0));
+  }
   std::printf("\n%-46s %14s %10s %10s %9s\n", "loop per view (bunny, view sphere 64, fig)",
               "integrate ms", "plan ms", "total ms", "coverage");
   for (const LoopFigures& loop : loops) {
