@@ -9,6 +9,8 @@ option(VANTAGE_WERROR "Treat warnings as errors" OFF)
 option(VANTAGE_AVX512_WALK "Build the AVX-512 ray walk (x86-64 only; chosen at run time)" ON)
 set(VANTAGE_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
 option(VANTAGE_FUZZ "Build only the libFuzzer harnesses (clang; scripts/fuzz)" OFF)
+option(VANTAGE_BUILD_ROS "Build the ROS 1 bridge (client/ros/) when Debian's ROS packages are found"
+       ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
