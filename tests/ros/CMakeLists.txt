@@ -1,0 +1,10 @@
+# The ROS bridge with a real ROS master and vantage-server (tests/ros/test_bridge.py), with
+# Debian's Python, which has rospy, rosbag and tf2_ros.
+find_program(VANTAGE_ROS_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME ros_bridge
+  COMMAND ${VANTAGE_ROS_PYTHON} -m unittest -v test_bridge
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(ros_bridge PROPERTIES
+  TIMEOUT 400
+  ENVIRONMENT
+    "PYTHONPATH=${VANTAGE_ROS_PYTHON_DIR};VANTAGE_BUILD_DIR=${CMAKE_BINARY_DIR};VANTAGE_SERVER=$<TARGET_FILE:vantage-server>;VANTAGE_SIM=$<TARGET_FILE:vantage-sim>;ROS_PACKAGE_PATH=${CMAKE_BINARY_DIR}/ros:/usr/share;PYTHONDONTWRITEBYTECODE=1")

@@ -1,0 +1,398 @@
+"""The ROS bridge against a real ROS master and a real vantage-server, both started here on free
+ports (ROS_MASTER_URI points at this test's master; nothing is left running).
+
+Known answers: a sphere of radius 0.15 m at the origin seen by a 32x24 camera, NaN pixels that
+clear free space, a cloud without a transform that is dropped, a server that is down. Then the
+loop over ROS on the bunny against vantage-sim through gRPC, and a rosbag of that loop replayed.
+Needs Debian's python3 (rospy, rosbag, tf2_ros) and the paths in the environment (tests/ros/
+CMakeLists.txt sets them).
+"""
+
+import math
+import os
+import re
+import shutil
+import signal
+import socket
+import struct
+import subprocess
+import tempfile
+import time
+import unittest
+
+BUILD = os.environ["VANTAGE_BUILD_DIR"]
+SERVER = os.environ["VANTAGE_SERVER"]
+SIM = os.environ["VANTAGE_SIM"]
+BRIDGE = os.path.join(BUILD, "ros", "vantage_ros", "vantage_ros_bridge")
+ROBOT = os.path.join(BUILD, "ros", "vantage_ros", "vantage_sim_robot")
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+HOME = tempfile.mkdtemp(prefix="vantage_ros_test_")
+MASTER_PORT = free_port()
+os.environ.update({
+    "ROS_MASTER_URI": "http://127.0.0.1:%d" % MASTER_PORT,
+    "ROS_HOSTNAME": "127.0.0.1",
+    "ROS_HOME": HOME,
+    "ROS_LOG_DIR": os.path.join(HOME, "log"),
+})
+
+import rosbag  # noqa: E402  (after ROS_* are set)
+import rosgraph  # noqa: E402
+import rospy  # noqa: E402
+import tf2_ros  # noqa: E402
+from geometry_msgs.msg import PoseArray, PoseStamped, TransformStamped  # noqa: E402
+from sensor_msgs.msg import PointCloud2, PointField  # noqa: E402
+from std_srvs.srv import Trigger  # noqa: E402
+from vantage_msgs.msg import ModelStats  # noqa: E402
+from vantage_msgs.srv import EvaluateViews, PlanViews, SaveModel  # noqa: E402
+from visualization_msgs.msg import MarkerArray  # noqa: E402
+
+WIDTH, HEIGHT, HFOV, VFOV = 32, 24, 58.0, 45.0
+RADIUS = 0.15
+
+
+def look_at(eye, target):
+    """The optical frame at eye looking at target (z forward, y down), as (position, xyzw)."""
+    z = [t - e for t, e in zip(target, eye)]
+    n = math.sqrt(sum(c * c for c in z))
+    z = [c / n for c in z]
+    up = [0.0, 0.0, 1.0]
+    x = [z[1] * up[2] - z[2] * up[1], z[2] * up[0] - z[0] * up[2], z[0] * up[1] - z[1] * up[0]]
+    n = math.sqrt(sum(c * c for c in x))
+    x = [c / n for c in x]
+    y = [z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0]]
+    m = [[x[0], y[0], z[0]], [x[1], y[1], z[1]], [x[2], y[2], z[2]]]
+    # The rotation's quaternion from its largest component (Shepperd), so no division by ~0.
+    trace = m[0][0] + m[1][1] + m[2][2]
+    if trace > 0:
+        s = 2 * math.sqrt(1 + trace)
+        q = [(m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s, s / 4]
+    elif m[0][0] > m[1][1] and m[0][0] > m[2][2]:
+        s = 2 * math.sqrt(1 + m[0][0] - m[1][1] - m[2][2])
+        q = [s / 4, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s, (m[2][1] - m[1][2]) / s]
+    elif m[1][1] > m[2][2]:
+        s = 2 * math.sqrt(1 + m[1][1] - m[0][0] - m[2][2])
+        q = [(m[0][1] + m[1][0]) / s, s / 4, (m[1][2] + m[2][1]) / s, (m[0][2] - m[2][0]) / s]
+    else:
+        s = 2 * math.sqrt(1 + m[2][2] - m[0][0] - m[1][1])
+        q = [(m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, s / 4, (m[1][0] - m[0][1]) / s]
+    return list(eye), q, m
+
+
+def sphere_cloud(eye, frame, stamp, hit=True, organized=True):
+    """The sphere at the origin seen from eye, as an organized cloud in the optical frame (NaN
+    where a ray misses). hit=False: every pixel NaN."""
+    _, _, m = look_at(eye, (0, 0, 0))
+    fx = 0.5 * WIDTH / math.tan(math.radians(HFOV) / 2)
+    fy = 0.5 * HEIGHT / math.tan(math.radians(VFOV) / 2)
+    data = bytearray()
+    nan = float("nan")
+    for v in range(HEIGHT):
+        for u in range(WIDTH):
+            d = [(u + 0.5 - WIDTH / 2) / fx, (v + 0.5 - HEIGHT / 2) / fy, 1.0]
+            n = math.sqrt(sum(c * c for c in d))
+            d = [c / n for c in d]
+            w = [sum(m[i][j] * d[j] for j in range(3)) for i in range(3)]  # world direction
+            b = sum(e * c for e, c in zip(eye, w))
+            disc = b * b - (sum(e * e for e in eye) - RADIUS * RADIUS)
+            point = (nan, nan, nan)
+            if hit and disc >= 0:
+                t = -b - math.sqrt(disc)
+                point = (t * d[0], t * d[1], t * d[2])
+            data += struct.pack("<fff", *point)
+    cloud = PointCloud2()
+    cloud.header.frame_id = frame
+    cloud.header.stamp = stamp
+    cloud.height, cloud.width = (HEIGHT, WIDTH) if organized else (1, WIDTH * HEIGHT)
+    cloud.fields = [PointField(name, 4 * i, PointField.FLOAT32, 1)
+                    for i, name in enumerate("xyz")]
+    cloud.is_bigendian = False
+    cloud.point_step = 12
+    cloud.row_step = 12 * cloud.width
+    cloud.is_dense = False
+    cloud.data = bytes(data)
+    return cloud
+
+
+class Latest:
+    """The newest message of a topic."""
+
+    def __init__(self, topic, kind):
+        self.message = None
+        self.count = 0
+        self.subscriber = rospy.Subscriber(topic, kind, self._set)
+
+    def _set(self, message):
+        self.message = message
+        self.count += 1
+
+    def wait(self, condition, timeout=10.0):
+        end = time.time() + timeout
+        while time.time() < end:
+            if self.message is not None and condition(self.message):
+                return self.message
+            time.sleep(0.02)
+        return None
+
+
+class BridgeTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.processes = []
+        cls.master = cls.start(["rosmaster", "--core", "-p", str(MASTER_PORT)])
+        end = time.time() + 20
+        while not rosgraph.is_master_online():
+            if time.time() > end:
+                raise RuntimeError("rosmaster did not come up")
+            time.sleep(0.1)
+        cls.server = cls.start([SERVER, "--listen", "127.0.0.1:0"], stdout=subprocess.PIPE)
+        line = cls.server.stdout.readline().decode()
+        cls.address = re.search(r"listening on (\S+)", line).group(1)
+        rospy.init_node("vantage_bridge_test", anonymous=True, disable_signals=True)
+        cls.tf = tf2_ros.TransformBroadcaster()
+
+    @classmethod
+    def tearDownClass(cls):
+        rospy.signal_shutdown("done")
+        for process in reversed(cls.processes):
+            if process.poll() is None:
+                process.send_signal(signal.SIGTERM)
+                try:
+                    process.wait(10)
+                except subprocess.TimeoutExpired:
+                    process.kill()
+                    process.wait()
+        shutil.rmtree(HOME, ignore_errors=True)
+
+    @classmethod
+    def start(cls, command, **kwargs):
+        kwargs.setdefault("stdout", subprocess.DEVNULL)
+        kwargs.setdefault("stderr", subprocess.DEVNULL)
+        process = subprocess.Popen(command, **kwargs)
+        cls.processes.append(process)
+        return process
+
+    def bridge(self, name, server=None, **params):
+        """A bridge node /name on its own cloud topic, with a 32x24 camera."""
+        settings = {"server": server or self.address, "cloud_topic": "/%s/cloud" % name,
+                    "sensor_width": WIDTH, "sensor_height": HEIGHT, "marker_period": 0.0,
+                    "marker_classes": ["occupied", "visible_unknown", "frontier"],
+                    "top_k": 5}
+        settings.update(params)
+        for key, value in settings.items():
+            rospy.set_param("/%s/%s" % (name, key), value)
+        process = self.start([BRIDGE, "__name:=" + name])
+        rospy.wait_for_service("/%s/plan_views" % name, timeout=20)
+        publisher = rospy.Publisher("/%s/cloud" % name, PointCloud2, queue_size=4)
+        end = time.time() + 10
+        while publisher.get_num_connections() == 0 and time.time() < end:
+            time.sleep(0.02)
+        return process, publisher
+
+    def send(self, publisher, eye, frame="camera", **cloud_options):
+        """The camera's transform, then its cloud, stamped alike."""
+        stamp = rospy.Time.now()
+        position, q, _ = look_at(eye, (0, 0, 0))
+        transform = TransformStamped()
+        transform.header.stamp = stamp
+        transform.header.frame_id = "world"
+        transform.child_frame_id = frame
+        transform.transform.translation.x, transform.transform.translation.y, \
+            transform.transform.translation.z = position
+        (transform.transform.rotation.x, transform.transform.rotation.y,
+         transform.transform.rotation.z, transform.transform.rotation.w) = q
+        if frame != "nowhere":
+            self.tf.sendTransform(transform)
+        publisher.publish(sphere_cloud(eye, frame, stamp, **cloud_options))
+        return stamp
+
+    def test_a_sphere_cloud_gives_ranked_views_and_markers_by_class(self):
+        process, cloud = self.bridge("bridge_sphere")
+        stats = Latest("/bridge_sphere/model_stats", ModelStats)
+        markers = Latest("/bridge_sphere/voxel_markers", MarkerArray)
+        stamp = self.send(cloud, (1.0, 0.0, 0.3))
+        integrated = stats.wait(lambda m: m.header.stamp == stamp)
+        self.assertIsNotNone(integrated, "the cloud was not integrated")
+        self.assertEqual(integrated.scans, 1)
+        self.assertGreater(integrated.points, 50)
+        model = markers.wait(lambda m: m.markers and m.markers[0].header.stamp == stamp)
+        self.assertIsNotNone(model)
+        by_class = {marker.ns: marker for marker in model.markers}
+        self.assertEqual(set(by_class), {"occupied", "visible_unknown", "frontier"})
+        occupied = by_class["occupied"]
+        self.assertEqual(occupied.header.frame_id, "world")
+        self.assertGreater(len(occupied.points), 20)
+        self.assertAlmostEqual(occupied.scale.x, 0.01)
+        for p in occupied.points:  # on the sphere's near side, within two voxels
+            self.assertAlmostEqual(math.sqrt(p.x * p.x + p.y * p.y + p.z * p.z), RADIUS,
+                                   delta=0.02)
+            self.assertGreater(p.x, 0.0)
+        # The paper's colours: occupied blue, frontier red.
+        self.assertGreater(occupied.color.b, occupied.color.r)
+        self.assertGreater(by_class["frontier"].color.r, by_class["frontier"].color.b)
+
+        views = Latest("/bridge_sphere/views", PoseArray)
+        plan = rospy.ServiceProxy("/bridge_sphere/plan_views", PlanViews)(
+            synthesis="view_sphere", synthesis_params=["count=32", "radius=0.8"])
+        self.assertEqual(len(plan.views), 5)
+        self.assertEqual(plan.candidates, 32)
+        scores = [view.score for view in plan.views]
+        self.assertEqual(scores, sorted(scores, reverse=True))
+        self.assertGreater(scores[0], 0)
+        for view in plan.views:
+            self.assertEqual(view.pose.header.frame_id, "world")
+            p, q = view.pose.pose.position, view.pose.pose.orientation
+            self.assertAlmostEqual(math.sqrt(p.x ** 2 + p.y ** 2 + p.z ** 2), 0.8, places=6)
+            self.assertAlmostEqual(q.w ** 2 + q.x ** 2 + q.y ** 2 + q.z ** 2, 1.0, places=6)
+            self.assertGreater(view.stats.rays, 0)
+        # The best view looks at the side not yet seen: away from the camera at +x.
+        self.assertLess(plan.views[0].pose.pose.position.x, 0.4)
+        self.assertEqual(sorted(plan.visiting_order), list(range(5)))
+        self.assertIsNotNone(views.wait(lambda m: len(m.poses) == 5))
+        # Bad strategy parameters are a failed call that names them; the node lives on.
+        with self.assertRaisesRegex(rospy.ServiceException, "count"):
+            rospy.ServiceProxy("/bridge_sphere/plan_views", PlanViews)(
+                synthesis="view_sphere", synthesis_params=["count=-1"])
+        with self.assertRaisesRegex(rospy.ServiceException, "not key=value"):
+            rospy.ServiceProxy("/bridge_sphere/plan_views", PlanViews)(metric_params=["oops"])
+        self.assertIsNone(process.poll())
+
+    def test_evaluate_save_and_reset(self):
+        process, cloud = self.bridge("bridge_tools")
+        stats = Latest("/bridge_tools/model_stats", ModelStats)
+        stamp = self.send(cloud, (1.0, 0.0, 0.0))
+        self.assertIsNotNone(stats.wait(lambda m: m.header.stamp == stamp))
+        facing, away = PoseStamped(), PoseStamped()
+        for pose, eye, target in ((facing, (-0.8, 0, 0), (0, 0, 0)),
+                                  (away, (-0.8, 0, 0), (-2, 0, 0))):
+            position, q, _ = look_at(eye, target)
+            pose.header.frame_id = "world"
+            pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = position
+            (pose.pose.orientation.x, pose.pose.orientation.y, pose.pose.orientation.z,
+             pose.pose.orientation.w) = q
+        evaluate = rospy.ServiceProxy("/bridge_tools/evaluate_views", EvaluateViews)
+        scored = evaluate(poses=[facing, away])
+        self.assertEqual(len(scored.views), 2)
+        self.assertGreater(scored.views[0].score, 0)
+        self.assertEqual(scored.views[1].score, 0)
+        facing.header.frame_id = "map"
+        with self.assertRaisesRegex(rospy.ServiceException, "poses\\[0\\] is in 'map'"):
+            evaluate(poses=[facing])
+        path = os.path.join(HOME, "model.bt")
+        saved = rospy.ServiceProxy("/bridge_tools/save", SaveModel)(path=path)
+        self.assertTrue(saved.success, saved.message)
+        with open(path, "rb") as file:
+            self.assertTrue(file.read(64).startswith(b"# Octomap OcTree binary file"))
+        unwritable = rospy.ServiceProxy("/bridge_tools/save", SaveModel)(path="/nonexistent/m.bt")
+        self.assertFalse(unwritable.success)
+        self.assertIn("/nonexistent/m.bt", unwritable.message)
+        reset = rospy.ServiceProxy("/bridge_tools/reset", Trigger)()
+        self.assertTrue(reset.success, reset.message)
+        # A new session has no scan: planning is refused with the server's reason.
+        with self.assertRaisesRegex(rospy.ServiceException, "FAILED_PRECONDITION.*no scan"):
+            rospy.ServiceProxy("/bridge_tools/plan_views", PlanViews)()
+        self.assertIsNone(process.poll())
+
+    def test_a_cloud_without_its_transform_is_dropped(self):
+        process, cloud = self.bridge("bridge_tf", tf_timeout=0.2)
+        stats = Latest("/bridge_tf/model_stats", ModelStats)
+        self.send(cloud, (1.0, 0.0, 0.3), frame="nowhere")
+        time.sleep(1.0)
+        self.assertEqual(stats.count, 0, "a cloud without a transform was integrated")
+        stamp = self.send(cloud, (1.0, 0.0, 0.3))
+        integrated = stats.wait(lambda m: m.header.stamp == stamp)
+        self.assertIsNotNone(integrated)
+        self.assertEqual(integrated.scans, 1)  # the first cloud counted for nothing
+        self.assertIsNone(process.poll())
+
+    def test_nan_points_clear_free_space(self):
+        process, cloud = self.bridge("bridge_nan")
+        stats = Latest("/bridge_nan/model_stats", ModelStats)
+        # Every pixel without a return, looking through the workspace.
+        stamp = self.send(cloud, (1.0, 0.0, 0.3), hit=False)
+        cleared = stats.wait(lambda m: m.header.stamp == stamp)
+        self.assertIsNotNone(cleared)
+        self.assertEqual(cleared.points, 0)
+        self.assertEqual(cleared.misses, WIDTH * HEIGHT)
+        self.assertEqual(cleared.occupied, 0)
+        self.assertGreater(cleared.free, 1000)
+        # An unorganized cloud's NaN points carry no ray: its hits count, its NaNs are ignored.
+        stamp = self.send(cloud, (0.0, 1.0, 0.3), organized=False)
+        ignored = stats.wait(lambda m: m.header.stamp == stamp)
+        self.assertIsNotNone(ignored)
+        self.assertGreater(ignored.points, 50)
+        self.assertLess(ignored.points, WIDTH * HEIGHT)
+        self.assertEqual(ignored.misses, 0)
+        self.assertGreater(ignored.occupied, 0)
+        self.assertIsNone(process.poll())
+
+    def test_a_server_that_is_down_fails_the_call_and_the_node_keeps_running(self):
+        down = "127.0.0.1:%d" % free_port()
+        process, cloud = self.bridge("bridge_down", server=down, timeout=2.0)
+        with self.assertRaisesRegex(rospy.ServiceException, "UNAVAILABLE") as failure:
+            rospy.ServiceProxy("/bridge_down/plan_views", PlanViews)()
+        self.assertIn(down, str(failure.exception))
+        reset = rospy.ServiceProxy("/bridge_down/reset", Trigger)()
+        self.assertFalse(reset.success)
+        self.assertIn("UNAVAILABLE", reset.message)
+        self.send(cloud, (1.0, 0.0, 0.3))  # dropped with a warning
+        time.sleep(0.5)
+        self.assertIsNone(process.poll())
+
+    def test_the_loop_over_ros_matches_vantage_sim_and_its_bag_replays_the_same(self):
+        # vantage-sim through gRPC, then the same loop through ROS, both on this test's server.
+        out = os.path.join(HOME, "sim")
+        sim = subprocess.run([SIM, "--server", self.address, "--object", "bunny",
+                              "--max-views", "12", "--out", out],
+                             capture_output=True, text=True, timeout=300)
+        self.assertEqual(sim.returncode, 0, sim.stderr)
+        expected = float(re.search(r"final coverage ([\d.]+) %", sim.stdout).group(1))
+
+        name = "bridge_loop"
+        bag = os.path.join(HOME, "loop.bag")
+        process, _ = self.bridge(name, sensor_width=160, sensor_height=120,
+                                 marker_classes=["occupied"], top_k=1)
+        stats = Latest("/%s/model_stats" % name, ModelStats)
+        # In its own process group: rosbag runs its recorder as a child, and both must see the
+        # SIGINT that closes the bag.
+        recorder = self.start(["rosbag", "record", "-O", bag, "/%s/cloud" % name, "/tf"],
+                              start_new_session=True)
+        time.sleep(1.5)  # the recorder subscribes
+        robot = subprocess.run(
+            [ROBOT, "__name:=robot", "_bridge:=/" + name, "_cloud_topic:=/%s/cloud" % name,
+             "_views:=12"], capture_output=True, text=True, timeout=300)
+        self.assertEqual(robot.returncode, 0, robot.stdout + robot.stderr)
+        lines = [line for line in robot.stdout.splitlines() if line.startswith("view ")]
+        self.assertEqual(len(lines), 12)
+        coverage = float(re.search(r"coverage\s+([\d.]+) %", lines[-1]).group(1))
+        self.assertAlmostEqual(coverage, expected, delta=1.0)
+        live = stats.wait(lambda m: m.scans == 12)
+        self.assertIsNotNone(live)
+        os.killpg(recorder.pid, signal.SIGINT)
+        recorder.wait(20)
+
+        # The recorded clouds and transforms, played into a new session of the same bridge.
+        self.assertTrue(rospy.ServiceProxy("/%s/reset" % name, Trigger)().success)
+        stats.message = None
+        with rosbag.Bag(bag) as recorded:
+            self.assertEqual(recorded.get_message_count("/%s/cloud" % name), 12)
+        subprocess.run(["rosbag", "play", "--quiet", bag], check=True, timeout=120,
+                       stdout=subprocess.DEVNULL)
+        replayed = stats.wait(lambda m: m.scans == 12, timeout=30)
+        self.assertIsNotNone(replayed, "the replay did not integrate 12 clouds")
+        for field in ("occupied", "free", "unknown", "visible_unknown", "frontier_unknown"):
+            self.assertEqual(getattr(replayed, field), getattr(live, field), field)
+        self.assertIsNone(process.poll())
+        print("\nloop over ROS: %.1f %% after 12 views, vantage-sim through gRPC: %.1f %%; "
+              "replayed bag: %d occupied, %d free, %d unknown voxels, as live"
+              % (coverage, expected, replayed.occupied, replayed.free, replayed.unknown))
+
+
+if __name__ == "__main__":
+    unittest.main()
