@@ -22,7 +22,7 @@ COPY sim sim
 COPY server server
 COPY client client
 RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
-      -DVANTAGE_BUILD_TESTS=OFF -DVANTAGE_BUILD_BENCH=OFF \
+      -DVANTAGE_BUILD_TESTS=OFF -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_BUILD_ROS=OFF \
  && cmake --build /build -j "$(nproc)" --target vantage-server vantage-sim \
  && strip /build/server/vantage-server /build/client/sim/vantage-sim
 

@@ -3,7 +3,7 @@
 # not compile as C++20; what they call of Vantage sits behind C++17 headers in C++20 libraries.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ROS IMPORTED_TARGET
-  roscpp tf2_ros sensor_msgs geometry_msgs visualization_msgs std_srvs std_msgs)
+  roscpp tf2_ros tf2_msgs sensor_msgs geometry_msgs visualization_msgs std_srvs std_msgs)
 find_program(ROS_PYTHON /usr/bin/python3)
 set(gencpp /usr/lib/gencpp/gen_cpp.py)
 set(genpy_dir /usr/lib/genpy)

@@ -8,3 +8,13 @@ set_tests_properties(ros_bridge PROPERTIES
   TIMEOUT 400
   ENVIRONMENT
     "PYTHONPATH=${VANTAGE_ROS_PYTHON_DIR};VANTAGE_BUILD_DIR=${CMAKE_BINARY_DIR};VANTAGE_SERVER=$<TARGET_FILE:vantage-server>;VANTAGE_SIM=$<TARGET_FILE:vantage-sim>;ROS_PACKAGE_PATH=${CMAKE_BINARY_DIR}/ros:/usr/share;PYTHONDONTWRITEBYTECODE=1")
+
+# RViz headless (Xvfb): a screenshot of the loop's markers, kept as build/ros/rviz.png.
+find_program(VANTAGE_XVFB_RUN xvfb-run)
+find_program(VANTAGE_RVIZ rviz)
+if(VANTAGE_XVFB_RUN AND VANTAGE_RVIZ)
+  add_test(NAME ros_rviz_screenshot
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rviz_screenshot.sh ${CMAKE_BINARY_DIR}
+            ${CMAKE_BINARY_DIR}/ros/rviz.png)
+  set_tests_properties(ros_rviz_screenshot PROPERTIES TIMEOUT 240)
+endif()

@@ -376,6 +376,10 @@ class BridgeTest(unittest.TestCase):
         self.assertIsNotNone(live)
         os.killpg(recorder.pid, signal.SIGINT)
         recorder.wait(20)
+        # The recorder (rosbag's child) renames loop.bag.active to loop.bag as it closes it.
+        end = time.time() + 20
+        while (not os.path.exists(bag) or os.path.exists(bag + ".active")) and time.time() < end:
+            time.sleep(0.1)
 
         # The recorded clouds and transforms, played into a new session of the same bridge.
         self.assertTrue(rospy.ServiceProxy("/%s/reset" % name, Trigger)().success)

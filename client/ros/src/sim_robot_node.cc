@@ -6,11 +6,12 @@
 //
 // C++17: Debian's ROS headers do not compile as C++20.
 #include <geometry_msgs/TransformStamped.h>
+#include <ros/master.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_srvs/Trigger.h>
-#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_msgs/TFMessage.h>
 #include <vantage_msgs/ModelStats.h>
 #include <vantage_msgs/PlanViews.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -48,6 +49,31 @@ class Latest {
   std::condition_variable changed_;
   typename Message::ConstPtr latest_;
 };
+
+// The nodes the master lists as subscribers of `topic`, or -1 when it cannot be asked.
+int RegisteredSubscribers(const std::string& topic) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  if (!ros::master::execute("getSystemState", args, result, payload, true)) return -1;
+  const std::string resolved = ros::names::resolve(topic);
+  XmlRpc::XmlRpcValue& subscribers = payload[1];
+  for (int i = 0; i < subscribers.size(); ++i) {
+    if (std::string(subscribers[i][0]) == resolved) return subscribers[i][1].size();
+  }
+  return 0;
+}
+
+// Until every subscriber the master knows of (at least one) is connected: a message published
+// before a subscriber connects never reaches it.
+bool WaitForSubscribers(const ros::Publisher& publisher, double timeout_s) {
+  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  while (ros::WallTime::now() < give_up && ros::ok()) {
+    const int registered = RegisteredSubscribers(publisher.getTopic());
+    if (registered > 0 && int(publisher.getNumSubscribers()) >= registered) return true;
+    ros::WallDuration(0.05).sleep();
+  }
+  return false;
+}
 
 sensor_msgs::PointCloud2 MakeCloud(const std::vector<float>& xyz, int width, int height,
                                    const std::string& frame, const ros::Time& stamp) {
@@ -101,9 +127,11 @@ int Run(ros::NodeHandle& node, ros::NodeHandle& private_node) {
   private_node.param("samples", samples, 20000);
   private_node.param("views", views, 12);
   options.samples = std::size_t(samples);
-  double radius = 1.0, wait_s = 30.0;
+  double radius = 1.0, wait_s = 30.0, linger_s = 0.0;
   private_node.param("view_radius", radius, 1.0);
   private_node.param("wait", wait_s, 30.0);
+  // Stay up this long after the last view (a screenshot of RViz, say, before the launch ends).
+  private_node.param("linger", linger_s, 0.0);
   std::string bridge, world_frame, sensor_frame, cloud_topic;
   private_node.param<std::string>("bridge", bridge, "/vantage_ros_bridge");
   private_node.param<std::string>("world_frame", world_frame, "world");
@@ -132,11 +160,16 @@ int Run(ros::NodeHandle& node, ros::NodeHandle& private_node) {
     ROS_FATAL("vantage_sim_robot: the bridge's %s/reset did not come up", bridge.c_str());
     return 1;
   }
+  // The server may still be starting (roslaunch starts every node at once): try for a while.
   std_srvs::Trigger reset;
-  if (!ros::service::call(bridge + "/reset", reset) || !reset.response.success) {
-    ROS_FATAL("vantage_sim_robot: %s/reset failed: %s", bridge.c_str(),
-              reset.response.message.c_str());
-    return 1;
+  const ros::WallTime reset_by = ros::WallTime::now() + ros::WallDuration(wait_s);
+  while (!ros::service::call(bridge + "/reset", reset) || !reset.response.success) {
+    if (ros::WallTime::now() > reset_by || !ros::ok()) {
+      ROS_FATAL("vantage_sim_robot: %s/reset failed: %s", bridge.c_str(),
+                reset.response.message.c_str());
+      return 1;
+    }
+    ros::WallDuration(0.2).sleep();
   }
 
   Latest<vantage_msgs::ModelStats> stats;
@@ -148,33 +181,43 @@ int Run(ros::NodeHandle& node, ros::NodeHandle& private_node) {
       bridge + "/voxel_markers", 2,
       [&](const visualization_msgs::MarkerArray::ConstPtr& m) { markers.Set(m); });
   ros::Publisher clouds = node.advertise<sensor_msgs::PointCloud2>(cloud_topic, 2);
-  tf2_ros::TransformBroadcaster broadcaster;
+  // tf2's own topic, published here rather than by a TransformBroadcaster, so that the wait below
+  // can see the bridge's listener connect: a transform sent before that is lost.
+  ros::Publisher transforms = node.advertise<tf2_msgs::TFMessage>("/tf", 10);
   ros::AsyncSpinner spinner(1);
   spinner.start();
-  // Give the bridge time to subscribe before the first cloud.
-  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(wait_s);
-  while (clouds.getNumSubscribers() == 0 && ros::WallTime::now() < give_up) {
-    ros::WallDuration(0.05).sleep();
+  if (!WaitForSubscribers(clouds, wait_s) || !WaitForSubscribers(transforms, wait_s)) {
+    ROS_WARN("vantage_sim_robot: not every subscriber of %s and /tf connected within %.0f s",
+             clouds.getTopic().c_str(), wait_s);
   }
 
   Eigen::Isometry3d pose = camera->InitialPose(radius);
   double score = 0;
   for (int view = 1; view <= views && ros::ok(); ++view) {
-    const ros::Time stamp = ros::Time::now();
-    geometry_msgs::TransformStamped transform;
-    transform.header.stamp = stamp;
-    transform.header.frame_id = world_frame;
-    transform.child_frame_id = sensor_frame;
-    transform.transform = ToTransform(pose);
-    broadcaster.sendTransform(transform);
-    clouds.publish(
-        MakeCloud(camera->Scan(pose), options.width, options.height, sensor_frame, stamp));
-
-    const auto integrated = stats.WaitFor(
-        stamp, wait_s, [](const vantage_msgs::ModelStats& m) { return m.header.stamp; });
-    const auto model = markers.WaitFor(stamp, wait_s, [](const visualization_msgs::MarkerArray& m) {
-      return m.markers.empty() ? ros::Time() : m.markers.front().header.stamp;
-    });
+    const std::vector<float> scan = camera->Scan(pose);
+    vantage_msgs::ModelStats::ConstPtr integrated;
+    visualization_msgs::MarkerArray::ConstPtr model;
+    // A cloud the bridge dropped (its transform arrived late) is sent again with a new stamp.
+    const ros::WallTime view_by = ros::WallTime::now() + ros::WallDuration(wait_s);
+    while (!integrated && ros::WallTime::now() < view_by && ros::ok()) {
+      const ros::Time stamp = ros::Time::now();
+      tf2_msgs::TFMessage message;
+      message.transforms.resize(1);
+      geometry_msgs::TransformStamped& transform = message.transforms.front();
+      transform.header.stamp = stamp;
+      transform.header.frame_id = world_frame;
+      transform.child_frame_id = sensor_frame;
+      transform.transform = ToTransform(pose);
+      transforms.publish(message);
+      clouds.publish(MakeCloud(scan, options.width, options.height, sensor_frame, stamp));
+      integrated = stats.WaitFor(stamp, 3.0,
+                                 [](const vantage_msgs::ModelStats& m) { return m.header.stamp; });
+      if (integrated) {
+        model = markers.WaitFor(stamp, wait_s, [](const visualization_msgs::MarkerArray& m) {
+          return m.markers.empty() ? ros::Time() : m.markers.front().header.stamp;
+        });
+      }
+    }
     if (!integrated || !model) {
       ROS_FATAL(
           "vantage_sim_robot: the bridge did not integrate view %d within %.0f s (it needs "
@@ -194,7 +237,10 @@ int Run(ros::NodeHandle& node, ros::NodeHandle& private_node) {
         view, views, pose.translation().x(), pose.translation().y(), pose.translation().z(), score,
         100.0 * coverage, static_cast<unsigned long long>(integrated->points));
     std::fflush(stdout);
-    if (view == views) break;
+    if (view == views) {
+      if (linger_s > 0) ros::WallDuration(linger_s).sleep();
+      break;
+    }
 
     vantage_msgs::PlanViews plan;
     plan.request.top_k = 1;
