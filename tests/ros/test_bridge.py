@@ -8,6 +8,7 @@ Needs Debian's python3 (rospy, rosbag, tf2_ros) and the paths in the environment
 CMakeLists.txt sets them).
 """
 
+import hashlib
 import math
 import os
 import re
@@ -42,6 +43,7 @@ os.environ.update({
     "ROS_LOG_DIR": os.path.join(HOME, "log"),
 })
 
+from test_secure import make_certificates  # noqa: E402  (tests/python: a throw-away CA)
 import rosbag  # noqa: E402  (after ROS_* are set)
 import rosgraph  # noqa: E402
 import rospy  # noqa: E402
@@ -343,6 +345,42 @@ class BridgeTest(unittest.TestCase):
         self.assertIn("UNAVAILABLE", reset.message)
         self.send(cloud, (1.0, 0.0, 0.3))  # dropped with a warning
         time.sleep(0.5)
+        self.assertIsNone(process.poll())
+
+    def test_a_secured_server_is_reached_with_tls_and_a_token(self):
+        folder = os.path.join(HOME, "tls")
+        os.makedirs(folder)
+        files = make_certificates(folder)
+        auth = os.path.join(folder, "auth.yaml")
+        with open(auth, "w") as out:
+            digest = hashlib.sha256(b"robot-token").hexdigest()
+            out.write("tenants:\n  - name: robot\n    token_sha256: %s\n" % digest)
+        server = self.start([SERVER, "--listen", "127.0.0.1:0", "--tls-cert", files["server.pem"],
+                             "--tls-key", files["server.key"], "--tls-client-ca", files["ca.pem"],
+                             "--auth-file", auth], stdout=subprocess.PIPE)
+        address = re.search(r"listening on (\S+)", server.stdout.readline().decode()).group(1)
+        token = os.path.join(folder, "token")
+        with open(token, "w") as out:
+            out.write("robot-token\n")
+        tls = {"tls_ca": files["ca.pem"], "tls_cert": files["client.pem"],
+               "tls_key": files["client.key"]}
+        process, cloud = self.bridge("bridge_tls", server=address, token_file=token, **tls)
+        stats = Latest("/bridge_tls/model_stats", ModelStats)
+        stamp = self.send(cloud, (1.0, 0.0, 0.3))
+        self.assertIsNotNone(stats.wait(lambda m: m.header.stamp == stamp))
+        self.assertEqual(len(rospy.ServiceProxy("/bridge_tls/plan_views", PlanViews)().views), 5)
+        # A wrong token is refused by the server, and the call says so.
+        with open(token, "w") as out:
+            out.write("someone-else\n")
+        _, _ = self.bridge("bridge_bad_token", server=address, token_file=token, **tls)
+        with self.assertRaisesRegex(rospy.ServiceException, "UNAUTHENTICATED"):
+            rospy.ServiceProxy("/bridge_bad_token/plan_views", PlanViews)()
+        # A CA file that is not there stops the node at start, naming the option.
+        rospy.set_param("/bridge_no_ca/tls_ca", os.path.join(folder, "missing.pem"))
+        failed = subprocess.run([BRIDGE, "__name:=bridge_no_ca"], capture_output=True, text=True,
+                                timeout=30)
+        self.assertEqual(failed.returncode, 1)
+        self.assertIn("tls-ca", failed.stdout + failed.stderr)
         self.assertIsNone(process.poll())
 
     def test_the_loop_over_ros_matches_vantage_sim_and_its_bag_replays_the_same(self):

@@ -140,7 +140,8 @@ class Bridge {
     }
     std::string error;
     client_ = VantageClient::Make(options, &error);
-    if (!client_) throw std::invalid_argument(error);
+    if (!client_)
+      throw std::invalid_argument("the ~tls_ca, ~tls_cert, ~tls_key parameters: " + error);
 
     private_.param<std::string>("world_frame", world_frame_, "world");
     private_.param("tf_timeout", tf_timeout_s_, 0.5);
