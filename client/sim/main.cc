@@ -243,10 +243,10 @@ int main(int argc, char** argv) {
   if (!mesh.ok()) return Fail(mesh.status());
   if (Status status = TurnUpright(up, &*mesh); !status.ok()) return Fail(status);
   if (reachable > 0) {
-    StatusOr<double> bound = ReachableCoverage(config, *mesh, reachable);
+    StatusOr<ReachableFigures> bound = ReachableCoverage(config, *mesh, reachable);
     if (!bound.ok()) return Fail(bound.status());
-    std::printf("reachable: %zu sampled views of the %s see %.1f %% of the surface\n", reachable,
-                RobotKindName(config.robot.kind), 100.0 * *bound);
+    std::printf("reachable: %zu sampled views of the %s see %.1f %% of the surface\n", bound->views,
+                RobotKindName(config.robot.kind), 100.0 * bound->coverage);
   }
   if (!token_file.empty()) {
     std::ifstream file(token_file);

@@ -71,9 +71,16 @@ StatusOr<View> InitialView(const SimConfig& config, const SessionConfig& session
                            const Robot& robot) {
   const Vec3 centre = session.model.workspace.Center();
   if (config.robot.kind == RobotKind::kTurntable) {
-    RobotState zero = {0.0};
-    if (session.robot.turntable.rail_min != session.robot.turntable.rail_max) zero.push_back(0.0);
-    return View{robot.SensorPose(zero), zero};
+    // Angle and rail height 0 where the limits allow it, else the middle of their range.
+    RobotState start;
+    for (const StateVariable& variable : robot.StateSpace()) {
+      start.push_back(variable.min <= 0 && 0 <= variable.max ? 0.0
+                                                             : 0.5 * (variable.min + variable.max));
+    }
+    if (!robot.IsFeasible(start)) {
+      return Status::InvalidArgument("the turntable's first state is outside its limits");
+    }
+    return View{robot.SensorPose(start), start};
   }
   Pose first = LookAt(centre + config.view_radius * Vec3(1, 0, 0.3).normalized(), centre);
   if (config.robot.kind == RobotKind::kArm) {
@@ -241,8 +248,8 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
   return result;
 }
 
-StatusOr<double> ReachableCoverage(const SimConfig& config, const sim::Mesh& mesh,
-                                   std::size_t views) {
+StatusOr<ReachableFigures> ReachableCoverage(const SimConfig& config, const sim::Mesh& mesh,
+                                             std::size_t views) {
   const SessionConfig session = MakeSessionConfig(config, mesh);
   StatusOr<std::shared_ptr<const Robot>> robot = MakeRobot(session.robot);
   if (!robot.ok()) return robot.status();
@@ -275,9 +282,11 @@ StatusOr<double> ReachableCoverage(const SimConfig& config, const sim::Mesh& mes
   const sim::RangeSimulator simulator(scene.mesh);
   const double resolution = config.resolution;
   std::set<std::array<std::int64_t, 3>> voxels;
+  std::size_t used = 0;
   for (const View& view : *candidates) {
     if (view.state.empty() && !(*robot)->StateForSensorPose(view.sensor_pose)) continue;
     if (!view.state.empty() && !(*robot)->IsFeasible(view.state)) continue;
+    ++used;
     for (const Vec3& point : simulator.Scan(sensor, view.sensor_pose).points) {
       const Vec3 world = view.sensor_pose * point;
       voxels.insert({std::int64_t(std::floor(world.x() / resolution)),
@@ -292,7 +301,7 @@ StatusOr<double> ReachableCoverage(const SimConfig& config, const sim::Mesh& mes
                       static_cast<double>(key[2]));
     centres.push_back((corner + Vec3::Constant(0.5)) * resolution);
   }
-  return sim::Coverage(samples, centres, tolerance);
+  return ReachableFigures{sim::Coverage(samples, centres, tolerance), used};
 }
 
 Status WriteReports(const std::string& dir, const SimConfig& config, const SimResult& result) {

@@ -83,8 +83,12 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
 // reachable views sees: the state_space synthesis's draws (its parameters from config, seeded by
 // config.seed) for an arm or a turntable, the view sphere's for the free flyer. An upper bound, up
 // to sampling, of what any plan can cover with this robot.
-StatusOr<double> ReachableCoverage(const SimConfig& config, const sim::Mesh& mesh,
-                                   std::size_t views);
+struct ReachableFigures {
+  double coverage = 0;
+  std::size_t views = 0;  // the reachable views used (a lattice or the draws may give fewer)
+};
+StatusOr<ReachableFigures> ReachableCoverage(const SimConfig& config, const sim::Mesh& mesh,
+                                             std::size_t views);
 
 // The line printed per view: "view  3/12  score ...  coverage  71.2 %  plan ...".
 std::string ProgressLine(const StepRecord& step, const SimConfig& config);

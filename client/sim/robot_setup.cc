@@ -139,6 +139,7 @@ Status LoadArm(const ConfigFile& file, SimRobot* robot) {
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const ConfigFile row(rows[i], "");
       const std::string name = "dh[" + std::to_string(i) + "]";
+      if (!rows[i].IsMap()) return file.Error(name, "must be a mapping of keys to values");
       if (Status keys =
               row.CheckKeys({"a", "alpha_deg", "d", "theta_deg", "prismatic", "min", "max"});
           !keys.ok()) {
@@ -194,6 +195,9 @@ Status LoadTurntable(const ConfigFile& file, SimRobot* robot) {
   robot->rail_min = rail[0], robot->rail_max = rail[1];
   VANTAGE_RETURN_IF_ERROR(file.Bool("continuous", &robot->continuous));
   std::vector<double> limits = {-180, 180};
+  if (file.Has("angle_limits_deg") && robot->continuous) {
+    return file.Error("angle_limits_deg", "needs continuous: false (a continuous table has none)");
+  }
   VANTAGE_RETURN_IF_ERROR(file.Numbers("angle_limits_deg", 2, &limits));
   robot->min_angle = limits[0] * kDegree, robot->max_angle = limits[1] * kDegree;
   if (robot->sensor_distance <= 0) return file.Error("sensor_distance", "must be > 0");

@@ -94,13 +94,15 @@ TEST(RobotsSim, WhatATurntableCanSeeDependsOnItsCameraHeight) {
   config.robot.rail_min = config.robot.rail_max = 0;
   config.robot.sensor_height = 0;
   const sim::Mesh mesh = Box(config);
-  const double level = ReachableCoverage(config, mesh, 64).value();
+  const ReachableFigures figures = ReachableCoverage(config, mesh, 64).value();
+  EXPECT_EQ(figures.views, 64u);  // a lattice of 64 table angles
+  const double level = figures.coverage;
   // The sides less their 2 cm strip, of all but the bottom and strip (0.1326 of 0.1956 m^2),
   // plus the top's rim within the 2 cm tolerance of the sides (up to 0.0204 m^2 more).
   EXPECT_GT(level, 0.1326 / 0.1956 - 0.03);
   EXPECT_LT(level, (0.1326 + 0.0204) / 0.1956 + 0.03);
   config.robot.sensor_height = 0.3;
-  EXPECT_GT(ReachableCoverage(config, mesh, 64).value(), 0.97);
+  EXPECT_GT(ReachableCoverage(config, mesh, 64)->coverage, 0.97);
 }
 
 TEST(RobotsSim, RobotFilesAreCheckedKeyByKey) {
@@ -141,6 +143,13 @@ TEST(RobotsSim, RobotFilesAreCheckedKeyByKey) {
               HasSubstr("base_position is not a key"));
   EXPECT_THAT(message(LoadSimRobot("turntable", write("j.yaml", "rail: [0.1]\n"))),
               HasSubstr("rail must be a list of 2 numbers"));
+  EXPECT_THAT(message(LoadSimRobot("turntable", write("l.yaml", "angle_limits_deg: [0, 90]\n"))),
+              HasSubstr("angle_limits_deg needs continuous: false"));
+  EXPECT_TRUE(
+      LoadSimRobot("turntable", write("m.yaml", "continuous: false\nangle_limits_deg: [10, 90]\n"))
+          .ok());
+  EXPECT_THAT(message(LoadSimRobot("arm", write("n.yaml", "dh:\n  - 3\n"))),
+              HasSubstr("dh[0] must be a mapping of keys to values"));
   // A DH arm loads as well as a URDF one.
   EXPECT_TRUE(
       LoadSimRobot("arm", write("k.yaml", "dh:\n  - {a: 0.3, d: 0.1}\n  - {a: 0.2}\n")).ok());

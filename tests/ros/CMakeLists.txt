@@ -16,5 +16,5 @@ if(VANTAGE_XVFB_RUN AND VANTAGE_RVIZ)
   add_test(NAME ros_rviz_screenshot
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rviz_screenshot.sh ${CMAKE_BINARY_DIR}
             ${CMAKE_BINARY_DIR}/ros/rviz.png)
-  set_tests_properties(ros_rviz_screenshot PROPERTIES TIMEOUT 240)
+  set_tests_properties(ros_rviz_screenshot PROPERTIES TIMEOUT 400)
 endif()

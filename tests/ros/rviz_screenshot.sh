@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # RViz under Xvfb: the loop over ROS with rviz:=true, screenshots once the last view is in until
-# one shows the markers (blue occupied voxels on RViz's grey) rather than a blank window.
+# one shows the occupied-voxel markers in their blue (check_screenshot.py), 30 tries 2 s apart
+# while the robot lingers 200 s; then the launch is stopped.
 # Usage: rviz_screenshot.sh BUILD_DIR OUT.png
 set -euo pipefail
 build=$(cd "$1" && pwd)
@@ -15,7 +16,7 @@ export ROS_HOME=$work ROS_LOG_DIR=$work/log ROS_PACKAGE_PATH=$build/ros:/usr/sha
 export OUT=$out WORK=$work MASTER=$master PORT=$(free_port) CHECK=$here/check_screenshot.py
 # shellcheck disable=SC2016
 xvfb-run -a -s "-screen 0 1280x720x24" bash -c '
-  roslaunch -p "$MASTER" vantage_ros loop.launch rviz:=true views:=6 linger:=120 port:="$PORT" \
+  roslaunch -p "$MASTER" vantage_ros loop.launch rviz:=true views:=6 linger:=200 port:="$PORT" \
     > "$WORK/launch.log" 2>&1 &
   launch=$!
   stop() { kill -INT "$launch" 2>/dev/null; wait "$launch" 2>/dev/null || true; }
@@ -26,7 +27,7 @@ xvfb-run -a -s "-screen 0 1280x720x24" bash -c '
   done
   grep -q "^view  6/6" "$WORK/launch.log" || { cat "$WORK/launch.log"; stop; exit 1; }
   # RViz draws the latched markers once it is up; on a loaded machine that takes a while.
-  for _ in $(seq 45); do
+  for _ in $(seq 30); do
     sleep 2
     import -window root "$OUT"
     if /usr/bin/python3 "$CHECK" "$OUT"; then stop; exit 0; fi

@@ -44,6 +44,7 @@ os.environ.update({
 })
 
 from test_secure import make_certificates  # noqa: E402  (tests/python: a throw-away CA)
+from vantage_client import VantageClient, pb  # noqa: E402
 import rosbag  # noqa: E402  (after ROS_* are set)
 import rosgraph  # noqa: E402
 import rospy  # noqa: E402
@@ -87,9 +88,19 @@ def look_at(eye, target):
     return list(eye), q, m
 
 
-def sphere_cloud(eye, frame, stamp, hit=True, organized=True):
+def pixel_direction(u, v):
+    """Pixel (u, v)'s ray in the optical frame, as vantage::Sensor makes it."""
+    fx = 0.5 * WIDTH / math.tan(0.5 * HFOV * (math.pi / 180.0))
+    fy = 0.5 * HEIGHT / math.tan(0.5 * VFOV * (math.pi / 180.0))
+    dx = (u + 0.5 - 0.5 * WIDTH) / fx
+    dy = (v + 0.5 - 0.5 * HEIGHT) / fy
+    norm = math.sqrt(dx * dx + dy * dy + 1)
+    return (dx / norm, dy / norm, 1 / norm)
+
+
+def sphere_cloud(eye, frame, stamp, hit=True, organized=True, nan_left=0):
     """The sphere at the origin seen from eye, as an organized cloud in the optical frame (NaN
-    where a ray misses). hit=False: every pixel NaN."""
+    where a ray misses). hit=False: every pixel NaN; nan_left: the first columns NaN too."""
     _, _, m = look_at(eye, (0, 0, 0))
     fx = 0.5 * WIDTH / math.tan(math.radians(HFOV) / 2)
     fy = 0.5 * HEIGHT / math.tan(math.radians(VFOV) / 2)
@@ -104,7 +115,7 @@ def sphere_cloud(eye, frame, stamp, hit=True, organized=True):
             b = sum(e * c for e, c in zip(eye, w))
             disc = b * b - (sum(e * e for e in eye) - RADIUS * RADIUS)
             point = (nan, nan, nan)
-            if hit and disc >= 0:
+            if hit and disc >= 0 and u >= nan_left:
                 t = -b - math.sqrt(disc)
                 point = (t * d[0], t * d[1], t * d[2])
             data += struct.pack("<fff", *point)
@@ -146,7 +157,8 @@ class Latest:
 class BridgeTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.processes = []
+        # Cleanups run even when setUpClass fails half-way, so nothing is left running.
+        cls.addClassCleanup(shutil.rmtree, HOME, ignore_errors=True)
         cls.master = cls.start(["rosmaster", "--core", "-p", str(MASTER_PORT)])
         end = time.time() + 20
         while not rosgraph.is_master_online():
@@ -159,25 +171,27 @@ class BridgeTest(unittest.TestCase):
         rospy.init_node("vantage_bridge_test", anonymous=True, disable_signals=True)
         cls.tf = tf2_ros.TransformBroadcaster()
 
-    @classmethod
-    def tearDownClass(cls):
-        rospy.signal_shutdown("done")
-        for process in reversed(cls.processes):
-            if process.poll() is None:
-                process.send_signal(signal.SIGTERM)
-                try:
-                    process.wait(10)
-                except subprocess.TimeoutExpired:
-                    process.kill()
-                    process.wait()
-        shutil.rmtree(HOME, ignore_errors=True)
+        cls.addClassCleanup(rospy.signal_shutdown, "done")
+
+    @staticmethod
+    def stop(process):
+        if process.poll() is None:
+            process.send_signal(signal.SIGTERM)
+            try:
+                process.wait(10)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+        for stream in (process.stdout, process.stderr):
+            if stream:
+                stream.close()
 
     @classmethod
     def start(cls, command, **kwargs):
         kwargs.setdefault("stdout", subprocess.DEVNULL)
         kwargs.setdefault("stderr", subprocess.DEVNULL)
         process = subprocess.Popen(command, **kwargs)
-        cls.processes.append(process)
+        cls.addClassCleanup(cls.stop, process)
         return process
 
     def bridge(self, name, server=None, **params):
@@ -189,11 +203,14 @@ class BridgeTest(unittest.TestCase):
         settings.update(params)
         for key, value in settings.items():
             rospy.set_param("/%s/%s" % (name, key), value)
+        transforms = self.tf.pub_tf.get_num_connections()
         process = self.start([BRIDGE, "__name:=" + name])
         rospy.wait_for_service("/%s/plan_views" % name, timeout=20)
         publisher = rospy.Publisher("/%s/cloud" % name, PointCloud2, queue_size=4)
         end = time.time() + 10
-        while publisher.get_num_connections() == 0 and time.time() < end:
+        # A transform or cloud sent before the bridge has connected would never reach it.
+        while ((publisher.get_num_connections() == 0 or
+                self.tf.pub_tf.get_num_connections() <= transforms) and time.time() < end):
             time.sleep(0.02)
         return process, publisher
 
@@ -334,6 +351,65 @@ class BridgeTest(unittest.TestCase):
         self.assertGreater(ignored.occupied, 0)
         self.assertIsNone(process.poll())
 
+    def test_nan_pixels_are_the_sensors_rays_in_its_order(self):
+        # The left half of the image NaN, half the sphere with it: no symmetry hides a wrong order.
+        process, cloud = self.bridge("bridge_rays")
+        stats = Latest("/bridge_rays/model_stats", ModelStats)
+        markers = Latest("/bridge_rays/voxel_markers", MarkerArray)
+        eye = (0.9, 0.45, 0.35)
+        stamp = self.send(cloud, eye, nan_left=WIDTH // 2)
+        via_ros = stats.wait(lambda m: m.header.stamp == stamp)
+        self.assertIsNotNone(via_ros)
+        model = markers.wait(lambda m: m.markers and m.markers[0].header.stamp == stamp)
+        self.assertIsNotNone(model)
+
+        def key(p):
+            return tuple(int(round(c / 0.005)) for c in p)
+        # Unknown voxels beside free ones: where the misses cleared, voxel by voxel.
+        ros_visible = {key((p.x, p.y, p.z)) for marker in model.markers
+                       if marker.ns == "visible_unknown" for p in marker.points}
+        # The same scan straight to the server: its points, and its NaN pixels' rays in
+        # vantage::Sensor's order (row by row).
+        message = sphere_cloud(eye, "camera", stamp, nan_left=WIDTH // 2)
+        points, misses, mirrored = [], [], []
+        for v in range(HEIGHT):
+            for u in range(WIDTH):
+                point = struct.unpack_from("<fff", message.data, 12 * (v * WIDTH + u))
+                if all(math.isfinite(c) for c in point):
+                    points.append(point)
+                else:
+                    misses.append(pixel_direction(u, v))
+                    mirrored.append(pixel_direction(WIDTH - 1 - u, v))
+        position, q, _ = look_at(eye, (0, 0, 0))
+        config = pb.SessionConfig()
+        config.model.resolution = 0.01
+        for corner, value in ((config.model.workspace.min, -0.3),
+                              (config.model.workspace.max, 0.3)):
+            corner.x = corner.y = corner.z = value
+        config.sensor.width, config.sensor.height = WIDTH, HEIGHT
+        config.sensor.horizontal_fov_deg, config.sensor.vertical_fov_deg = HFOV, VFOV
+        config.sensor.min_depth, config.sensor.max_depth = 0.1, 3.0
+
+        def integrate(directions):
+            with VantageClient(self.address, timeout=30) as client:
+                session = client.create_session(config).session_id
+                answer = client.integrate_scan(session, points, miss_directions=directions,
+                                               sensor_pose=(position, (q[3], q[0], q[1], q[2])))
+                visible = client.get_voxels(session, classes=(pb.VOXEL_CLASS_VISIBLE_UNKNOWN,))
+                client.delete_session(session)
+                return answer.stats, {key(center) for center, _, _ in visible}
+        direct, direct_visible = integrate(misses)
+        self.assertEqual(via_ros.misses, len(misses))
+        self.assertGreater(len(misses), WIDTH * HEIGHT // 3)
+        for field in ("occupied", "free", "unknown", "frontier_unknown"):
+            self.assertEqual(getattr(via_ros, field), getattr(direct, field), field)
+        self.assertGreater(len(ros_visible), 100)
+        self.assertEqual(ros_visible, direct_visible)
+        # A wrong order would have shown: the rays mirrored left to right clear other voxels.
+        _, mirrored_visible = integrate(mirrored)
+        self.assertNotEqual(mirrored_visible, direct_visible)
+        self.assertIsNone(process.poll())
+
     def test_a_server_that_is_down_fails_the_call_and_the_node_keeps_running(self):
         down = "127.0.0.1:%d" % free_port()
         process, cloud = self.bridge("bridge_down", server=down, timeout=2.0)
@@ -380,7 +456,8 @@ class BridgeTest(unittest.TestCase):
         failed = subprocess.run([BRIDGE, "__name:=bridge_no_ca"], capture_output=True, text=True,
                                 timeout=30)
         self.assertEqual(failed.returncode, 1)
-        self.assertIn("tls-ca", failed.stdout + failed.stderr)
+        self.assertIn("~tls_* parameters: tls-ca " + os.path.join(folder, "missing.pem"),
+                      failed.stdout + failed.stderr)
         self.assertIsNone(process.poll())
 
     def test_the_loop_over_ros_matches_vantage_sim_and_its_bag_replays_the_same(self):
@@ -419,13 +496,16 @@ class BridgeTest(unittest.TestCase):
         while (not os.path.exists(bag) or os.path.exists(bag + ".active")) and time.time() < end:
             time.sleep(0.1)
 
-        # The recorded clouds and transforms, played into a new session of the same bridge.
-        self.assertTrue(rospy.ServiceProxy("/%s/reset" % name, Trigger)().success)
-        stats.message = None
+        # The recorded clouds and transforms, played into a new bridge (an empty tf buffer) with
+        # the live one's session parameters, on the recorded topic; the live bridge is stopped.
         with rosbag.Bag(bag) as recorded:
             self.assertEqual(recorded.get_message_count("/%s/cloud" % name), 12)
-        subprocess.run(["rosbag", "play", "--quiet", bag], check=True, timeout=120,
-                       stdout=subprocess.DEVNULL)
+        self.stop(process)
+        settings = rospy.get_param("/" + name)
+        process, _ = self.bridge("bridge_replay", **settings)
+        stats = Latest("/bridge_replay/model_stats", ModelStats)
+        subprocess.run(["rosbag", "play", "--quiet", "--wait-for-subscribers", bag], check=True,
+                       timeout=120, stdout=subprocess.DEVNULL)
         replayed = stats.wait(lambda m: m.scans == 12, timeout=30)
         self.assertIsNotNone(replayed, "the replay did not integrate 12 clouds")
         for field in ("occupied", "free", "unknown", "visible_unknown", "frontier_unknown"):

@@ -8,3 +8,4 @@ uint64 frontier_unknown
 uint64 scans
 uint64 points       # of this cloud, integrated as hits
 uint64 misses       # of this cloud, NaN points sent as rays without a return
+uint64 clouds_dropped  # so far, for want of a transform or a readable layout

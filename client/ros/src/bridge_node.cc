@@ -7,7 +7,6 @@
 #include <geometry_msgs/PoseArray.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
-#include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -23,6 +22,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,14 +34,72 @@ namespace {
 
 namespace v1 = ::vantage::v1;
 
+// Parameters read strictly: a value of the wrong type is an error naming it, not the default.
+double NumberOf(const XmlRpc::XmlRpcValue& value, const std::string& name) {
+  if (value.getType() == XmlRpc::XmlRpcValue::TypeInt) return int(value);
+  if (value.getType() == XmlRpc::XmlRpcValue::TypeDouble) return double(value);
+  throw std::invalid_argument("parameter ~" + name + " must be a number");
+}
+
+double NumberParam(const ros::NodeHandle& node, const std::string& name, double fallback) {
+  XmlRpc::XmlRpcValue value;
+  if (!node.getParam(name, value)) return fallback;
+  return NumberOf(value, name);
+}
+
+int IntParam(const ros::NodeHandle& node, const std::string& name, int fallback) {
+  XmlRpc::XmlRpcValue value;
+  if (!node.getParam(name, value)) return fallback;
+  if (value.getType() != XmlRpc::XmlRpcValue::TypeInt) {
+    throw std::invalid_argument("parameter ~" + name + " must be an integer");
+  }
+  return int(value);
+}
+
 std::vector<double> Vector3Param(const ros::NodeHandle& node, const std::string& name,
                                  const std::vector<double>& fallback) {
-  std::vector<double> value;
+  XmlRpc::XmlRpcValue value;
   if (!node.getParam(name, value)) return fallback;
-  if (value.size() != 3) {
+  if (value.getType() != XmlRpc::XmlRpcValue::TypeArray || value.size() != 3) {
     throw std::invalid_argument("parameter ~" + name + " must be a list of 3 numbers");
   }
-  return value;
+  return {NumberOf(value[0], name), NumberOf(value[1], name), NumberOf(value[2], name)};
+}
+
+// A dict parameter of strategy parameters: strings, numbers and booleans, as the text the service
+// takes ({count: 32} and {count: "32"} alike).
+std::map<std::string, std::string> StrategyParams(const ros::NodeHandle& node,
+                                                  const std::string& name) {
+  std::map<std::string, std::string> params;
+  XmlRpc::XmlRpcValue value;
+  if (!node.getParam(name, value)) return params;
+  if (value.getType() != XmlRpc::XmlRpcValue::TypeStruct) {
+    throw std::invalid_argument("parameter ~" + name + " must be a dict of key: value");
+  }
+  for (auto& [key, item] : value) {
+    switch (item.getType()) {
+      case XmlRpc::XmlRpcValue::TypeString:
+        params[key] = std::string(item);
+        break;
+      case XmlRpc::XmlRpcValue::TypeInt:
+        params[key] = std::to_string(int(item));
+        break;
+      case XmlRpc::XmlRpcValue::TypeDouble: {
+        std::ostringstream text;
+        text.precision(17);
+        text << double(item);
+        params[key] = text.str();
+        break;
+      }
+      case XmlRpc::XmlRpcValue::TypeBoolean:
+        params[key] = bool(item) ? "true" : "false";
+        break;
+      default:
+        throw std::invalid_argument("parameter ~" + name + "/" + key +
+                                    " must be a string, a number or a boolean");
+    }
+  }
+  return params;
 }
 
 void SetVec3(const std::vector<double>& value, v1::Vec3* proto) {
@@ -97,6 +155,40 @@ v1::Pose FromTransform(const geometry_msgs::Transform& transform) {
   return out;
 }
 
+// Where x, y and z are in each point of a cloud, once its layout is checked: FLOAT32 fields
+// inside the point, rows of row_step bytes, data that holds them all, little-endian.
+struct CloudLayout {
+  std::uint32_t x = 0, y = 0, z = 0;
+};
+
+std::string CheckCloud(const sensor_msgs::PointCloud2& cloud, CloudLayout* layout) {
+  std::uint32_t* offsets[3] = {&layout->x, &layout->y, &layout->z};
+  const char* names[3] = {"x", "y", "z"};
+  for (int axis = 0; axis < 3; ++axis) {
+    bool found = false;
+    for (const sensor_msgs::PointField& field : cloud.fields) {
+      if (field.name != names[axis]) continue;
+      if (field.datatype != sensor_msgs::PointField::FLOAT32) {
+        return std::string("field ") + names[axis] + " is not FLOAT32";
+      }
+      if (std::uint64_t(field.offset) + 4 > cloud.point_step) {
+        return std::string("field ") + names[axis] + " lies beyond point_step";
+      }
+      *offsets[axis] = field.offset;
+      found = true;
+    }
+    if (!found) return std::string("it has no field ") + names[axis];
+  }
+  if (cloud.is_bigendian) return "it is big-endian";
+  if (std::uint64_t(cloud.row_step) < std::uint64_t(cloud.width) * cloud.point_step) {
+    return "row_step is below width * point_step";
+  }
+  if (cloud.data.size() < std::uint64_t(cloud.row_step) * cloud.height) {
+    return "data is shorter than row_step * height";
+  }
+  return "";
+}
+
 void AppendFloats(float x, float y, float z, std::string* bytes) {
   const float values[3] = {x, y, z};
   bytes->append(reinterpret_cast<const char*>(values), sizeof(values));  // little-endian host
@@ -126,7 +218,8 @@ class Bridge {
     private_.param<std::string>("tls_ca", options.tls_ca, "");
     private_.param<std::string>("tls_cert", options.tls_cert, "");
     private_.param<std::string>("tls_key", options.tls_key, "");
-    private_.param("timeout", options.timeout_s, 30.0);
+    options.timeout_s = NumberParam(private_, "timeout", 30.0);
+    if (!(options.timeout_s > 0)) throw std::invalid_argument("parameter ~timeout must be > 0");
     std::string token_file;
     private_.param<std::string>("token_file", token_file, "");
     if (!token_file.empty()) {
@@ -140,13 +233,12 @@ class Bridge {
     }
     std::string error;
     client_ = VantageClient::Make(options, &error);
-    if (!client_)
-      throw std::invalid_argument("the ~tls_ca, ~tls_cert, ~tls_key parameters: " + error);
+    if (!client_) throw std::invalid_argument("the ~tls_* parameters: " + error);
 
     private_.param<std::string>("world_frame", world_frame_, "world");
-    private_.param("tf_timeout", tf_timeout_s_, 0.5);
+    tf_timeout_s_ = NumberParam(private_, "tf_timeout", 0.5);
     private_.param("auto_plan", auto_plan_, false);
-    private_.param("marker_period", marker_period_s_, 1.0);
+    marker_period_s_ = NumberParam(private_, "marker_period", 1.0);
     std::vector<std::string> classes = {"occupied", "visible_unknown", "frontier"};
     private_.getParam("marker_classes", classes);
     for (const std::string& name : classes) {
@@ -171,53 +263,96 @@ class Bridge {
     save_service_ = private_.advertiseService("save", &Bridge::SaveService, this);
     cloud_ = node_.subscribe(cloud_topic, 2, &Bridge::OnCloud, this);
 
-    const CallResult created = NewSession();
-    if (!created.ok) {
+    // Parameters of the wrong type stop the node; a server that is not up yet does not.
+    v1::SessionConfig checked;
+    SessionConfigFromParameters(&checked);
+    std::string error_text;
+    if (!EnsureSession(&error_text)) {
       ROS_WARN("vantage_ros_bridge: no session yet (%s); trying again with the next cloud or call",
-               created.message.c_str());
+               error_text.c_str());
     }
   }
 
  private:
   // A new session from the parameters as they are now (reset re-reads them).
+  // The caller holds session_mutex_. Parameters of the wrong type throw invalid_argument.
   CallResult NewSession() {
     v1::SessionConfig config;
-    v1::ModelConfig* model = config.mutable_model();
-    model->set_resolution(private_.param("resolution", 0.01));
-    SetVec3(Vector3Param(private_, "workspace_min", {-0.3, -0.3, -0.3}),
-            model->mutable_workspace()->mutable_min());
-    SetVec3(Vector3Param(private_, "workspace_max", {0.3, 0.3, 0.3}),
-            model->mutable_workspace()->mutable_max());
-    v1::SensorConfig* sensor = config.mutable_sensor();
-    sensor->set_width(private_.param("sensor_width", 160));
-    sensor->set_height(private_.param("sensor_height", 120));
-    sensor->set_horizontal_fov_deg(private_.param("horizontal_fov_deg", 58.0));
-    sensor->set_vertical_fov_deg(private_.param("vertical_fov_deg", 45.0));
-    sensor->set_min_depth(private_.param("min_depth", 0.1));
-    sensor->set_max_depth(private_.param("max_depth", 3.0));
-    v1::RobotConfig* robot = config.mutable_robot();
-    SetVec3(Vector3Param(private_, "position_limits_min", {-3, -3, -3}),
-            robot->mutable_position_limits()->mutable_min());
-    SetVec3(Vector3Param(private_, "position_limits_max", {3, 3, 3}),
-            robot->mutable_position_limits()->mutable_max());
+    SessionConfigFromParameters(&config);
     const CallResult result = client_->CreateSession(config);
     if (result.ok) {
       std::lock_guard<std::mutex> lock(mutex_);
-      sensor_ = *sensor;
+      sensor_ = config.sensor();
       last_markers_ = ros::WallTime();
       ROS_INFO("vantage_ros_bridge: session %s", client_->session_id().c_str());
     }
     return result;
   }
 
+  // The session's configuration from the parameters as they are now.
+  void SessionConfigFromParameters(v1::SessionConfig* out) const {
+    v1::SessionConfig& config = *out;
+    v1::ModelConfig* model = config.mutable_model();
+    model->set_resolution(NumberParam(private_, "resolution", 0.01));
+    SetVec3(Vector3Param(private_, "workspace_min", {-0.3, -0.3, -0.3}),
+            model->mutable_workspace()->mutable_min());
+    SetVec3(Vector3Param(private_, "workspace_max", {0.3, 0.3, 0.3}),
+            model->mutable_workspace()->mutable_max());
+    v1::SensorConfig* sensor = config.mutable_sensor();
+    sensor->set_width(IntParam(private_, "sensor_width", 160));
+    sensor->set_height(IntParam(private_, "sensor_height", 120));
+    sensor->set_horizontal_fov_deg(NumberParam(private_, "horizontal_fov_deg", 58.0));
+    sensor->set_vertical_fov_deg(NumberParam(private_, "vertical_fov_deg", 45.0));
+    sensor->set_min_depth(NumberParam(private_, "min_depth", 0.1));
+    sensor->set_max_depth(NumberParam(private_, "max_depth", 3.0));
+    v1::RobotConfig* robot = config.mutable_robot();
+    SetVec3(Vector3Param(private_, "position_limits_min", {-3, -3, -3}),
+            robot->mutable_position_limits()->mutable_min());
+    SetVec3(Vector3Param(private_, "position_limits_max", {3, 3, 3}),
+            robot->mutable_position_limits()->mutable_max());
+  }
+
+  // A session, made now if there is none (at start the server may not have been up, or it lost
+  // the session). Check and creation under one lock, so two threads never make two.
   bool EnsureSession(std::string* error) {
+    std::lock_guard<std::mutex> lock(session_mutex_);
     if (client_->has_session()) return true;
-    const CallResult created = NewSession();
-    if (!created.ok) *error = created.message;
-    return created.ok;
+    try {
+      const CallResult created = NewSession();
+      if (!created.ok) *error = created.message;
+      return created.ok;
+    } catch (const std::invalid_argument& bad) {
+      *error = bad.what();
+      return false;
+    }
+  }
+
+  // A failed call's message; a session the server no longer has is made anew by the next call.
+  std::string Explain(const CallResult& result) const {
+    if (!result.session_lost) return result.message;
+    return result.message +
+           " (the server has lost the session, and its model with it; the next "
+           "cloud or call makes a new one)";
   }
 
   void OnCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
+    // roscpp does not catch what a subscription callback throws: nothing may escape.
+    try {
+      Integrate(*cloud);
+    } catch (const std::exception& error) {
+      ROS_WARN_THROTTLE(5.0, "vantage_ros_bridge: dropping a cloud: %s", error.what());
+    }
+  }
+
+  void Integrate(const sensor_msgs::PointCloud2ConstPtr::element_type& cloud_message) {
+    const sensor_msgs::PointCloud2* cloud = &cloud_message;
+    CloudLayout layout;
+    if (const std::string bad = CheckCloud(*cloud, &layout); !bad.empty()) {
+      ROS_WARN_THROTTLE(5.0, "vantage_ros_bridge: dropping a cloud in '%s': %s",
+                        cloud->header.frame_id.c_str(), bad.c_str());
+      ++dropped_;
+      return;
+    }
     std::string error;
     if (!EnsureSession(&error)) {
       ROS_WARN_THROTTLE(5.0, "vantage_ros_bridge: dropping a cloud: %s", error.c_str());
@@ -240,7 +375,7 @@ class Bridge {
     request.set_frame(v1::FRAME_SENSOR);
     *request.mutable_sensor_pose() = FromTransform(sensor_in_world.transform);
     std::uint64_t ignored = 0;
-    ConvertCloud(*cloud, &request, &ignored);
+    ConvertCloud(*cloud, layout, &request, &ignored);
     if (ignored > 0) {
       ROS_WARN_THROTTLE(30.0,
                         "vantage_ros_bridge: %llu NaN points of a %ux%u cloud ignored: only an "
@@ -251,7 +386,7 @@ class Bridge {
     const CallResult result = client_->Integrate(request, &response);
     if (!result.ok) {
       ROS_WARN_THROTTLE(5.0, "vantage_ros_bridge: a cloud was not integrated: %s",
-                        result.message.c_str());
+                        Explain(result).c_str());
       return;
     }
     PublishStats(cloud->header.stamp, response);
@@ -270,15 +405,15 @@ class Bridge {
       const CallResult planned = Plan(plan_request, &plan_response);
       if (!planned.ok) {
         ROS_WARN_THROTTLE(5.0, "vantage_ros_bridge: planning after a cloud failed: %s",
-                          planned.message.c_str());
+                          Explain(planned).c_str());
       }
     }
   }
 
   // Finite points are hits; a NaN point of an organized cloud of the sensor's size is its pixel's
   // ray without a return, which clears free space out to the max depth.
-  void ConvertCloud(const sensor_msgs::PointCloud2& cloud, v1::IntegrateScanRequest* request,
-                    std::uint64_t* ignored) const {
+  void ConvertCloud(const sensor_msgs::PointCloud2& cloud, const CloudLayout& layout,
+                    v1::IntegrateScanRequest* request, std::uint64_t* ignored) const {
     v1::SensorConfig sensor;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -292,17 +427,27 @@ class Bridge {
     std::string* points = request->mutable_points();
     std::string* misses = request->mutable_miss_directions();
     points->reserve(std::size_t(cloud.width) * cloud.height * 12);
-    sensor_msgs::PointCloud2ConstIterator<float> x(cloud, "x"), y(cloud, "y"), z(cloud, "z");
-    for (std::size_t i = 0; x != x.end(); ++x, ++y, ++z, ++i) {
-      if (std::isfinite(*x) && std::isfinite(*y) && std::isfinite(*z)) {
-        AppendFloats(*x, *y, *z, points);
-      } else if (pixels) {
-        const double u = double(i % cloud.width) + 0.5 - 0.5 * sensor.width();
-        const double v = double(i / cloud.width) + 0.5 - 0.5 * sensor.height();
-        const double dx = u / focal_x, dy = v / focal_y, norm = std::sqrt(dx * dx + dy * dy + 1);
-        AppendFloats(float(dx / norm), float(dy / norm), float(1 / norm), misses);
-      } else {
-        ++*ignored;
+    const auto read = [&](const std::uint8_t* point, std::uint32_t offset) {
+      float value;
+      std::memcpy(&value, point + offset, sizeof(value));
+      return value;
+    };
+    // Row by row, as vantage::Sensor orders its rays: pixel (u, v) is ray v * width + u.
+    for (std::uint32_t v = 0; v < cloud.height; ++v) {
+      const std::uint8_t* row = cloud.data.data() + std::size_t(v) * cloud.row_step;
+      for (std::uint32_t u = 0; u < cloud.width; ++u) {
+        const std::uint8_t* point = row + std::size_t(u) * cloud.point_step;
+        const float x = read(point, layout.x), y = read(point, layout.y), z = read(point, layout.z);
+        if (std::isfinite(x) && std::isfinite(y) && std::isfinite(z)) {
+          AppendFloats(x, y, z, points);
+        } else if (pixels) {
+          const double dx = (u + 0.5 - 0.5 * sensor.width()) / focal_x;
+          const double dy = (v + 0.5 - 0.5 * sensor.height()) / focal_y;
+          const double norm = std::sqrt(dx * dx + dy * dy + 1);
+          AppendFloats(float(dx / norm), float(dy / norm), float(1 / norm), misses);
+        } else {
+          ++*ignored;
+        }
       }
     }
   }
@@ -319,6 +464,7 @@ class Bridge {
     stats.scans = response.stats().scans();
     stats.points = response.points();
     stats.misses = response.misses();
+    stats.clouds_dropped = dropped_;
     stats_.publish(stats);
   }
 
@@ -393,27 +539,42 @@ class Bridge {
     request.mutable_synthesis()->set_name(synthesis);
     request.mutable_metric()->set_name(metric);
     // The node's parameters for its default strategies, then the call's.
-    std::map<std::string, std::string> defaults;
-    if (in.synthesis.empty() && private_.getParam("synthesis_params", defaults)) {
-      for (const auto& [key, value] : defaults)
-        (*request.mutable_synthesis()->mutable_params())[key] = value;
-    }
-    defaults.clear();
-    if (in.metric.empty() && private_.getParam("metric_params", defaults)) {
-      for (const auto& [key, value] : defaults)
-        (*request.mutable_metric()->mutable_params())[key] = value;
-    }
     try {
+      if (in.synthesis.empty()) {
+        for (const auto& [key, value] : StrategyParams(private_, "synthesis_params")) {
+          (*request.mutable_synthesis()->mutable_params())[key] = value;
+        }
+      }
+      if (in.metric.empty()) {
+        for (const auto& [key, value] : StrategyParams(private_, "metric_params")) {
+          (*request.mutable_metric()->mutable_params())[key] = value;
+        }
+      }
       AddParams(in.synthesis_params, "synthesis_params", request.mutable_synthesis());
       AddParams(in.metric_params, "metric_params", request.mutable_metric());
+      request.set_top_k(in.top_k > 0 ? int(in.top_k) : IntParam(private_, "top_k", 10));
+      // When to suggest stopping (0: never), the registration overlap, the engine.
+      v1::StopCriteria* stop = request.mutable_stop_criteria();
+      stop->set_min_information(NumberParam(private_, "stop_min_information", 0.0));
+      stop->set_min_relative_information(
+          NumberParam(private_, "stop_min_relative_information", 0.0));
+      stop->set_max_scans(std::uint32_t(IntParam(private_, "stop_max_scans", 0)));
+      request.set_min_overlap(NumberParam(private_, "min_overlap", 0.0));
+      const std::string engine = private_.param<std::string>("engine", "");
+      if (engine == "reference") {
+        request.set_engine(v1::ENGINE_REFERENCE);
+      } else if (engine == "fast") {
+        request.set_engine(v1::ENGINE_FAST);
+      } else if (!engine.empty()) {
+        return {false, "parameter ~engine must be reference or fast, got " + engine};
+      }
     } catch (const std::invalid_argument& bad) {
       return {false, bad.what()};
     }
-    request.set_top_k(in.top_k > 0 ? int(in.top_k) : private_.param("top_k", 10));
     if (in.greedy_set) request.set_selection(v1::SELECTION_GREEDY_SET);
     v1::PlanViewsResponse response;
     const CallResult result = client_->Plan(request, &response);
-    if (!result.ok) return result;
+    if (!result.ok) return {false, Explain(result), result.session_lost};
     const ros::Time stamp = ros::Time::now();
     geometry_msgs::PoseArray poses;
     poses.header.frame_id = world_frame_;
@@ -509,20 +670,33 @@ class Bridge {
     }
     v1::EvaluateViewsResponse response;
     const CallResult result = client_->Evaluate(request, &response);
-    if (!result.ok) throw std::runtime_error(result.message);
+    if (!result.ok) throw std::runtime_error(Explain(result));
     const ros::Time stamp = ros::Time::now();
     for (const v1::ScoredView& view : response.views()) out.views.push_back(ToRos(view, stamp));
     return true;
   }
 
   bool ResetService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
-    const CallResult result = NewSession();
+    std::lock_guard<std::mutex> lock(session_mutex_);
+    CallResult result;
+    try {
+      result = NewSession();
+    } catch (const std::invalid_argument& bad) {
+      result = {false, bad.what()};
+    }
     response.success = result.ok;
     response.message = result.ok ? "session " + client_->session_id() : result.message;
     if (result.ok) {
+      // Nothing of the old model stays on the latched topics.
       geometry_msgs::PoseArray none;
       none.header.frame_id = world_frame_;
       views_.publish(none);
+      visualization_msgs::MarkerArray clear;
+      clear.markers.resize(1);
+      clear.markers[0].header.frame_id = world_frame_;
+      clear.markers[0].action = visualization_msgs::Marker::DELETEALL;
+      view_markers_.publish(clear);
+      voxel_markers_.publish(clear);
     }
     return true;
   }
@@ -539,7 +713,7 @@ class Bridge {
     } else {
       const CallResult result = client_->Export(request.path);
       response.success = result.ok;
-      response.message = result.ok ? "saved " + request.path : result.message;
+      response.message = result.ok ? "saved " + request.path : Explain(result);
     }
     return true;
   }
@@ -554,6 +728,7 @@ class Bridge {
   bool auto_plan_ = false;
   double marker_period_s_ = 1.0;
   std::vector<std::string> marker_classes_;
+  std::mutex session_mutex_;  // one session made at a time (a cloud, a call or a reset)
   mutable std::mutex mutex_;  // guards sensor_ and last_markers_
   v1::SensorConfig sensor_;
   ros::WallTime last_markers_;
@@ -571,7 +746,8 @@ int main(int argc, char** argv) {
   ros::NodeHandle node, private_node("~");
   try {
     vantage::ros_bridge::Bridge bridge(node, private_node);
-    // Clouds and service calls on their own threads: a plan does not hold up the next cloud.
+    // Clouds and service calls on their own threads: a plan through ~plan_views does not hold up
+    // the next cloud (with ~auto_plan the plan runs in the cloud's callback, and it does).
     ros::AsyncSpinner spinner(2);
     spinner.start();
     ros::waitForShutdown();

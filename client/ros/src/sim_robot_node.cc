@@ -18,6 +18,7 @@
 
 #include <condition_variable>
 #include <cstdio>
+#include <map>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -122,6 +123,10 @@ int Run(ros::NodeHandle& node, ros::NodeHandle& private_node) {
   private_node.param<std::string>("up", options.up, "z");
   private_node.param("sensor_width", options.width, 160);
   private_node.param("sensor_height", options.height, 120);
+  private_node.param("horizontal_fov_deg", options.horizontal_fov_deg, 58.0);
+  private_node.param("vertical_fov_deg", options.vertical_fov_deg, 45.0);
+  private_node.param("min_depth", options.min_depth, 0.1);
+  private_node.param("max_depth", options.max_depth, 3.0);
   private_node.param("resolution", options.resolution, 0.01);
   int samples = 20000, views = 12;
   private_node.param("samples", samples, 20000);
@@ -152,6 +157,14 @@ int Run(ros::NodeHandle& node, ros::NodeHandle& private_node) {
   ros::param::set(bridge + "/resolution", options.resolution);
   ros::param::set(bridge + "/sensor_width", options.width);
   ros::param::set(bridge + "/sensor_height", options.height);
+  ros::param::set(bridge + "/horizontal_fov_deg", options.horizontal_fov_deg);
+  ros::param::set(bridge + "/vertical_fov_deg", options.vertical_fov_deg);
+  ros::param::set(bridge + "/min_depth", options.min_depth);
+  ros::param::set(bridge + "/max_depth", options.max_depth);
+  // vantage-sim's view sphere: its radius is the first view's distance.
+  std::map<std::string, std::string> view_sphere = {{"radius", std::to_string(radius)}};
+  ros::param::set(bridge + "/synthesis", std::string("view_sphere"));
+  ros::param::set(bridge + "/synthesis_params", view_sphere);
   const double reach = 2.5 * radius;
   ros::param::set(bridge + "/position_limits_min", std::vector<double>{-reach, -reach, -reach});
   ros::param::set(bridge + "/position_limits_max", std::vector<double>{reach, reach, reach});
@@ -210,7 +223,9 @@ int Run(ros::NodeHandle& node, ros::NodeHandle& private_node) {
       transform.transform = ToTransform(pose);
       transforms.publish(message);
       clouds.publish(MakeCloud(scan, options.width, options.height, sensor_frame, stamp));
-      integrated = stats.WaitFor(stamp, 3.0,
+      // Long enough for a slow integration: a cloud resent after one that was only slow would
+      // count twice.
+      integrated = stats.WaitFor(stamp, 10.0,
                                  [](const vantage_msgs::ModelStats& m) { return m.header.stamp; });
       if (integrated) {
         model = markers.WaitFor(stamp, wait_s, [](const visualization_msgs::MarkerArray& m) {

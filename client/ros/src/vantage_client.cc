@@ -1,6 +1,7 @@
 #include "vantage_client.h"
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 
 #include "vantage/wire/credentials.h"
@@ -90,19 +91,6 @@ CallResult VantageClient::Result(const grpc::Status& status, const char* call) c
 }
 
 CallResult VantageClient::CreateSession(const v1::SessionConfig& config) {
-  std::string old;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    old = session_id_;
-  }
-  if (!old.empty()) {
-    grpc::ClientContext context;
-    Prepare(&context, old);
-    v1::DeleteSessionRequest request;
-    request.set_session_id(old);
-    v1::DeleteSessionResponse response;
-    (void)stub_->DeleteSession(&context, request, &response);  // gone already is fine
-  }
   v1::CreateSessionRequest request;
   *request.mutable_config() = config;
   request.set_session_id(wire::NewSessionId());
@@ -111,9 +99,33 @@ CallResult VantageClient::CreateSession(const v1::SessionConfig& config) {
   v1::Session session;
   const CallResult result =
       Result(stub_->CreateSession(&context, request, &session), "CreateSession");
-  std::lock_guard<std::mutex> lock(mutex_);
-  session_id_ = result.ok ? session.session_id() : std::string();
-  next_sequence_ = 1;
+  if (!result.ok) return result;  // the old session, if any, stays
+  std::string old;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    old = session_id_;
+    session_id_ = session.session_id();
+    next_sequence_ = 1;
+  }
+  if (!old.empty()) {
+    grpc::ClientContext delete_context;
+    Prepare(&delete_context, old);
+    v1::DeleteSessionRequest remove;
+    remove.set_session_id(old);
+    v1::DeleteSessionResponse removed;
+    (void)stub_->DeleteSession(&delete_context, remove, &removed);  // gone already is fine
+  }
+  return result;
+}
+
+CallResult VantageClient::SessionResult(const grpc::Status& status, const char* call,
+                                        const std::string& session) {
+  CallResult result = Result(status, call);
+  if (status.error_code() == grpc::StatusCode::NOT_FOUND && !session.empty()) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (session_id_ == session) session_id_.clear();
+    result.session_lost = true;
+  }
   return result;
 }
 
@@ -133,14 +145,16 @@ CallResult VantageClient::Integrate(v1::IntegrateScanRequest request,
   }
   grpc::ClientContext context;
   Prepare(&context, request.session_id());
-  return Result(stub_->IntegrateScan(&context, request, response), "IntegrateScan");
+  return SessionResult(stub_->IntegrateScan(&context, request, response), "IntegrateScan",
+                       request.session_id());
 }
 
 CallResult VantageClient::Plan(v1::PlanViewsRequest request, v1::PlanViewsResponse* response) {
   request.set_session_id(session_id());
   grpc::ClientContext context;
   Prepare(&context, request.session_id());
-  return Result(stub_->PlanViews(&context, request, response), "PlanViews");
+  return SessionResult(stub_->PlanViews(&context, request, response), "PlanViews",
+                       request.session_id());
 }
 
 CallResult VantageClient::Evaluate(v1::EvaluateViewsRequest request,
@@ -148,7 +162,8 @@ CallResult VantageClient::Evaluate(v1::EvaluateViewsRequest request,
   request.set_session_id(session_id());
   grpc::ClientContext context;
   Prepare(&context, request.session_id());
-  return Result(stub_->EvaluateViews(&context, request, response), "EvaluateViews");
+  return SessionResult(stub_->EvaluateViews(&context, request, response), "EvaluateViews",
+                       request.session_id());
 }
 
 CallResult VantageClient::Voxels(v1::GetVoxelsRequest request,
@@ -160,7 +175,7 @@ CallResult VantageClient::Voxels(v1::GetVoxelsRequest request,
   batches->clear();
   v1::VoxelBatch batch;
   while (reader->Read(&batch)) batches->push_back(std::move(batch));
-  return Result(reader->Finish(), "GetVoxels");
+  return SessionResult(reader->Finish(), "GetVoxels", request.session_id());
 }
 
 CallResult VantageClient::Session(v1::Session* session) {
@@ -168,7 +183,8 @@ CallResult VantageClient::Session(v1::Session* session) {
   request.set_session_id(session_id());
   grpc::ClientContext context;
   Prepare(&context, request.session_id());
-  return Result(stub_->GetSession(&context, request, session), "GetSession");
+  return SessionResult(stub_->GetSession(&context, request, session), "GetSession",
+                       request.session_id());
 }
 
 CallResult VantageClient::Export(const std::string& path) {
@@ -182,10 +198,18 @@ CallResult VantageClient::Export(const std::string& path) {
   std::string data;
   v1::ModelChunk chunk;
   while (reader->Read(&chunk)) data += chunk.data();
-  const CallResult result = Result(reader->Finish(), "ExportModel");
+  const CallResult result = SessionResult(reader->Finish(), "ExportModel", request.session_id());
   if (!result.ok) return result;
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file || !file.write(data.data(), std::streamsize(data.size())) || !file.flush()) {
+  const std::string temporary = path + ".part";
+  {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    if (!file || !file.write(data.data(), std::streamsize(data.size())) || !file.flush()) {
+      std::remove(temporary.c_str());
+      return {false, "cannot write " + path};
+    }
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
     return {false, "cannot write " + path};
   }
   return {};

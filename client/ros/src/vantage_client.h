@@ -27,6 +27,9 @@ struct ClientOptions {
 struct CallResult {
   bool ok = true;
   std::string message;
+  // NOT_FOUND for the session: the server lost it (an idle timeout, a restart without a state
+  // directory). The client has forgotten it, so the next session-on-demand makes a new one.
+  bool session_lost = false;
 };
 
 class VantageClient {
@@ -35,7 +38,8 @@ class VantageClient {
   static std::unique_ptr<VantageClient> Make(const ClientOptions& options, std::string* error);
   ~VantageClient();
 
-  // A new session (the old one is deleted first, if any).
+  // A new session; the old one, if any, is deleted once the new one exists (a creation that
+  // fails keeps the old session and its model).
   CallResult CreateSession(const v1::SessionConfig& config);
   bool has_session() const;
   std::string session_id() const;
@@ -46,13 +50,17 @@ class VantageClient {
   CallResult Evaluate(v1::EvaluateViewsRequest request, v1::EvaluateViewsResponse* response);
   CallResult Voxels(v1::GetVoxelsRequest request, std::vector<v1::VoxelBatch>* batches);
   CallResult Session(v1::Session* session);
-  // The model as an OctoMap file (.ot when the path ends so, else .bt) at `path`.
+  // The model as an OctoMap file (.ot when the path ends so, else .bt) at `path`, written to a
+  // temporary file beside it and renamed, so that a reader never sees half a file.
   CallResult Export(const std::string& path);
 
  private:
   VantageClient(const ClientOptions& options, std::shared_ptr<grpc::ChannelCredentials> creds);
   void Prepare(grpc::ClientContext* context, const std::string& session) const;
   CallResult Result(const grpc::Status& status, const char* call) const;
+  // Result, and a session the server does not have (NOT_FOUND) is forgotten.
+  CallResult SessionResult(const grpc::Status& status, const char* call,
+                           const std::string& session);
 
   ClientOptions options_;
   std::shared_ptr<grpc::Channel> channel_;

@@ -71,7 +71,8 @@ class StateSpaceImpl final : public SynthesisMethod {
     // The bits of a 64-bit Mersenne Twister made into [0, 1) here, so draws repeat on any
     // platform (as random.cc).
     std::mt19937_64 engine(seed_);
-    const std::int64_t max_draws = count_ * draws_per_view_;
+    // Bounded whatever the parameters: at most ten million states a plan.
+    const std::int64_t max_draws = std::min<std::int64_t>(count_ * draws_per_view_, 10'000'000);
     for (std::int64_t draw = 0; draw < max_draws && std::int64_t(views.size()) < count_; ++draw) {
       if (draw % 256 == 255) VANTAGE_RETURN_IF_ERROR(PollStop(stop));
       RobotState state(space.size());
