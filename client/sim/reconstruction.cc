@@ -24,29 +24,6 @@ double MillisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-SessionConfig MakeSessionConfig(const SimConfig& config, const sim::Mesh& mesh) {
-  SessionConfig spec;
-  spec.model.resolution = config.resolution;
-  // The object's bounds with a margin, so the planner sees the space around the surface.
-  const Box bounds = mesh.Bounds();
-  const double margin = std::max(3 * config.resolution, 0.1 * bounds.Size().maxCoeff());
-  spec.model.workspace =
-      Box{bounds.min - Vec3::Constant(margin), bounds.max + Vec3::Constant(margin)};
-  if (config.robot.kind != RobotKind::kFreeFlyer) {
-    // The object stands on a table: the workspace starts a voxel above its top, as a real
-    // setup's would, so the table is not modelled (rays grazing it would flip its voxels).
-    spec.model.workspace.min.z() = bounds.min.z() + config.resolution;
-  }
-  spec.sensor = SensorConfig{
-      config.width,     config.height,   config.horizontal_fov_deg, config.vertical_fov_deg,
-      config.min_depth, config.max_depth};
-  const double reach = 2.5 * config.view_radius;
-  FreeFlyerConfig flyer;
-  flyer.position_limits = Box{Vec3::Constant(-reach), Vec3::Constant(reach)};
-  spec.robot = PlaceRobot(config.robot, bounds, bounds.min.z(), flyer);
-  return spec;
-}
-
 // The object's surface samples, less those within a voxel of the table top: below the workspace
 // (and resting on the table, most of them), no model holds them.
 std::vector<Vec3> CoverageSamples(const SimConfig& config, const sim::Mesh& mesh,
@@ -63,40 +40,6 @@ std::vector<Vec3> CoverageSamples(const SimConfig& config, const sim::Mesh& mesh
 
 double CoverageTolerance(const SimConfig& config) {
   return config.coverage_tolerance > 0 ? config.coverage_tolerance : config.resolution;
-}
-
-// Where the sensor starts: on the view sphere for the free flyer, at the table's zero for a
-// turntable, looking at the object from above the arm's side for an arm.
-StatusOr<View> InitialView(const SimConfig& config, const SessionConfig& session,
-                           const Robot& robot) {
-  const Vec3 centre = session.model.workspace.Center();
-  if (config.robot.kind == RobotKind::kTurntable) {
-    // Angle and rail height 0 where the limits allow it, else the middle of their range.
-    RobotState start;
-    for (const StateVariable& variable : robot.StateSpace()) {
-      start.push_back(variable.min <= 0 && 0 <= variable.max ? 0.0
-                                                             : 0.5 * (variable.min + variable.max));
-    }
-    if (!robot.IsFeasible(start)) {
-      return Status::InvalidArgument("the turntable's first state is outside its limits");
-    }
-    return View{robot.SensorPose(start), start};
-  }
-  Pose first = LookAt(centre + config.view_radius * Vec3(1, 0, 0.3).normalized(), centre);
-  if (config.robot.kind == RobotKind::kArm) {
-    Vec3 toward = session.robot.arm.base_pose.translation() - centre;
-    toward.z() = 0;
-    if (toward.norm() < 1e-6) toward = Vec3::UnitX();
-    const Vec3 eye = centre + 0.45 * (toward.normalized() + Vec3(0, 0, 0.8)).normalized();
-    first = LookAt(eye, centre);
-  }
-  std::optional<RobotState> state = robot.StateForSensorPose(first);
-  if (!state) {
-    return Status::InvalidArgument(
-        "the first view (looking at the object from its robot's side) is out of the robot's "
-        "reach; move the robot closer");
-  }
-  return View{robot.ReachedSensorPose(*state, first), *state};
 }
 
 PlanRequest MakeRequest(const SimConfig& config, int view) {
@@ -138,6 +81,61 @@ PlanRequest MakeRequest(const SimConfig& config, int view) {
 }
 
 }  // namespace
+
+SessionConfig MakeSessionConfig(const SimConfig& config, const sim::Mesh& mesh) {
+  SessionConfig spec;
+  spec.model.resolution = config.resolution;
+  // The object's bounds with a margin, so the planner sees the space around the surface.
+  const Box bounds = mesh.Bounds();
+  const double margin = std::max(3 * config.resolution, 0.1 * bounds.Size().maxCoeff());
+  spec.model.workspace =
+      Box{bounds.min - Vec3::Constant(margin), bounds.max + Vec3::Constant(margin)};
+  if (config.robot.kind != RobotKind::kFreeFlyer) {
+    // The object stands on a table: the workspace starts a voxel above its top, as a real
+    // setup's would, so the table is not modelled (rays grazing it would flip its voxels).
+    spec.model.workspace.min.z() = bounds.min.z() + config.resolution;
+  }
+  spec.sensor = SensorConfig{
+      config.width,     config.height,   config.horizontal_fov_deg, config.vertical_fov_deg,
+      config.min_depth, config.max_depth};
+  const double reach = 2.5 * config.view_radius;
+  FreeFlyerConfig flyer;
+  flyer.position_limits = Box{Vec3::Constant(-reach), Vec3::Constant(reach)};
+  spec.robot = PlaceRobot(config.robot, bounds, bounds.min.z(), flyer);
+  return spec;
+}
+
+StatusOr<View> InitialView(const SimConfig& config, const SessionConfig& session,
+                           const Robot& robot) {
+  const Vec3 centre = session.model.workspace.Center();
+  if (config.robot.kind == RobotKind::kTurntable) {
+    // Angle and rail height 0 where the limits allow it, else the middle of their range.
+    RobotState start;
+    for (const StateVariable& variable : robot.StateSpace()) {
+      start.push_back(variable.min <= 0 && 0 <= variable.max ? 0.0
+                                                             : 0.5 * (variable.min + variable.max));
+    }
+    if (!robot.IsFeasible(start)) {
+      return Status::InvalidArgument("the turntable's first state is outside its limits");
+    }
+    return View{robot.SensorPose(start), start};
+  }
+  Pose first = LookAt(centre + config.view_radius * Vec3(1, 0, 0.3).normalized(), centre);
+  if (config.robot.kind == RobotKind::kArm) {
+    Vec3 toward = session.robot.arm.base_pose.translation() - centre;
+    toward.z() = 0;
+    if (toward.norm() < 1e-6) toward = Vec3::UnitX();
+    const Vec3 eye = centre + 0.45 * (toward.normalized() + Vec3(0, 0, 0.8)).normalized();
+    first = LookAt(eye, centre);
+  }
+  std::optional<RobotState> state = robot.StateForSensorPose(first);
+  if (!state) {
+    return Status::InvalidArgument(
+        "the first view (looking at the object from its robot's side) is out of the robot's "
+        "reach; move the robot closer");
+  }
+  return View{robot.ReachedSensorPose(*state, first), *state};
+}
 
 std::string ProgressLine(const StepRecord& step, const SimConfig& config) {
   char line[256];

@@ -73,6 +73,15 @@ struct SimResult {
   double total_s = 0;
 };
 
+// The session vantage-sim makes for this object: its bounds with a margin as the workspace (from a
+// voxel above the table for an arm or a turntable), the camera, the robot placed beside it.
+SessionConfig MakeSessionConfig(const SimConfig& config, const sim::Mesh& mesh);
+
+// Where the sensor starts: on the view sphere for the free flyer, at the table's zero for a
+// turntable, looking at the object from above the arm's side for an arm.
+StatusOr<View> InitialView(const SimConfig& config, const SessionConfig& session,
+                           const Robot& robot);
+
 // One progress line per view.
 using ProgressFn = std::function<void(const StepRecord&, const SimConfig&)>;
 

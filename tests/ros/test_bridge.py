@@ -44,7 +44,7 @@ os.environ.update({
 })
 
 from test_secure import make_certificates  # noqa: E402  (tests/python: a throw-away CA)
-from vantage_client import VantageClient, pb  # noqa: E402
+from vantage_client import VantageClient, look_at, pb, rotate  # noqa: E402
 import rosbag  # noqa: E402  (after ROS_* are set)
 import rosgraph  # noqa: E402
 import rospy  # noqa: E402
@@ -60,34 +60,6 @@ WIDTH, HEIGHT, HFOV, VFOV = 32, 24, 58.0, 45.0
 RADIUS = 0.15
 
 
-def look_at(eye, target):
-    """The optical frame at eye looking at target (z forward, y down), as (position, xyzw)."""
-    z = [t - e for t, e in zip(target, eye)]
-    n = math.sqrt(sum(c * c for c in z))
-    z = [c / n for c in z]
-    up = [0.0, 0.0, 1.0]
-    x = [z[1] * up[2] - z[2] * up[1], z[2] * up[0] - z[0] * up[2], z[0] * up[1] - z[1] * up[0]]
-    n = math.sqrt(sum(c * c for c in x))
-    x = [c / n for c in x]
-    y = [z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0]]
-    m = [[x[0], y[0], z[0]], [x[1], y[1], z[1]], [x[2], y[2], z[2]]]
-    # The rotation's quaternion from its largest component (Shepperd), so no division by ~0.
-    trace = m[0][0] + m[1][1] + m[2][2]
-    if trace > 0:
-        s = 2 * math.sqrt(1 + trace)
-        q = [(m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s, s / 4]
-    elif m[0][0] > m[1][1] and m[0][0] > m[2][2]:
-        s = 2 * math.sqrt(1 + m[0][0] - m[1][1] - m[2][2])
-        q = [s / 4, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s, (m[2][1] - m[1][2]) / s]
-    elif m[1][1] > m[2][2]:
-        s = 2 * math.sqrt(1 + m[1][1] - m[0][0] - m[2][2])
-        q = [(m[0][1] + m[1][0]) / s, s / 4, (m[1][2] + m[2][1]) / s, (m[0][2] - m[2][0]) / s]
-    else:
-        s = 2 * math.sqrt(1 + m[2][2] - m[0][0] - m[1][1])
-        q = [(m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, s / 4, (m[1][0] - m[0][1]) / s]
-    return list(eye), q, m
-
-
 def pixel_direction(u, v):
     """Pixel (u, v)'s ray in the optical frame, as vantage::Sensor makes it."""
     fx = 0.5 * WIDTH / math.tan(0.5 * HFOV * (math.pi / 180.0))
@@ -101,17 +73,13 @@ def pixel_direction(u, v):
 def sphere_cloud(eye, frame, stamp, hit=True, organized=True, nan_left=0):
     """The sphere at the origin seen from eye, as an organized cloud in the optical frame (NaN
     where a ray misses). hit=False: every pixel NaN; nan_left: the first columns NaN too."""
-    _, _, m = look_at(eye, (0, 0, 0))
-    fx = 0.5 * WIDTH / math.tan(math.radians(HFOV) / 2)
-    fy = 0.5 * HEIGHT / math.tan(math.radians(VFOV) / 2)
+    _, q = look_at(eye, (0, 0, 0))
     data = bytearray()
     nan = float("nan")
     for v in range(HEIGHT):
         for u in range(WIDTH):
-            d = [(u + 0.5 - WIDTH / 2) / fx, (v + 0.5 - HEIGHT / 2) / fy, 1.0]
-            n = math.sqrt(sum(c * c for c in d))
-            d = [c / n for c in d]
-            w = [sum(m[i][j] * d[j] for j in range(3)) for i in range(3)]  # world direction
+            d = pixel_direction(u, v)
+            w = rotate(q, d)  # the ray in the world
             b = sum(e * c for e, c in zip(eye, w))
             disc = b * b - (sum(e * e for e in eye) - RADIUS * RADIUS)
             point = (nan, nan, nan)
@@ -217,7 +185,7 @@ class BridgeTest(unittest.TestCase):
     def send(self, publisher, eye, frame="camera", **cloud_options):
         """The camera's transform, then its cloud, stamped alike."""
         stamp = rospy.Time.now()
-        position, q, _ = look_at(eye, (0, 0, 0))
+        position, (qw, qx, qy, qz) = look_at(eye, (0, 0, 0))
         transform = TransformStamped()
         transform.header.stamp = stamp
         transform.header.frame_id = "world"
@@ -225,7 +193,7 @@ class BridgeTest(unittest.TestCase):
         transform.transform.translation.x, transform.transform.translation.y, \
             transform.transform.translation.z = position
         (transform.transform.rotation.x, transform.transform.rotation.y,
-         transform.transform.rotation.z, transform.transform.rotation.w) = q
+         transform.transform.rotation.z, transform.transform.rotation.w) = qx, qy, qz, qw
         if frame != "nowhere":
             self.tf.sendTransform(transform)
         publisher.publish(sphere_cloud(eye, frame, stamp, **cloud_options))
@@ -290,11 +258,11 @@ class BridgeTest(unittest.TestCase):
         facing, away = PoseStamped(), PoseStamped()
         for pose, eye, target in ((facing, (-0.8, 0, 0), (0, 0, 0)),
                                   (away, (-0.8, 0, 0), (-2, 0, 0))):
-            position, q, _ = look_at(eye, target)
+            position, (qw, qx, qy, qz) = look_at(eye, target)
             pose.header.frame_id = "world"
             pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = position
             (pose.pose.orientation.x, pose.pose.orientation.y, pose.pose.orientation.z,
-             pose.pose.orientation.w) = q
+             pose.pose.orientation.w) = qx, qy, qz, qw
         evaluate = rospy.ServiceProxy("/bridge_tools/evaluate_views", EvaluateViews)
         scored = evaluate(poses=[facing, away])
         self.assertEqual(len(scored.views), 2)
@@ -380,7 +348,7 @@ class BridgeTest(unittest.TestCase):
                 else:
                     misses.append(pixel_direction(u, v))
                     mirrored.append(pixel_direction(WIDTH - 1 - u, v))
-        position, q, _ = look_at(eye, (0, 0, 0))
+        camera = look_at(eye, (0, 0, 0))
         config = pb.SessionConfig()
         config.model.resolution = 0.01
         for corner, value in ((config.model.workspace.min, -0.3),
@@ -394,7 +362,7 @@ class BridgeTest(unittest.TestCase):
             with VantageClient(self.address, timeout=30) as client:
                 session = client.create_session(config).session_id
                 answer = client.integrate_scan(session, points, miss_directions=directions,
-                                               sensor_pose=(position, (q[3], q[0], q[1], q[2])))
+                                               sensor_pose=camera)
                 visible = client.get_voxels(session, classes=(pb.VOXEL_CLASS_VISIBLE_UNKNOWN,))
                 client.delete_session(session)
                 return answer.stats, {key(center) for center, _, _ in visible}

@@ -344,12 +344,11 @@ class Bridge {
     }
   }
 
-  void Integrate(const sensor_msgs::PointCloud2ConstPtr::element_type& cloud_message) {
-    const sensor_msgs::PointCloud2* cloud = &cloud_message;
+  void Integrate(const sensor_msgs::PointCloud2& cloud) {
     CloudLayout layout;
-    if (const std::string bad = CheckCloud(*cloud, &layout); !bad.empty()) {
+    if (const std::string bad = CheckCloud(cloud, &layout); !bad.empty()) {
       ROS_WARN_THROTTLE(5.0, "vantage_ros_bridge: dropping a cloud in '%s': %s",
-                        cloud->header.frame_id.c_str(), bad.c_str());
+                        cloud.header.frame_id.c_str(), bad.c_str());
       ++dropped_;
       return;
     }
@@ -360,13 +359,13 @@ class Bridge {
     }
     geometry_msgs::TransformStamped sensor_in_world;
     try {
-      sensor_in_world = buffer_.lookupTransform(world_frame_, cloud->header.frame_id,
-                                                cloud->header.stamp, ros::Duration(tf_timeout_s_));
+      sensor_in_world = buffer_.lookupTransform(world_frame_, cloud.header.frame_id,
+                                                cloud.header.stamp, ros::Duration(tf_timeout_s_));
     } catch (const tf2::TransformException& exception) {
       ROS_WARN_THROTTLE(5.0,
                         "vantage_ros_bridge: dropping a cloud in '%s': no transform to '%s' at "
                         "its stamp within %.2f s (%s)",
-                        cloud->header.frame_id.c_str(), world_frame_.c_str(), tf_timeout_s_,
+                        cloud.header.frame_id.c_str(), world_frame_.c_str(), tf_timeout_s_,
                         exception.what());
       ++dropped_;
       return;
@@ -375,12 +374,12 @@ class Bridge {
     request.set_frame(v1::FRAME_SENSOR);
     *request.mutable_sensor_pose() = FromTransform(sensor_in_world.transform);
     std::uint64_t ignored = 0;
-    ConvertCloud(*cloud, layout, &request, &ignored);
+    ConvertCloud(cloud, layout, &request, &ignored);
     if (ignored > 0) {
       ROS_WARN_THROTTLE(30.0,
                         "vantage_ros_bridge: %llu NaN points of a %ux%u cloud ignored: only an "
                         "organized cloud of the sensor's size gives their rays",
-                        static_cast<unsigned long long>(ignored), cloud->width, cloud->height);
+                        static_cast<unsigned long long>(ignored), cloud.width, cloud.height);
     }
     v1::IntegrateScanResponse response;
     const CallResult result = client_->Integrate(request, &response);
@@ -389,7 +388,7 @@ class Bridge {
                         Explain(result).c_str());
       return;
     }
-    PublishStats(cloud->header.stamp, response);
+    PublishStats(cloud.header.stamp, response);
     const ros::WallTime now = ros::WallTime::now();
     bool markers_due = false;
     {
@@ -398,14 +397,14 @@ class Bridge {
                     (now - last_markers_).toSec() >= marker_period_s_;
       if (markers_due) last_markers_ = now;
     }
-    if (markers_due) PublishVoxelMarkers(cloud->header.stamp);
+    if (markers_due) PublishVoxelMarkers(cloud.header.stamp);
     if (auto_plan_) {
       vantage_msgs::PlanViews::Request plan_request;
       vantage_msgs::PlanViews::Response plan_response;
       const CallResult planned = Plan(plan_request, &plan_response);
       if (!planned.ok) {
         ROS_WARN_THROTTLE(5.0, "vantage_ros_bridge: planning after a cloud failed: %s",
-                          Explain(planned).c_str());
+                          planned.message.c_str());
       }
     }
   }

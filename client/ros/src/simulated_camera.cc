@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "reconstruction.h"
 #include "robot_setup.h"
 #include "vantage/sensor.h"
 #include "vantage/sim/coverage.h"
@@ -13,6 +14,7 @@ namespace vantage::ros_bridge {
 
 struct SimulatedCamera::State {
   CameraOptions options;
+  sim_client::SimConfig sim;  // vantage-sim's settings for the same object and camera
   sim::Mesh mesh;
   std::unique_ptr<sim::RangeSimulator> simulator;
   std::unique_ptr<Sensor> sensor;
@@ -43,25 +45,35 @@ std::unique_ptr<SimulatedCamera> SimulatedCamera::Make(const CameraOptions& opti
   state->sensor = std::make_unique<Sensor>(sensor);
   state->simulator = std::make_unique<sim::RangeSimulator>(state->mesh);
   state->samples = sim::SampleSurface(state->mesh, options.samples, options.seed);
+  sim_client::SimConfig& sim = state->sim;
+  sim.object = options.object;
+  sim.size = options.size;
+  sim.resolution = options.resolution;
+  sim.width = options.width;
+  sim.height = options.height;
+  sim.horizontal_fov_deg = options.horizontal_fov_deg;
+  sim.vertical_fov_deg = options.vertical_fov_deg;
+  sim.min_depth = options.min_depth;
+  sim.max_depth = options.max_depth;
   return std::unique_ptr<SimulatedCamera>(new SimulatedCamera(std::move(state)));
 }
 
 SimulatedCamera::SimulatedCamera(std::unique_ptr<State> state) : state_(std::move(state)) {}
 SimulatedCamera::~SimulatedCamera() = default;
 
+// vantage-sim's own session and first view, so the loop over ROS starts where it does.
 void SimulatedCamera::Workspace(Eigen::Vector3d* min, Eigen::Vector3d* max) const {
-  // As vantage-sim's session (client/sim/reconstruction.cc).
-  const Box bounds = state_->mesh.Bounds();
-  const double margin = std::max(3 * state_->options.resolution, 0.1 * bounds.Size().maxCoeff());
-  *min = bounds.min - Vec3::Constant(margin);
-  *max = bounds.max + Vec3::Constant(margin);
+  const Box workspace = sim_client::MakeSessionConfig(state_->sim, state_->mesh).model.workspace;
+  *min = workspace.min;
+  *max = workspace.max;
 }
 
 Eigen::Isometry3d SimulatedCamera::InitialPose(double radius) const {
-  Eigen::Vector3d min, max;
-  Workspace(&min, &max);
-  const Vec3 centre = 0.5 * (min + max);
-  return LookAt(centre + radius * Vec3(1, 0, 0.3).normalized(), centre);
+  sim_client::SimConfig sim = state_->sim;
+  sim.view_radius = radius;
+  const SessionConfig session = sim_client::MakeSessionConfig(sim, state_->mesh);
+  // A free flyer reaches its first view exactly.
+  return sim_client::InitialView(sim, session, FreeFlyer(session.robot)).value().sensor_pose;
 }
 
 std::vector<float> SimulatedCamera::Scan(const Eigen::Isometry3d& sensor_pose) const {
