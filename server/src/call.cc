@@ -54,9 +54,20 @@ Status Guarded(const char* method, const std::function<Status()>& body) {
   }
 }
 
+namespace {
+
+std::string LoggedSession(const Call& call) {
+  return call.session_id().empty() ? std::string("-") : wire::Bounded(call.session_id());
+}
+
+}  // namespace
+
+void LogStart(const char* method, const Call& call) {
+  spdlog::debug("rpc={} session={} started", method, LoggedSession(call));
+}
+
 void LogCall(const char* method, const Call& call, const Status& status) {
-  const std::string session =
-      call.session_id().empty() ? std::string("-") : wire::Bounded(call.session_id());
+  const std::string session = LoggedSession(call);
   const double ms = call.MillisecondsSinceReceived();
   if (status.ok()) {
     spdlog::info("rpc={} session={} tenant={} status=OK ms={:.2f}", method, session,

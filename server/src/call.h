@@ -79,6 +79,8 @@ Status Guarded(const char* method, const std::function<Status()>& body);
 // One line per call: method, tenant, session, status, milliseconds, and the error when it failed
 // (what came from the request cut short).
 void LogCall(const char* method, const Call& call, const Status& status);
+// At debug level, the moment a worker takes the call up (tests wait for it instead of sleeping).
+void LogStart(const char* method, const Call& call);
 
 template <typename Request, typename Response>
 using UnaryHandler = Status (*)(Call& call, const Request& request, Response* response);
@@ -92,6 +94,7 @@ grpc::ServerUnaryReactor* RunUnary(Services& services, WorkQueue& work,
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   auto call = std::make_shared<Call>(services, context, session_id);
   work.Submit([reactor, call, method, request, response, handler]() {
+    LogStart(method, *call);
     Status status = Guarded(method, [&] {
       VANTAGE_RETURN_IF_ERROR(call->authenticated());
       VANTAGE_RETURN_IF_ERROR(PollStop(call->stop()));  // it may have waited in the queue

@@ -101,6 +101,22 @@ def sphere_cloud(eye, frame, stamp, hit=True, organized=True, nan_left=0):
     return cloud
 
 
+def wait_until(condition, timeout):
+    """Whether `condition()` came true within `timeout` seconds."""
+    end = time.time() + timeout
+    while not condition():
+        if time.time() > end:
+            return False
+        time.sleep(0.05)
+    return True
+
+
+def subscribers(topic):
+    """The nodes the master lists as subscribers of `topic`."""
+    _, subscribed, _ = rosgraph.Master("/vantage_bridge_test").getSystemState()
+    return set(next((nodes for name, nodes in subscribed if name == topic), []))
+
+
 class Latest:
     """The newest message of a topic."""
 
@@ -442,11 +458,15 @@ class BridgeTest(unittest.TestCase):
         process, _ = self.bridge(name, sensor_width=160, sensor_height=120,
                                  marker_classes=["occupied"], top_k=1)
         stats = Latest("/%s/model_stats" % name, ModelStats)
-        # In its own process group: rosbag runs its recorder as a child, and both must see the
-        # SIGINT that closes the bag.
-        recorder = self.start(["rosbag", "record", "-O", bag, "/%s/cloud" % name, "/tf"],
+        # The recorder stops by itself after 12 messages on each topic (the robot sends one
+        # transform per cloud), so no cloud still on its way is cut off by a signal. The robot
+        # waits for every subscriber the master lists, so the recorder must be listed first.
+        topics = ["/%s/cloud" % name, "/tf"]
+        before = {topic: subscribers(topic) for topic in topics}
+        recorder = self.start(["rosbag", "record", "--limit", "12", "-O", bag] + topics,
                               start_new_session=True)
-        time.sleep(1.5)  # the recorder subscribes
+        self.assertTrue(wait_until(lambda: all(subscribers(t) - before[t] for t in topics), 60),
+                        "the recorder did not subscribe to %s" % topics)
         robot = subprocess.run(
             [ROBOT, "__name:=robot", "_bridge:=/" + name, "_cloud_topic:=/%s/cloud" % name,
              "_views:=12"], capture_output=True, text=True, timeout=300)
@@ -457,12 +477,10 @@ class BridgeTest(unittest.TestCase):
         self.assertAlmostEqual(coverage, expected, delta=1.0)
         live = stats.wait(lambda m: m.scans == 12)
         self.assertIsNotNone(live)
-        os.killpg(recorder.pid, signal.SIGINT)
-        recorder.wait(20)
+        self.assertEqual(recorder.wait(60), 0)
         # The recorder (rosbag's child) renames loop.bag.active to loop.bag as it closes it.
-        end = time.time() + 20
-        while (not os.path.exists(bag) or os.path.exists(bag + ".active")) and time.time() < end:
-            time.sleep(0.1)
+        self.assertTrue(wait_until(
+            lambda: os.path.exists(bag) and not os.path.exists(bag + ".active"), 60))
 
         # The recorded clouds and transforms, played into a new bridge (an empty tf buffer) with
         # the live one's session parameters, on the recorded topic; the live bridge is stopped.

@@ -18,7 +18,8 @@ namespace {
 using test::ServerProcess;
 
 TEST(ServerProcess, ServesOverTcpAndStopsGracefullyOnSigterm) {
-  ServerProcess server({"--listen", "127.0.0.1:0", "--threads", "2", "--grace-period", "5"});
+  ServerProcess server({"--listen", "127.0.0.1:0", "--threads", "2", "--grace-period", "5",
+                        "--log-level", "debug"});
   ASSERT_GT(server.port(), 0) << server.first_line();
   auto stub = server.Stub();
   grpc::ClientContext create_context;
@@ -42,7 +43,8 @@ TEST(ServerProcess, ServesOverTcpAndStopsGracefullyOnSigterm) {
     grpc::ClientContext context;
     plan_status = stub->PlanViews(&context, plan, &planned);
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // In flight: a worker has taken the plan up (the debug line), however busy the machine is.
+  EXPECT_TRUE(server.WaitForStderr("rpc=PlanViews session=" + session.session_id() + " started"));
   EXPECT_EQ(server.StopWith(SIGTERM), 0);
   caller.join();
   EXPECT_TRUE(plan_status.ok()) << plan_status.error_message();

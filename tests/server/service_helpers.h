@@ -121,12 +121,19 @@ class ServerProcess {
     exited_ = true;
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
+  // Everything the server wrote to stderr, up to its exit.
   std::string Stderr() {
-    std::string text;
-    char buffer[4096];
-    ssize_t n;
-    while ((n = read(stderr_fd_, buffer, sizeof(buffer))) > 0) text.append(buffer, std::size_t(n));
-    return text;
+    while (ReadStderr()) {
+    }
+    return stderr_text_;
+  }
+  // Reads stderr until `text` appears in it (true) or the stream ends (false): an event to wait
+  // on instead of a sleep.
+  bool WaitForStderr(const std::string& text) {
+    while (stderr_text_.find(text) == std::string::npos) {
+      if (!ReadStderr()) return false;
+    }
+    return true;
   }
   std::unique_ptr<v1::ViewPlanner::Stub> Stub() const {
     return v1::ViewPlanner::NewStub(grpc::CreateChannel("127.0.0.1:" + std::to_string(port_),
@@ -134,9 +141,18 @@ class ServerProcess {
   }
 
  private:
+  bool ReadStderr() {
+    char buffer[4096];
+    const ssize_t n = read(stderr_fd_, buffer, sizeof(buffer));
+    if (n <= 0) return false;
+    stderr_text_.append(buffer, std::size_t(n));
+    return true;
+  }
+
   pid_t pid_ = -1;
   FILE* stdout_ = nullptr;
   int stderr_fd_ = -1;
+  std::string stderr_text_;
   std::string first_line_;
   int port_ = 0;
   bool exited_ = false;
