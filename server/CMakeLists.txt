@@ -13,6 +13,7 @@ add_library(vantage_server_lib
   src/handlers/list_sessions.cc
   src/handlers/plan_views.cc
   src/planner_service.cc
+  src/request_bytes.cc
   src/server.cc
   src/security/auth.cc
   src/security/tls.cc

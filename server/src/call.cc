@@ -66,6 +66,11 @@ void LogStart(const char* method, const Call& call) {
   spdlog::debug("rpc={} session={} started", method, LoggedSession(call));
 }
 
+void LogUnparsable(const char* method, std::uint64_t so_far) {
+  spdlog::warn("rpc={} a request that does not parse ({} unparsable requests so far)", method,
+               so_far);
+}
+
 void LogCall(const char* method, const Call& call, const Status& status) {
   const std::string session = LoggedSession(call);
   const double ms = call.MillisecondsSinceReceived();

@@ -6,11 +6,14 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
 
+#include "request_bytes.h"
 #include "security/auth.h"
 #include "session_store.h"
 #include "vantage/planner.h"
@@ -38,7 +41,8 @@ struct Services {
   const Planner& planner;
   ThreadPool& pool;
   ServiceLimits limits;
-  const Authenticator* auth = nullptr;  // null: no auth file, every caller anonymous
+  const Authenticator* auth = nullptr;                // null: no auth file, every caller anonymous
+  std::atomic<std::uint64_t> unparsable_requests{0};  // requests whose bytes did not parse
 };
 
 // One call as its handler sees it.
@@ -81,26 +85,62 @@ Status Guarded(const char* method, const std::function<Status()>& body);
 void LogCall(const char* method, const Call& call, const Status& status);
 // At debug level, the moment a worker takes the call up (tests wait for it instead of sleeping).
 void LogStart(const char* method, const Call& call);
+// A request whose bytes did not parse (the call's own line follows with the error).
+void LogUnparsable(const char* method, std::uint64_t so_far);
+
+// The session a request names, for the log line (empty when its type names none).
+template <typename Request>
+std::string SessionIdOf(const Request& request) {
+  if constexpr (requires { request.session_id(); }) {
+    return std::string(request.session_id());
+  } else {
+    return std::string();
+  }
+}
+
+// Parses the request's bytes for `call`: on failure the status says so and the service counts it.
+template <typename Request>
+Status ParseFor(const char* method, Call& call, const grpc::ByteBuffer& bytes, Request* request) {
+  const Status parsed = ParseRequest(bytes, request);
+  if (!parsed.ok()) {
+    LogUnparsable(method,
+                  call.services().unparsable_requests.fetch_add(1, std::memory_order_relaxed) + 1);
+    return parsed;
+  }
+  if (call.session_id().empty()) call.set_session_id(SessionIdOf(*request));
+  return Status::Ok();
+}
 
 template <typename Request, typename Response>
 using UnaryHandler = Status (*)(Call& call, const Request& request, Response* response);
 
-// Starts a unary call: the handler runs on the work queue, then the call finishes with its status.
+// Starts a unary call: on the work queue the request is parsed, the handler runs and its answer
+// is serialized; then the call finishes with its status.
 template <typename Request, typename Response>
 grpc::ServerUnaryReactor* RunUnary(Services& services, WorkQueue& work,
                                    grpc::CallbackServerContext* context, const char* method,
-                                   const std::string& session_id, const Request* request,
-                                   Response* response, UnaryHandler<Request, Response> handler) {
+                                   const grpc::ByteBuffer* request_bytes,
+                                   grpc::ByteBuffer* response_bytes,
+                                   UnaryHandler<Request, Response> handler) {
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  auto call = std::make_shared<Call>(services, context, session_id);
-  work.Submit([reactor, call, method, request, response, handler]() {
-    LogStart(method, *call);
+  struct State {
+    State(Services& services, grpc::CallbackServerContext* context) : call(services, context, "") {}
+    Call call;
+    Request request;
+    Response response;
+  };
+  auto state = std::make_shared<State>(services, context);
+  work.Submit([reactor, state, method, request_bytes, response_bytes, handler]() {
+    Call& call = state->call;
     Status status = Guarded(method, [&] {
-      VANTAGE_RETURN_IF_ERROR(call->authenticated());
-      VANTAGE_RETURN_IF_ERROR(PollStop(call->stop()));  // it may have waited in the queue
-      return handler(*call, *request, response);
+      VANTAGE_RETURN_IF_ERROR(call.authenticated());
+      VANTAGE_RETURN_IF_ERROR(ParseFor(method, call, *request_bytes, &state->request));
+      LogStart(method, call);
+      VANTAGE_RETURN_IF_ERROR(PollStop(call.stop()));  // it may have waited in the queue
+      VANTAGE_RETURN_IF_ERROR(handler(call, state->request, &state->response));
+      return SerializeAnswer(state->response, response_bytes);
     });
-    LogCall(method, *call, status);
+    LogCall(method, call, status);
     reactor->Finish(wire::ToGrpcStatus(status));
   });
   return reactor;
@@ -121,21 +161,25 @@ template <typename Request, typename Message>
 using StreamHandler = StatusOr<std::unique_ptr<MessageSource<Message>>> (*)(Call& call,
                                                                             const Request& request);
 
-// A server-streaming call: the handler makes the source on the work queue; each message is made
-// there too, after the client took the one before.
+// A server-streaming call: the request is parsed and the handler makes the source on the work
+// queue; each message is made (and serialized) there too, after the client took the one before.
 template <typename Request, typename Message>
-class StreamCall final : public grpc::ServerWriteReactor<Message> {
+class StreamCall final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
  public:
   static StreamCall* Start(Services& services, WorkQueue& work,
                            grpc::CallbackServerContext* context, const char* method,
-                           const std::string& session_id, const Request* request,
+                           const grpc::ByteBuffer* request_bytes,
                            StreamHandler<Request, Message> handler) {
-    auto* stream = new StreamCall(services, work, context, method, session_id);
-    work.Submit([stream, request, handler]() {
+    auto* stream = new StreamCall(services, work, context, method);
+    work.Submit([stream, request_bytes, handler]() {
       stream->status_ = Guarded(stream->method_, [&] {
         VANTAGE_RETURN_IF_ERROR(stream->call_.authenticated());
+        VANTAGE_RETURN_IF_ERROR(
+            ParseFor(stream->method_, stream->call_, *request_bytes, &stream->request_));
+        LogStart(stream->method_, stream->call_);
         VANTAGE_RETURN_IF_ERROR(PollStop(stream->call_.stop()));
-        StatusOr<std::unique_ptr<MessageSource<Message>>> source = handler(stream->call_, *request);
+        StatusOr<std::unique_ptr<MessageSource<Message>>> source =
+            handler(stream->call_, stream->request_);
         if (!source.ok()) return source.status();
         stream->source_ = std::move(*source);
         return Status::Ok();
@@ -161,8 +205,8 @@ class StreamCall final : public grpc::ServerWriteReactor<Message> {
 
  private:
   StreamCall(Services& services, WorkQueue& work, grpc::CallbackServerContext* context,
-             const char* method, const std::string& session_id)
-      : call_(services, context, session_id), work_(work), method_(method) {}
+             const char* method)
+      : call_(services, context, ""), work_(work), method_(method) {}
 
   // On a worker: the next message, or the end. Finish or StartWrite is the last use of `this`.
   void WriteNext() {
@@ -174,14 +218,14 @@ class StreamCall final : public grpc::ServerWriteReactor<Message> {
         StatusOr<bool> next = source_->Next(&message_);
         if (!next.ok()) return next.status();
         more = *next;
-        return Status::Ok();
+        return more ? SerializeAnswer(message_, &wire_) : Status::Ok();
       });
     }
     if (!status_.ok()) {
       source_.reset();
       this->Finish(wire::ToGrpcStatus(status_));
     } else if (more) {
-      this->StartWrite(&message_);
+      this->StartWrite(&wire_);
     } else {
       source_.reset();
       this->Finish(grpc::Status::OK);
@@ -192,8 +236,10 @@ class StreamCall final : public grpc::ServerWriteReactor<Message> {
   WorkQueue& work_;
   const char* method_;
   Status status_;
+  Request request_;
   std::unique_ptr<MessageSource<Message>> source_;
   Message message_;
+  grpc::ByteBuffer wire_;  // message_, serialized
 };
 
 // A client-streaming call's receiving end: each message as it arrives (on a gRPC thread, so light
@@ -209,14 +255,16 @@ class MessageSink {
 template <typename Request, typename Response>
 using SinkFactory = std::unique_ptr<MessageSink<Request, Response>> (*)(Call& call);
 
-// A client-streaming call: messages go to the sink as they come; its answer is made on the work
-// queue; the guard, the deadline and the log line as for every call.
+// A client-streaming call: messages are parsed and go to the sink as they come; its answer is
+// made and serialized on the work queue; the guard, the deadline and the log line as for every
+// call.
 template <typename Request, typename Response>
-class ClientStreamCall final : public grpc::ServerReadReactor<Request> {
+class ClientStreamCall final : public grpc::ServerReadReactor<grpc::ByteBuffer> {
  public:
   static ClientStreamCall* Start(Services& services, WorkQueue& work,
                                  grpc::CallbackServerContext* context, const char* method,
-                                 Response* response, SinkFactory<Request, Response> factory) {
+                                 grpc::ByteBuffer* response,
+                                 SinkFactory<Request, Response> factory) {
     auto* call = new ClientStreamCall(services, work, context, method, response);
     if (!call->call_.authenticated().ok()) {  // nothing of the stream is read
       call->status_ = call->call_.authenticated();
@@ -224,7 +272,7 @@ class ClientStreamCall final : public grpc::ServerReadReactor<Request> {
       return call;
     }
     call->sink_ = factory(call->call_);
-    call->StartRead(&call->message_);
+    call->StartRead(&call->wire_);
     return call;
   }
 
@@ -232,6 +280,7 @@ class ClientStreamCall final : public grpc::ServerReadReactor<Request> {
     if (ok) {
       status_ = Guarded(method_, [&] {
         VANTAGE_RETURN_IF_ERROR(PollStop(call_.stop()));
+        VANTAGE_RETURN_IF_ERROR(ParseFor(method_, call_, wire_, &message_));
         return sink_->Add(message_);
       });
       if (!status_.ok()) {
@@ -239,14 +288,16 @@ class ClientStreamCall final : public grpc::ServerReadReactor<Request> {
         return;
       }
       message_.Clear();
-      this->StartRead(&message_);
+      wire_.Clear();
+      this->StartRead(&wire_);
       return;
     }
     // The client has sent everything (or went away: the call is cancelled then).
     work_.Submit([this] {
       status_ = Guarded(method_, [&] {
         VANTAGE_RETURN_IF_ERROR(PollStop(call_.stop()));
-        return sink_->Finish(call_, response_);
+        VANTAGE_RETURN_IF_ERROR(sink_->Finish(call_, &answer_));
+        return SerializeAnswer(answer_, response_);
       });
       sink_.reset();
       this->Finish(wire::ToGrpcStatus(status_));
@@ -260,15 +311,17 @@ class ClientStreamCall final : public grpc::ServerReadReactor<Request> {
 
  private:
   ClientStreamCall(Services& services, WorkQueue& work, grpc::CallbackServerContext* context,
-                   const char* method, Response* response)
+                   const char* method, grpc::ByteBuffer* response)
       : call_(services, context, ""), work_(work), method_(method), response_(response) {}
 
   Call call_;
   WorkQueue& work_;
   const char* method_;
-  Response* response_;
+  grpc::ByteBuffer* response_;
+  Response answer_;
   Status status_;
   std::unique_ptr<MessageSink<Request, Response>> sink_;
+  grpc::ByteBuffer wire_;  // the message being read
   Request message_;
 };
 

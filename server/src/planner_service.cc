@@ -1,80 +1,89 @@
 #include "planner_service.h"
 
+#include <google/protobuf/descriptor.h>
+
+#include <stdexcept>
+#include <string>
+
 #include "handlers/handlers.h"
 
 namespace vantage::server {
 
+namespace {
+
+const google::protobuf::ServiceDescriptor& ServiceDescriptor() {
+  const google::protobuf::ServiceDescriptor* service =
+      google::protobuf::DescriptorPool::generated_pool()->FindServiceByName(
+          v1::ViewPlanner::service_full_name());
+  if (service == nullptr) throw std::logic_error("vantage.v1.ViewPlanner is not linked in");
+  return *service;
+}
+
+}  // namespace
+
 PlannerService::PlannerService(SessionStore& sessions, WorkQueue& work, ThreadPool& pool,
                                ServiceLimits limits, const Authenticator* auth)
-    : work_(work), planner_(pool), services_{sessions, planner_, pool, limits, auth} {}
-
-grpc::ServerUnaryReactor* PlannerService::CreateSession(grpc::CallbackServerContext* context,
-                                                        const v1::CreateSessionRequest* request,
-                                                        v1::Session* response) {
-  return Unary(context, "CreateSession", "", request, response, &handlers::CreateSession);
+    : work_(work), planner_(pool), services_{sessions, planner_, pool, limits, auth} {
+  RouteProtobufLogs();
+  Unary("CreateSession", &handlers::CreateSession);
+  Unary("GetSession", &handlers::GetSession);
+  Unary("ListSessions", &handlers::ListSessions);
+  Unary("DeleteSession", &handlers::DeleteSession);
+  Unary("IntegrateScan", &handlers::IntegrateScan);
+  Unary("PlanViews", &handlers::PlanViews);
+  Unary("EvaluateViews", &handlers::EvaluateViews);
+  Unary("ListMethods", &handlers::ListMethods);
+  ServerStream("ExportModel", &handlers::ExportModel);
+  ServerStream("GetVoxels", &handlers::GetVoxels);
+  ClientStream("ImportModel", &handlers::ImportModel);
+  // A method left out would be served by the generated synchronous stub (UNIMPLEMENTED).
+  if (registered_methods_ != ServiceDescriptor().method_count()) {
+    throw std::logic_error("PlannerService registers " + std::to_string(registered_methods_) +
+                           " methods; the proto has " +
+                           std::to_string(ServiceDescriptor().method_count()));
+  }
 }
 
-grpc::ServerUnaryReactor* PlannerService::GetSession(grpc::CallbackServerContext* context,
-                                                     const v1::GetSessionRequest* request,
-                                                     v1::Session* response) {
-  return Unary(context, "GetSession", request->session_id(), request, response,
-               &handlers::GetSession);
+int PlannerService::MethodIndex(const char* method) {
+  const google::protobuf::MethodDescriptor* found = ServiceDescriptor().FindMethodByName(method);
+  if (found == nullptr) throw std::logic_error(std::string("no method ") + method);
+  ++registered_methods_;
+  return found->index();
 }
 
-grpc::ServerUnaryReactor* PlannerService::ListSessions(grpc::CallbackServerContext* context,
-                                                       const v1::ListSessionsRequest* request,
-                                                       v1::ListSessionsResponse* response) {
-  return Unary(context, "ListSessions", "", request, response, &handlers::ListSessions);
+template <typename Request, typename Response>
+void PlannerService::Unary(const char* method, UnaryHandler<Request, Response> handler) {
+  MarkMethodRawCallback(
+      MethodIndex(method),
+      new grpc::internal::CallbackUnaryHandler<grpc::ByteBuffer, grpc::ByteBuffer>(
+          [this, method, handler](grpc::CallbackServerContext* context,
+                                  const grpc::ByteBuffer* request, grpc::ByteBuffer* response) {
+            return RunUnary(services_, work_, context, method, request, response, handler);
+          }));
 }
 
-grpc::ServerUnaryReactor* PlannerService::DeleteSession(grpc::CallbackServerContext* context,
-                                                        const v1::DeleteSessionRequest* request,
-                                                        v1::DeleteSessionResponse* response) {
-  return Unary(context, "DeleteSession", request->session_id(), request, response,
-               &handlers::DeleteSession);
+template <typename Request, typename Message>
+void PlannerService::ServerStream(const char* method, StreamHandler<Request, Message> handler) {
+  MarkMethodRawCallback(
+      MethodIndex(method),
+      new grpc::internal::CallbackServerStreamingHandler<grpc::ByteBuffer, grpc::ByteBuffer>(
+          [this, method, handler](grpc::CallbackServerContext* context,
+                                  const grpc::ByteBuffer* request) {
+            return StreamCall<Request, Message>::Start(services_, work_, context, method, request,
+                                                       handler);
+          }));
 }
 
-grpc::ServerUnaryReactor* PlannerService::IntegrateScan(grpc::CallbackServerContext* context,
-                                                        const v1::IntegrateScanRequest* request,
-                                                        v1::IntegrateScanResponse* response) {
-  return Unary(context, "IntegrateScan", request->session_id(), request, response,
-               &handlers::IntegrateScan);
-}
-
-grpc::ServerUnaryReactor* PlannerService::PlanViews(grpc::CallbackServerContext* context,
-                                                    const v1::PlanViewsRequest* request,
-                                                    v1::PlanViewsResponse* response) {
-  return Unary(context, "PlanViews", request->session_id(), request, response,
-               &handlers::PlanViews);
-}
-
-grpc::ServerUnaryReactor* PlannerService::EvaluateViews(grpc::CallbackServerContext* context,
-                                                        const v1::EvaluateViewsRequest* request,
-                                                        v1::EvaluateViewsResponse* response) {
-  return Unary(context, "EvaluateViews", request->session_id(), request, response,
-               &handlers::EvaluateViews);
-}
-
-grpc::ServerUnaryReactor* PlannerService::ListMethods(grpc::CallbackServerContext* context,
-                                                      const v1::ListMethodsRequest* request,
-                                                      v1::ListMethodsResponse* response) {
-  return Unary(context, "ListMethods", "", request, response, &handlers::ListMethods);
-}
-
-grpc::ServerWriteReactor<v1::ModelChunk>* PlannerService::ExportModel(
-    grpc::CallbackServerContext* context, const v1::ExportModelRequest* request) {
-  return Stream(context, "ExportModel", request->session_id(), request, &handlers::ExportModel);
-}
-
-grpc::ServerWriteReactor<v1::VoxelBatch>* PlannerService::GetVoxels(
-    grpc::CallbackServerContext* context, const v1::GetVoxelsRequest* request) {
-  return Stream(context, "GetVoxels", request->session_id(), request, &handlers::GetVoxels);
-}
-
-grpc::ServerReadReactor<v1::ImportModelChunk>* PlannerService::ImportModel(
-    grpc::CallbackServerContext* context, v1::Session* response) {
-  return ClientStreamCall<v1::ImportModelChunk, v1::Session>::Start(
-      services_, work_, context, "ImportModel", response, &handlers::ImportModel);
+template <typename Request, typename Response>
+void PlannerService::ClientStream(const char* method, SinkFactory<Request, Response> factory) {
+  MarkMethodRawCallback(
+      MethodIndex(method),
+      new grpc::internal::CallbackClientStreamingHandler<grpc::ByteBuffer, grpc::ByteBuffer>(
+          [this, method, factory](grpc::CallbackServerContext* context,
+                                  grpc::ByteBuffer* response) {
+            return ClientStreamCall<Request, Response>::Start(services_, work_, context, method,
+                                                              response, factory);
+          }));
 }
 
 }  // namespace vantage::server

@@ -29,17 +29,6 @@ StatusOr<std::unique_ptr<VantageServer>> VantageServer::Start(const ServerOption
     spdlog::info("auth-file {}: {} tenants; every call needs a bearer token", options.auth_file,
                  auth->size());
     server->auth_ = std::make_unique<Authenticator>(std::move(*auth));
-  } else {
-    const bool loopback = options.listen.rfind("127.", 0) == 0 ||
-                          options.listen.rfind("localhost:", 0) == 0 ||
-                          options.listen.rfind("[::1]:", 0) == 0;
-    const std::string warning =
-        "no auth-file: every client that reaches {} may read, change and delete every session";
-    if (loopback) {
-      spdlog::info(fmt::runtime(warning), options.listen);
-    } else {
-      spdlog::warn(fmt::runtime(warning), options.listen);
-    }
   }
   if (!options.state_dir.empty()) {
     StateOptions state;
@@ -95,6 +84,21 @@ StatusOr<std::unique_ptr<VantageServer>> VantageServer::Start(const ServerOption
                                     "key?)"));
   }
   server->server_->GetHealthCheckService()->SetServingStatus(true);
+  if (server->auth_ == nullptr) {
+    // Named by the port it chose (a listen address may give port 0).
+    const std::string address =
+        options.listen.substr(0, options.listen.rfind(':')) + ":" + std::to_string(server->port_);
+    const bool loopback = options.listen.rfind("127.", 0) == 0 ||
+                          options.listen.rfind("localhost:", 0) == 0 ||
+                          options.listen.rfind("[::1]:", 0) == 0;
+    const std::string warning =
+        "no auth-file: every client that reaches {} may read, change and delete every session";
+    if (loopback) {
+      spdlog::info(fmt::runtime(warning), address);
+    } else {
+      spdlog::warn(fmt::runtime(warning), address);
+    }
+  }
   {
     const auto period = std::chrono::milliseconds(
         ttl_ms > 0 ? std::clamp<std::int64_t>(ttl_ms / 4, 10, 1000) : 1000);

@@ -84,22 +84,22 @@ TEST(CallGuard, AThrowingPlanFailsItsCallAndTheServerServesTheNext) {
 }
 
 // A service whose every handler throws, through the same wrapper as the real one.
-class ThrowingService final : public v1::ViewPlanner::CallbackService {
+class ThrowingService final
+    : public v1::ViewPlanner::WithRawCallbackMethod_GetSession<
+          v1::ViewPlanner::WithRawCallbackMethod_GetVoxels<v1::ViewPlanner::Service>> {
  public:
   ThrowingService(SessionStore& sessions, WorkQueue& work, ThreadPool& pool)
       : work_(work), planner_(pool), services_{sessions, planner_, pool, {}} {}
 
   grpc::ServerUnaryReactor* GetSession(grpc::CallbackServerContext* context,
-                                       const v1::GetSessionRequest* request,
-                                       v1::Session* response) override {
-    return RunUnary(services_, work_, context, "GetSession", request->session_id(), request,
-                    response, &Throws);
+                                       const grpc::ByteBuffer* request,
+                                       grpc::ByteBuffer* response) override {
+    return RunUnary(services_, work_, context, "GetSession", request, response, &Throws);
   }
-  grpc::ServerWriteReactor<v1::VoxelBatch>* GetVoxels(
-      grpc::CallbackServerContext* context, const v1::GetVoxelsRequest* request) override {
+  grpc::ServerWriteReactor<grpc::ByteBuffer>* GetVoxels(grpc::CallbackServerContext* context,
+                                                        const grpc::ByteBuffer* request) override {
     return StreamCall<v1::GetVoxelsRequest, v1::VoxelBatch>::Start(
-        services_, work_, context, "GetVoxels", request->session_id(), request,
-        request->batch_size() == 1 ? &ThrowsOnTheSecondBatch : &ThrowsAtOnce);
+        services_, work_, context, "GetVoxels", request, &ThrowsOrNot);
   }
 
  private:
@@ -131,6 +131,11 @@ class ThrowingService final : public v1::ViewPlanner::CallbackService {
   static StatusOr<std::unique_ptr<MessageSource<v1::VoxelBatch>>> ThrowsOnTheSecondBatch(
       Call&, const v1::GetVoxelsRequest&) {
     return std::unique_ptr<MessageSource<v1::VoxelBatch>>(std::make_unique<Flaky>());
+  }
+  static StatusOr<std::unique_ptr<MessageSource<v1::VoxelBatch>>> ThrowsOrNot(
+      Call& call, const v1::GetVoxelsRequest& request) {
+    return request.batch_size() == 1 ? ThrowsOnTheSecondBatch(call, request)
+                                     : ThrowsAtOnce(call, request);
   }
 
   WorkQueue& work_;

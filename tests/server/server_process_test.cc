@@ -18,8 +18,8 @@ namespace {
 using test::ServerProcess;
 
 TEST(ServerProcess, ServesOverTcpAndStopsGracefullyOnSigterm) {
-  ServerProcess server({"--listen", "127.0.0.1:0", "--threads", "2", "--grace-period", "5",
-                        "--log-level", "debug"});
+  ServerProcess server(
+      {"--listen", "127.0.0.1:0", "--threads", "2", "--grace-period", "5", "--log-level", "debug"});
   ASSERT_GT(server.port(), 0) << server.first_line();
   auto stub = server.Stub();
   grpc::ClientContext create_context;
