@@ -4,6 +4,8 @@ vantage_strategy_sources(strategy_sources strategy_list_dir ${CMAKE_CURRENT_SOUR
 add_library(vantage_core
   src/geometry.cc
   src/metric.cc
+  src/model_config.cc
+  src/model_io.cc
   src/octomap_file.cc
   src/parameters.cc
   src/partial_model.cc
@@ -17,6 +19,7 @@ add_library(vantage_core
   src/robots/mobile_base.cc
   src/robots/robot_kinds.cc
   src/robots/turntable.cc
+  src/scan_integration.cc
   src/sensor.cc
   src/session.cc
   src/simd/ray_walker.cc

@@ -1,0 +1,395 @@
+// Scan integration: checking a scan, bounding what it may grow, and integrating it by the dense
+// path (a byte map over the scan's keys) or OctoMap's own.
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "model_internal.h"
+#include "octomap_keys.h"
+#include "simd/ray_walker.h"
+#include "vantage/partial_model.h"
+#include "vantage/thread_pool.h"
+
+namespace vantage {
+
+using internal::Describe;
+using internal::FromOctomap;
+using internal::ToOctomap;
+
+namespace {
+
+// The dense integration's byte maps, kept from scan to scan (of any model) so that a scan touches
+// no fresh pages: as many as scans run at once, each kept while it is at most 64 MB.
+class MarkBuffers {
+ public:
+  static std::unique_ptr<std::vector<std::uint8_t>> Take() {
+    std::lock_guard<std::mutex> lock(Mutex());
+    if (Free().empty()) return std::make_unique<std::vector<std::uint8_t>>();
+    std::unique_ptr<std::vector<std::uint8_t>> buffer = std::move(Free().back());
+    Free().pop_back();
+    return buffer;
+  }
+  static void GiveBack(std::unique_ptr<std::vector<std::uint8_t>> buffer) {
+    if (buffer->capacity() > (64u << 20)) return;
+    std::lock_guard<std::mutex> lock(Mutex());
+    Free().push_back(std::move(buffer));
+  }
+
+ private:
+  static std::mutex& Mutex() {
+    static std::mutex mutex;
+    return mutex;
+  }
+  static std::vector<std::unique_ptr<std::vector<std::uint8_t>>>& Free() {
+    static std::vector<std::unique_ptr<std::vector<std::uint8_t>>> free;
+    return free;
+  }
+};
+
+// A scan's rays, as OctoMap's computeUpdate ends them in its float arithmetic: the point, or for a
+// point beyond max range the point at max range along its ray, which only clears; a ray without a
+// return ends at max range along its direction and only clears.
+struct ScanRays {
+  const octomap::Pointcloud& cloud;
+  const std::vector<octomap::point3d>& miss_ends;
+  octomap::point3d origin;
+  double octomap_range;  // < 0: unlimited
+
+  std::size_t size() const { return cloud.size() + miss_ends.size(); }
+  // The end of ray i, and whether it marks its voxel occupied.
+  octomap::point3d End(std::size_t i, bool* hit) const {
+    if (i >= cloud.size()) {
+      *hit = false;
+      return miss_ends[i - cloud.size()];
+    }
+    const octomap::point3d& p = cloud[i];
+    *hit = octomap_range < 0.0 || (p - origin).norm() <= octomap_range;
+    if (*hit) return p;
+    return origin + (p - origin).normalized() * float(octomap_range);
+  }
+};
+
+// The key boxes of a dense integration: the byte map's, which holds every key a ray records (with
+// slack for the DDA's rounding), and within it the box whose cells are updated.
+struct DenseBox {
+  int lo[3] = {}, hi[3] = {}, update_lo[3] = {}, update_hi[3] = {};
+  std::int64_t dims[3] = {};  // of the map's box
+  std::uint64_t cells = 1;    // of the map's box
+  Box reach;                  // clipped: a ray that does not come into it is not walked
+
+  bool InUpdateBox(const int key[3]) const {
+    for (int axis = 0; axis < 3; ++axis) {
+      if (key[axis] < update_lo[axis] || key[axis] > update_hi[axis]) return false;
+    }
+    return true;
+  }
+};
+
+// The dense integration's first step: its boxes. Clipped, the update box is `clip_to`; otherwise
+// it holds every ray's keys.
+DenseBox DenseBoxOf(const octomap::OcTree& tree, const ScanRays& scan,
+                    const std::optional<KeyBox>& clip_to) {
+  const double resolution = tree.getResolution();
+  DenseBox box;
+  if (clip_to) {
+    for (int axis = 0; axis < 3; ++axis) {
+      box.update_lo[axis] = clip_to->min[axis];
+      box.update_hi[axis] = clip_to->max[axis];
+      box.lo[axis] = box.update_lo[axis] - 2;
+      box.hi[axis] = box.update_hi[axis] + 2;
+    }
+  } else {
+    // A ray's keys lie between its end keys.
+    for (int axis = 0; axis < 3; ++axis) {
+      box.lo[axis] = box.hi[axis] = tree.coordToKey(scan.origin(axis));
+    }
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      bool hit = false;
+      const octomap::point3d end = scan.End(i, &hit);
+      for (int axis = 0; axis < 3; ++axis) {
+        const int key = tree.coordToKey(end(axis));
+        box.lo[axis] = std::min(box.lo[axis], key);
+        box.hi[axis] = std::max(box.hi[axis], key);
+      }
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      box.update_lo[axis] = box.lo[axis] -= 1;
+      box.update_hi[axis] = box.hi[axis] += 1;
+    }
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    box.dims[axis] = box.hi[axis] - box.lo[axis] + 1;
+    box.cells *= std::uint64_t(box.dims[axis]);
+  }
+  if (clip_to) {
+    for (int axis = 0; axis < 3; ++axis) {
+      box.reach.min[axis] = tree.keyToCoord(clip_to->min[axis]) - 1.5 * resolution;
+      box.reach.max[axis] = tree.keyToCoord(clip_to->max[axis]) + 1.5 * resolution;
+    }
+  }
+  return box;
+}
+
+// The second step: the scan's keys marked in `marks`, a byte map over the box: 1 = traversed
+// (free), 2 = end point (occupied). A map per thread slot while they fit in kPrivateMapBytes (no
+// atomics, no cache lines passed between cores), merged after the walk; one shared map otherwise.
+// Returns the (first, merged) map.
+internal::KeyMap MarkScan(const octomap::OcTree& tree, const ScanRays& scan,
+                          const IntegrationOptions& options, const std::optional<KeyBox>& clip_to,
+                          const DenseBox& box, std::vector<std::uint8_t>& marks) {
+  const double resolution = tree.getResolution();
+  const std::uint64_t cells = box.cells;
+  constexpr std::uint64_t kPrivateMapBytes = 48ull << 20;
+  const std::size_t slots = options.pool ? options.pool->slots() : 1;
+  const bool private_maps = slots > 1 && cells * slots <= kPrivateMapBytes;
+  const std::size_t maps = private_maps ? slots : 1;
+  marks.assign(cells * maps, 0);
+  const internal::KeyMap shared_map{marks.data(),
+                                    !private_maps && slots > 1,
+                                    {box.lo[0], box.lo[1], box.lo[2]},
+                                    {box.dims[0], box.dims[1], box.dims[2]},
+                                    {1, box.dims[0], box.dims[0] * box.dims[1]}};
+  const internal::RayWalker& walker = internal::WalkerFor(options.walk);
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  constexpr std::size_t kChunk = 1024;
+  const Vec3 from = FromOctomap(scan.origin);
+  const auto run_chunk = [&](std::size_t chunk, std::size_t slot) {
+    internal::KeyMap map = shared_map;
+    if (private_maps) map.cells += slot * cells;
+    internal::MarkedRay rays[kChunk];
+    std::size_t count = 0;
+    const std::size_t end_of_chunk = std::min(scan.size(), (chunk + 1) * kChunk);
+    for (std::size_t i = chunk * kChunk; i < end_of_chunk; ++i) {
+      bool hit = false;
+      const octomap::point3d end = scan.End(i, &hit);
+      if (hit) {
+        octomap::OcTreeKey key;
+        if (tree.coordToKeyChecked(end, key)) {
+          const int end_key[3] = {key[0], key[1], key[2]};
+          if (box.InUpdateBox(end_key)) internal::MarkCell(map, map.Cell(end_key), 2);
+        }
+      }
+      if (!clip_to) {
+        rays[count++] = {end, -kInfinity, kInfinity, 0.0};
+        continue;
+      }
+      Vec3 direction = FromOctomap(end) - from;
+      const double length = direction.norm();
+      if (!(length > 0)) continue;
+      direction /= length;
+      double t_near = 0, t_far = length;
+      if (!box.reach.ClipRay(from, direction, &t_near, &t_far)) continue;
+      rays[count++] = {end, t_near - resolution, t_far + resolution, t_near - 2 * resolution};
+    }
+    walker.MarkRayKeys(scan.origin, rays, count, resolution, map);
+  };
+  const std::size_t chunks = (scan.size() + kChunk - 1) / kChunk;
+  if (options.pool != nullptr) {
+    options.pool->ParallelFor(chunks, run_chunk);
+  } else {
+    for (std::size_t chunk = 0; chunk < chunks; ++chunk) run_chunk(chunk, 0);
+  }
+  // The slots' maps into the first.
+  for (std::size_t map = 1; map < maps; ++map) {
+    const std::uint8_t* other = marks.data() + map * cells;
+    std::uint8_t* first = marks.data();
+    for (std::uint64_t cell = 0; cell < cells; ++cell) first[cell] |= other[cell];
+  }
+  return shared_map;
+}
+
+// The third step: one update per voxel of the update box, occupied winning over free (the inner
+// nodes are left to the caller, once at the end).
+void ApplyMarks(octomap::OcTree* tree, const DenseBox& box, const internal::KeyMap& map,
+                const std::vector<std::uint8_t>& marks) {
+  octomap::OcTreeKey key;
+  for (int z = box.update_lo[2]; z <= box.update_hi[2]; ++z) {
+    key[2] = octomap::key_type(z);
+    for (int y = box.update_lo[1]; y <= box.update_hi[1]; ++y) {
+      key[1] = octomap::key_type(y);
+      const int row_key[3] = {box.update_lo[0], y, z};
+      std::size_t cell = map.Cell(row_key);
+      for (int x = box.update_lo[0]; x <= box.update_hi[0]; ++x, ++cell) {
+        if (marks[cell] == 0) continue;
+        key[0] = octomap::key_type(x);
+        tree->updateNode(key, (marks[cell] & 2) != 0, /*lazy_eval=*/true);
+      }
+    }
+  }
+}
+
+// The dense path of Integrate; false when the scan's byte map would be too large. With `clip_to`,
+// only the voxels of that key box are updated: each ray is walked exactly as computeRayKeys walks
+// it from the origin, but is advanced (exactly, AdvanceTo) to two voxels before it comes near the
+// box, records keys from a voxel before and stops a voxel after; an end point outside the box
+// updates nothing, and a ray that does not come within a voxel and a half is not walked.
+bool IntegrateDense(octomap::OcTree* tree, const ScanRays& scan, const IntegrationOptions& options,
+                    const std::optional<KeyBox>& clip_to) {
+  const DenseBox box = DenseBoxOf(*tree, scan, clip_to);
+  if (box.cells > options.max_dense_voxels) return false;
+  std::unique_ptr<std::vector<std::uint8_t>> buffer = MarkBuffers::Take();
+  const internal::KeyMap map = MarkScan(*tree, scan, options, clip_to, box, *buffer);
+  ApplyMarks(tree, box, map, *buffer);
+  MarkBuffers::GiveBack(std::move(buffer));
+  tree->updateInnerOccupancy();
+  tree->prune();
+  return true;
+}
+
+// OctoMap's own path with rays without a return: its computeUpdate for the points, the misses'
+// keys added to the free set, each key updated once (occupied winning), as insertPointCloud does.
+void IntegratePlain(octomap::OcTree* tree, const octomap::Pointcloud& cloud,
+                    const std::vector<octomap::point3d>& miss_ends, const octomap::point3d& origin,
+                    double octomap_range) {
+  if (miss_ends.empty()) {
+    tree->insertPointCloud(cloud, origin, octomap_range, /*lazy_eval=*/false,
+                           /*discretize=*/false);
+    return;
+  }
+  octomap::KeySet free_cells, occupied_cells;
+  tree->computeUpdate(cloud, origin, free_cells, occupied_cells, octomap_range);
+  octomap::KeyRay ray;
+  for (const octomap::point3d& end : miss_ends) {
+    if (!tree->computeRayKeys(origin, end, ray)) continue;
+    for (const octomap::OcTreeKey& key : ray) {
+      if (occupied_cells.count(key) == 0) free_cells.insert(key);
+    }
+  }
+  for (const octomap::OcTreeKey& key : free_cells) tree->updateNode(key, false, true);
+  for (const octomap::OcTreeKey& key : occupied_cells) tree->updateNode(key, true, true);
+  tree->updateInnerOccupancy();
+}
+
+}  // namespace
+
+StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& points_world,
+                                                   const Vec3& sensor_origin, double max_range,
+                                                   const IntegrationOptions& options) {
+  return Integrate(points_world, {}, sensor_origin, max_range, options);
+}
+
+Status PartialModel::ValidateScan(const std::vector<Vec3>& points_world,
+                                  const std::vector<Vec3>& miss_directions,
+                                  const Vec3& sensor_origin, double max_range) const {
+  VANTAGE_RETURN_IF_ERROR(ValidateFinite(sensor_origin, "sensor_origin"));
+  if (std::isnan(max_range)) return Status::InvalidArgument("max_range must not be NaN");
+  if (!miss_directions.empty() && !(max_range > 0 && std::isfinite(max_range))) {
+    return Status::InvalidArgument(
+        "miss_directions clear free space up to max_range, which must then be > 0 and finite");
+  }
+  // Stay clear of the addressable range's edge so every ray's keys exist (model_internal.h).
+  const double limit = internal::AddressableHalfRange(config_.resolution);
+  if ((sensor_origin.array().abs() >= limit).any()) {
+    return Status::InvalidArgument("sensor_origin lies outside the map's range of +-" +
+                                   Describe(limit) + " m");
+  }
+  if (!miss_directions.empty() && ((sensor_origin.array().abs() + max_range) >= limit).any()) {
+    return Status::InvalidArgument("max_range reaches beyond the map's range of +-" +
+                                   Describe(limit) + " m");
+  }
+  for (std::size_t i = 0; i < points_world.size(); ++i) {
+    const Vec3& p = points_world[i];
+    if (!p.allFinite()) {
+      return Status::InvalidArgument("points[" + std::to_string(i) + "] is not finite");
+    }
+    if ((p.array().abs() >= limit).any()) {
+      return Status::InvalidArgument("points[" + std::to_string(i) +
+                                     "] lies outside the map's range of +-" + Describe(limit) +
+                                     " m");
+    }
+  }
+  for (std::size_t i = 0; i < miss_directions.size(); ++i) {
+    const Vec3& d = miss_directions[i];
+    if (!d.allFinite() || std::abs(d.norm() - 1.0) > 1e-3) {
+      return Status::InvalidArgument("miss_directions[" + std::to_string(i) +
+                                     "] must be a finite unit vector");
+    }
+  }
+  return Status::Ok();
+}
+
+StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& points_world,
+                                                   const std::vector<Vec3>& miss_directions,
+                                                   const Vec3& sensor_origin, double max_range,
+                                                   const IntegrationOptions& options) {
+  VANTAGE_RETURN_IF_ERROR(ValidateScan(points_world, miss_directions, sensor_origin, max_range));
+  IntegrationStats stats;
+  stats.points = points_world.size();
+  stats.misses = miss_directions.size();
+  octomap::Pointcloud cloud;
+  cloud.reserve(points_world.size());
+  for (const Vec3& p : points_world) cloud.push_back(ToOctomap(p));
+  const octomap::point3d origin = ToOctomap(sensor_origin);
+  const double octomap_range = max_range > 0 ? max_range : -1.0;
+  // A ray without a return ends at max range along its direction, in OctoMap's float arithmetic.
+  std::vector<octomap::point3d> miss_ends(miss_directions.size());
+  for (std::size_t i = 0; i < miss_directions.size(); ++i) {
+    const Vec3& d = miss_directions[i];
+    const octomap::point3d direction = ToOctomap(d);
+    miss_ends[i] = origin + direction * float(octomap_range);
+  }
+  if (octomap_range > 0) {
+    for (const octomap::point3d& p : cloud) {
+      stats.points_beyond_range += (p - origin).norm() <= octomap_range ? 0 : 1;
+    }
+  }
+  const IntegrationRegion region = options.region.value_or(config_.integration_region);
+  std::optional<KeyBox> clip_to;
+  if (region == IntegrationRegion::kWorkspace) {
+    KeyBox ring = workspace_keys_;
+    for (int axis = 0; axis < 3; ++axis) {
+      ring.min[axis] = std::uint16_t(ring.min[axis] - 1);
+      ring.max[axis] = std::uint16_t(ring.max[axis] + 1);
+    }
+    clip_to = ring;
+  }
+  const ScanRays rays{cloud, miss_ends, origin, octomap_range};
+  stats.dense = options.dense && IntegrateDense(tree_.get(), rays, options, clip_to);
+  stats.clipped = stats.dense && clip_to.has_value();
+  if (!stats.dense) IntegratePlain(tree_.get(), cloud, miss_ends, origin, octomap_range);
+  ++scans_;
+  return stats;
+}
+
+std::uint64_t PartialModel::GrowthBoundBytes(const std::vector<Vec3>& points_world,
+                                             const std::vector<Vec3>& miss_directions,
+                                             const Vec3& sensor_origin, double max_range,
+                                             std::optional<IntegrationRegion> region,
+                                             std::size_t current_bytes) const {
+  const bool clipped = region.value_or(config_.integration_region) == IntegrationRegion::kWorkspace;
+  // In the workspace a ray passes at most the box's diagonal (and its ring).
+  const Box bounds = WorkspaceBounds();
+  const double diagonal = (bounds.max - bounds.min).norm() + 4.0 * config_.resolution;
+  const auto visits = [&](double length) {
+    if (clipped) length = std::min(length, diagonal);
+    return std::sqrt(3.0) * length / config_.resolution + 3.0;
+  };
+  double voxels = 0;
+  for (const Vec3& point : points_world) {
+    const double length = (point - sensor_origin).norm();
+    voxels += visits(max_range > 0 ? std::min(length, max_range) : length);
+  }
+  if (!miss_directions.empty()) voxels += double(miss_directions.size()) * visits(max_range);
+  double bytes = voxels * double(kBytesPerNewVoxel);
+  if (clipped) {
+    // A full box of leaves and their inner nodes (a child array of 8 pointers per 8 leaves and
+    // upwards, 16 bytes a node).
+    const double edge_x = double(workspace_keys_.max[0] - workspace_keys_.min[0] + 3);
+    const double edge_y = double(workspace_keys_.max[1] - workspace_keys_.min[1] + 3);
+    const double edge_z = double(workspace_keys_.max[2] - workspace_keys_.min[2] + 3);
+    const double full = edge_x * edge_y * edge_z * (16.0 + 80.0 / 7.0) + 16.0 * 80.0;
+    bytes = std::min(bytes, std::max(0.0, full - double(current_bytes)));
+  }
+  return bytes >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : std::uint64_t(bytes);
+}
+
+}  // namespace vantage
