@@ -2,7 +2,9 @@ include(VantageStrategies)
 vantage_strategy_sources(strategy_sources strategy_list_dir ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 add_library(vantage_core
+  src/evaluate.cc
   src/geometry.cc
+  src/greedy_set.cc
   src/metric.cc
   src/model_config.cc
   src/model_io.cc
@@ -28,6 +30,7 @@ add_library(vantage_core
   src/stop_policy.cc
   src/thread_pool.cc
   src/visiting_order.cc
+  src/view_scoring.cc
   src/visibility.cc
   src/voxel_query.cc
   src/workspace_grid.cc

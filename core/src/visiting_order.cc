@@ -1,8 +1,10 @@
 // An order to visit a set of views with little motion: nearest neighbour from the start, then
 // 2-opt (reversing a stretch of the path wherever that shortens it) until nothing improves.
+#include "vantage/visiting_order.h"
+
 #include <algorithm>
 
-#include "vantage/planner.h"
+#include "vantage/planner.h"  // ScoredView
 
 namespace vantage {
 

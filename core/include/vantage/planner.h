@@ -18,6 +18,7 @@
 #include "vantage/thread_pool.h"
 #include "vantage/view.h"
 #include "vantage/visibility.h"
+#include "vantage/visiting_order.h"
 
 namespace vantage {
 
@@ -86,10 +87,6 @@ struct PlanResult {
   double visiting_cost = 0;  // the robot's motion cost along that order
 };
 
-// The visiting order of `views` (see PlanResult) and its cost.
-std::vector<std::uint32_t> VisitingOrder(const Robot& robot, const std::optional<RobotState>& start,
-                                         const std::vector<ScoredView>& views, double* cost);
-
 class Planner {
  public:
   // pool may be shared with other planners; it must outlive the planner.
@@ -144,6 +141,7 @@ class Planner {
   using Scratch = std::vector<internal::PlanScratch>;
   std::unique_ptr<Scratch> TakeScratch() const;
   void GiveBack(std::unique_ptr<Scratch> scratch) const;
+  class ScratchLease;  // TakeScratch, and GiveBack at the end of a scope (planner_internal.h)
 
   ThreadPool& pool_;
   mutable std::mutex scratch_mutex_;

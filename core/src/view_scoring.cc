@@ -1,0 +1,104 @@
+// Scoring views: each view traced and scored on the pool, and the distinct voxel counts of the
+// views a plan returns.
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <mutex>
+#include <stdexcept>
+#include <vector>
+
+#include "planner_internal.h"
+
+namespace vantage::internal {
+namespace {
+
+// Ray counts of one trace, and with `distinct` the distinct voxels per class (a pass over the
+// trace with marks, so it is left for the views a plan returns).
+ViewStats ComputeStats(const ViewTrace& trace, bool distinct, VoxelMarks& marks) {
+  ViewStats stats;
+  stats.rays = trace.rays.size();
+  stats.voxel_visits = trace.voxels.size();
+  for (const TracedRay& ray : trace.rays) stats.rays_hit_occupied += ray.hit_occupied ? 1 : 0;
+  if (!distinct) return stats;
+  marks.Reset();
+  // Counted without branches: whether a voxel was seen before is a coin toss where rays overlap.
+  std::uint64_t free = 0, unknown = 0, occupied = 0;
+  for (const TracedVoxel& voxel : trace.voxels) {
+    const std::uint64_t fresh = marks.MarkCount(voxel.index);
+    free += fresh & (voxel.voxel_class == VoxelClass::kFree ? 1u : 0u);
+    unknown += fresh & (voxel.voxel_class == VoxelClass::kUnknown ? 1u : 0u);
+    occupied += fresh & (voxel.voxel_class == VoxelClass::kOccupied ? 1u : 0u);
+  }
+  stats.free = free;
+  stats.unknown = unknown;
+  stats.occupied = occupied;
+  return stats;
+}
+
+}  // namespace
+
+Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sensor,
+                  const VisibilityEngine& engine, const Metric& metric, double min_overlap,
+                  bool distinct_counts, const StopCheck& stop, std::vector<PlanScratch>& scratch,
+                  std::vector<ScoredView>* views) {
+  const EvaluationContext context{grid, sensor, grid.model().config().band};
+  std::atomic<bool> stopped{false};
+  std::mutex stop_mutex;
+  Status stop_status;
+  pool.ParallelFor(views->size(), [&](std::size_t i, std::size_t slot) {
+    if (stopped.load(std::memory_order_relaxed)) return;
+    if (Status status = PollStop(stop); !status.ok()) {
+      std::lock_guard<std::mutex> lock(stop_mutex);
+      if (!stopped.exchange(true)) stop_status = status;
+      return;
+    }
+    PlanScratch& mine = scratch[slot];
+    if (mine.metric_marks.size() != grid.size()) mine.metric_marks.Resize(grid.size());
+    if (distinct_counts && mine.stats_marks.size() != grid.size()) {
+      mine.stats_marks.Resize(grid.size());
+    }
+    ScoredView& scored = (*views)[i];
+    engine.Trace(scored.view.sensor_pose, &mine.trace, stop ? &stop : nullptr);
+    if (mine.trace.stopped) {
+      std::lock_guard<std::mutex> lock(stop_mutex);
+      if (!stopped.exchange(true)) stop_status = PollStop(stop);
+      return;
+    }
+    scored.stats = ComputeStats(mine.trace, distinct_counts, mine.stats_marks);
+    const double overlap = scored.stats.rays == 0
+                               ? 0.0
+                               : double(scored.stats.rays_hit_occupied) / double(scored.stats.rays);
+    if (min_overlap > 0 && overlap < min_overlap) {
+      scored.overlap_rejected = true;
+      scored.score = 0;
+    } else {
+      mine.metric_marks.Reset();
+      scored.score = metric.Score(mine.trace, context, mine.metric_marks);
+    }
+    if (!std::isfinite(scored.score)) {
+      throw std::logic_error("metric returned a non-finite score");
+    }
+  });
+  return stop_status;
+}
+
+Status CountDistinctVoxels(ThreadPool& pool, const WorkspaceGrid& grid,
+                           const VisibilityEngine& engine, const StopCheck& stop,
+                           std::vector<PlanScratch>& scratch, std::vector<ScoredView>* views) {
+  std::atomic<bool> stopped{false};
+  pool.ParallelFor(views->size(), [&](std::size_t i, std::size_t slot) {
+    if (stopped.load(std::memory_order_relaxed)) return;
+    PlanScratch& mine = scratch[slot];
+    if (mine.stats_marks.size() != grid.size()) mine.stats_marks.Resize(grid.size());
+    ScoredView& view = (*views)[i];
+    engine.Trace(view.view.sensor_pose, &mine.trace, stop ? &stop : nullptr);
+    if (mine.trace.stopped) {
+      stopped = true;
+      return;
+    }
+    view.stats = ComputeStats(mine.trace, /*distinct=*/true, mine.stats_marks);
+  });
+  return stopped ? PollStop(stop) : Status::Ok();
+}
+
+}  // namespace vantage::internal
