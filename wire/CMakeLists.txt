@@ -4,8 +4,10 @@ add_library(vantage_wire
   src/conversions.cc
   src/credentials.cc
   src/robot_conversions.cc
+  src/scan_conversions.cc
   src/session_id.cc
   src/status_mapping.cc
+  src/voxel_conversions.cc
 )
 add_library(vantage::wire ALIAS vantage_wire)
 target_include_directories(vantage_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
