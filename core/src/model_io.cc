@@ -56,13 +56,27 @@ StatusOr<PartialModel> PartialModel::Load(std::string_view file, ModelFormat for
   }
   config.resolution = tree->getResolution();
   VANTAGE_RETURN_IF_ERROR(ValidateModelConfig(config));
-  return PartialModel(config, std::move(tree));
+  PartialModel model(config, std::move(tree));
+  model.workspace_reached_ = true;  // the file's voxels are measurements
+  return model;
 }
 
 Status PartialModel::Save(std::ostream& out, ModelFormat format) const {
-  const bool written =
-      format == ModelFormat::kBinary ? tree_->writeBinaryConst(out) : tree_->write(out);
-  if (!written || !out) return Status::Internal("writing the model failed");
+  // The header OctoMap's writeBinaryConst and write put before the nodes, written here because
+  // Debian's liboctomap prints " done." to stderr after writeBinaryConst: a server's log must hold
+  // its own lines only. The nodes are OctoMap's own writers' (ReadOctomapFileHeader reads both).
+  out << (format == ModelFormat::kBinary ? "# Octomap OcTree binary file" : "# Octomap OcTree file")
+      << "\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+      << "id " << tree_->getTreeType() << "\n"
+      << "size " << tree_->size() << "\n"
+      << "res " << tree_->getResolution() << "\n"
+      << "data\n";
+  if (format == ModelFormat::kBinary) {
+    tree_->writeBinaryData(out);
+  } else {
+    tree_->writeData(out);
+  }
+  if (!out) return Status::Internal("writing the model failed");
   return Status::Ok();
 }
 

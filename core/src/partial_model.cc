@@ -51,7 +51,8 @@ PartialModel::PartialModel(const PartialModel& other)
     : config_(other.config_),
       tree_(std::make_unique<octomap::OcTree>(*other.tree_)),
       workspace_keys_(other.workspace_keys_),
-      scans_(other.scans_) {}
+      scans_(other.scans_),
+      workspace_reached_(other.workspace_reached_) {}
 
 PartialModel& PartialModel::operator=(const PartialModel& other) {
   if (this != &other) *this = PartialModel(other);

@@ -136,6 +136,13 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
                                    const StopCheck& stop) const {
   const Clock::time_point start = Clock::now();
   VANTAGE_RETURN_IF_ERROR(ValidatePlanRequest(request, robot));
+  if (!model.WorkspaceReached()) {
+    return Status::FailedPrecondition(
+        std::to_string(model.scans_integrated()) +
+        (model.scans_integrated() == 1 ? " scan was" : " scans were") +
+        " integrated, but no point or ray of them " + model.NoWorkspaceVoxelSentence() +
+        "; plan after a scan that sees the object");
+  }
   if (!model.HasMeasurements()) {
     return Status::FailedPrecondition("no scan integrated yet: integrate a scan before planning");
   }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -317,6 +318,34 @@ Status PartialModel::ValidateScan(const std::vector<Vec3>& points_world,
   return Status::Ok();
 }
 
+namespace {
+
+// The points inside `workspace` and the rays (origin to end, as integrated) that cross it.
+void CountWorkspaceReach(const ScanRays& rays, const Box& workspace, IntegrationStats* stats) {
+  const Vec3 origin(rays.origin.x(), rays.origin.y(), rays.origin.z());
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    bool hit = false;
+    const octomap::point3d end = rays.End(i, &hit);
+    const Vec3 to(end.x(), end.y(), end.z());
+    if (hit && workspace.Contains(to)) ++stats->points_in_workspace;
+    double t_min = 0, t_max = 1;
+    if (workspace.ClipRay(origin, to - origin, &t_min, &t_max)) ++stats->rays_in_workspace;
+  }
+}
+
+}  // namespace
+
+std::string PartialModel::NoWorkspaceVoxelSentence() const {
+  const Box box = WorkspaceBounds();
+  const auto point = [](const Vec3& p) {
+    char text[96];
+    std::snprintf(text, sizeof(text), "(%.3g, %.3g, %.3g)", p.x(), p.y(), p.z());
+    return std::string(text);
+  };
+  return "reached the workspace box " + point(box.min) + " to " + point(box.max) +
+         " m: check the sensor pose, the points' frame and units, and the session's workspace";
+}
+
 StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& points_world,
                                                    const std::vector<Vec3>& miss_directions,
                                                    const Vec3& sensor_origin, double max_range,
@@ -353,6 +382,13 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
     clip_to = ring;
   }
   const ScanRays rays{cloud, miss_ends, origin, octomap_range};
+  CountWorkspaceReach(rays, WorkspaceBounds(), &stats);
+  if (stats.rays_in_workspace == 0) {
+    stats.warnings.push_back({ScanWarningCode::kNoWorkspaceVoxel,
+                              "no point or ray of the scan " + NoWorkspaceVoxelSentence()});
+  } else {
+    workspace_reached_ = true;
+  }
   stats.dense = options.dense && IntegrateDense(tree_.get(), rays, options, clip_to);
   stats.clipped = stats.dense && clip_to.has_value();
   if (!stats.dense) IntegratePlain(tree_.get(), cloud, miss_ends, origin, octomap_range);

@@ -86,6 +86,35 @@ TEST(PartialModel, ScanOfAWallMarksTheRayFreeAndTheEndOccupied) {
   EXPECT_TRUE(model.HasMeasurements());
 }
 
+TEST(PartialModel, AScanThatMissesTheWorkspaceIsCountedAndWarnedOf) {
+  PartialModel model = Corridor();  // y and z in [-0.5, 0.5]
+  // A wall 1 m ahead of a sensor 3 m beside the corridor, and a miss pointing away from it.
+  const Vec3 beside(0.05, 3.05, 0.05);
+  IntegrationStats stats =
+      model.Integrate({beside + Vec3(1, 0, 0)}, {Vec3(0, 1, 0)}, beside, 2.0).value();
+  EXPECT_EQ(stats.points_in_workspace, 0u);
+  EXPECT_EQ(stats.rays_in_workspace, 0u);
+  ASSERT_EQ(stats.warnings.size(), 1u);
+  EXPECT_EQ(stats.warnings[0].code, ScanWarningCode::kNoWorkspaceVoxel);
+  EXPECT_THAT(stats.warnings[0].message,
+              HasSubstr("no point or ray of the scan reached the workspace box (-0.5, -0.5, "
+                        "-0.5) to (2.5, 0.5, 0.5) m: check the sensor pose"));
+  EXPECT_EQ(model.scans_integrated(), 1u);
+  EXPECT_FALSE(model.WorkspaceReached());
+
+  // A ray that only crosses the box (its end beyond it) reaches it; a point inside counts too.
+  stats = model.Integrate({Vec3(0.05, -3.05, 0.05), OnAxis(1.05)}, beside, -1).value();
+  EXPECT_EQ(stats.rays_in_workspace, 2u);
+  EXPECT_EQ(stats.points_in_workspace, 1u);
+  EXPECT_TRUE(stats.warnings.empty());
+  EXPECT_TRUE(model.WorkspaceReached());
+  // A copy, and a model restored with its scan count, keep it.
+  EXPECT_TRUE(PartialModel(model).WorkspaceReached());
+  PartialModel restored = Corridor();
+  restored.set_scans_integrated(5);
+  EXPECT_TRUE(restored.WorkspaceReached());
+}
+
 TEST(PartialModel, EndPointsBeyondMaxRangeOnlyClearFreeSpace) {
   PartialModel model = Corridor();
   const IntegrationStats stats = model.Integrate({OnAxis(1.05)}, OnAxis(0.05), 0.5).value();

@@ -461,6 +461,34 @@ TEST_F(ServiceTest, BadSessionConfigsNameTheField) {
   EXPECT_EQ(list.sessions_size(), 0);
 }
 
+TEST_F(ServiceTest, AScanThatReachesNoWorkspaceVoxelIsSaidSoAndSoIsThePlan) {
+  const std::string id = Create();  // the default workspace: a 0.64 m cube at the origin
+  // The sphere seen from 1 m, but the points given 10 m away (a unit mistake, say).
+  v1::IntegrateScanRequest scan = SphereScan(id, Vec3(1, 0, 0));
+  std::vector<Vec3> points;
+  ASSERT_TRUE(PointsFromBytes(scan.points(), "points", 1 << 20, &points).ok());
+  for (Vec3& point : points) point *= 10;
+  scan.set_points(PointsToBytes(points));
+  scan.mutable_sensor_pose()->mutable_position()->set_x(100);
+  v1::IntegrateScanResponse answer;
+  ASSERT_TRUE(Integrate(scan, &answer).ok());
+  EXPECT_EQ(answer.rays_in_workspace(), 0u);
+  EXPECT_EQ(answer.points_in_workspace(), 0u);
+  ASSERT_EQ(answer.warnings_size(), 1);
+  EXPECT_EQ(answer.warnings(0).code(), v1::SCAN_WARNING_CODE_NO_WORKSPACE_VOXEL);
+  EXPECT_THAT(answer.warnings(0).message(),
+              HasSubstr("no point or ray of the scan reached the workspace box"));
+  v1::PlanViewsResponse response;
+  ExpectStatus(Plan(PlanRequest(id), &response), grpc::StatusCode::FAILED_PRECONDITION,
+               "1 scan was integrated, but no point or ray of them reached the workspace box");
+  // A scan that sees the sphere: every point in the box, no warning, and the plan goes ahead.
+  ASSERT_TRUE(Integrate(SphereScan(id, Vec3(1, 0, 0)), &answer).ok());
+  EXPECT_EQ(answer.points_in_workspace(), answer.points());
+  EXPECT_GE(answer.rays_in_workspace(), answer.points());
+  EXPECT_EQ(answer.warnings_size(), 0);
+  EXPECT_TRUE(Plan(PlanRequest(id), &response).ok());
+}
+
 TEST_F(ServiceTest, BadPlanRequestsNameTheField) {
   const std::string id = Create();
   v1::PlanViewsResponse response;

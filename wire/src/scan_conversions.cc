@@ -92,6 +92,17 @@ void ToProto(const IntegrationStats& stats, v1::IntegrateScanResponse* proto) {
   proto->set_points_beyond_range(stats.points_beyond_range);
   proto->set_misses(stats.misses);
   proto->set_clipped(stats.clipped);
+  proto->set_points_in_workspace(stats.points_in_workspace);
+  proto->set_rays_in_workspace(stats.rays_in_workspace);
+  for (const ScanWarning& warning : stats.warnings) {
+    v1::ScanWarning* added = proto->add_warnings();
+    switch (warning.code) {
+      case ScanWarningCode::kNoWorkspaceVoxel:
+        added->set_code(v1::SCAN_WARNING_CODE_NO_WORKSPACE_VOXEL);
+        break;
+    }
+    added->set_message(warning.message);
+  }
 }
 
 void FromProto(const v1::IntegrateScanResponse& proto, IntegrationStats* stats) {
@@ -100,6 +111,14 @@ void FromProto(const v1::IntegrateScanResponse& proto, IntegrationStats* stats) 
   stats->points_beyond_range = proto.points_beyond_range();
   stats->misses = proto.misses();
   stats->clipped = proto.clipped();
+  stats->points_in_workspace = proto.points_in_workspace();
+  stats->rays_in_workspace = proto.rays_in_workspace();
+  for (const v1::ScanWarning& warning : proto.warnings()) {
+    // Only the codes this build knows (a newer server may send more).
+    if (warning.code() == v1::SCAN_WARNING_CODE_NO_WORKSPACE_VOXEL) {
+      stats->warnings.push_back({ScanWarningCode::kNoWorkspaceVoxel, warning.message()});
+    }
+  }
 }
 
 StatusOr<std::optional<IntegrationRegion>> FromProto(v1::IntegrationRegion region,

@@ -97,12 +97,25 @@ struct KeyBox {
   }
 };
 
+// What looks like a caller's mistake in a scan that was integrated all the same.
+enum class ScanWarningCode {
+  kNoWorkspaceVoxel,  // no point and no ray of the scan reached the workspace box
+};
+
+struct ScanWarning {
+  ScanWarningCode code;
+  std::string message;  // a sentence saying what was seen and what to check
+};
+
 struct IntegrationStats {
   std::size_t points = 0;               // end points given
   std::size_t points_beyond_range = 0;  // end points that only cleared free space
   std::size_t misses = 0;               // rays without a return given
-  bool dense = false;                   // took the dense path (see IntegrationOptions)
-  bool clipped = false;                 // updated the workspace box and its ring only
+  std::size_t points_in_workspace = 0;  // end points within range inside the workspace box
+  std::size_t rays_in_workspace = 0;    // rays (points and misses) that cross the workspace box
+  std::vector<ScanWarning> warnings;
+  bool dense = false;    // took the dense path (see IntegrationOptions)
+  bool clipped = false;  // updated the workspace box and its ring only
 };
 
 class ThreadPool;
@@ -155,8 +168,12 @@ class PartialModel {
   // The same from the file's bytes, read in place.
   static StatusOr<PartialModel> Load(std::string_view file, ModelFormat format,
                                      PartialModelConfig config);
-  // The count of scans a restored model holds (a snapshot's).
-  void set_scans_integrated(std::uint64_t scans) { scans_ = scans; }
+  // The count of scans a restored model holds (a snapshot's). A snapshot keeps no record per
+  // scan, so its scans count as having reached the workspace.
+  void set_scans_integrated(std::uint64_t scans) {
+    scans_ = scans;
+    workspace_reached_ = workspace_reached_ || scans > 0;
+  }
 
   PartialModel(const PartialModel& other);
   PartialModel& operator=(const PartialModel& other);
@@ -170,6 +187,12 @@ class PartialModel {
   // The outer faces of the workspace voxels.
   Box WorkspaceBounds() const;
   std::uint64_t scans_integrated() const { return scans_; }
+  // False while scans were integrated but none of their points or rays reached the workspace box
+  // (true for a model that was loaded or restored).
+  bool WorkspaceReached() const { return workspace_reached_ || scans_ == 0; }
+  // "reached the workspace box (...) to (...) m: check ...", the end of the sentence that says
+  // no point or ray of a scan reached the workspace.
+  std::string NoWorkspaceVoxelSentence() const;
   // True once any voxel has been measured (by a scan, a load or SetProbability).
   bool HasMeasurements() const;
 
@@ -253,6 +276,7 @@ class PartialModel {
   std::unique_ptr<octomap::OcTree> tree_;
   KeyBox workspace_keys_;
   std::uint64_t scans_ = 0;
+  bool workspace_reached_ = false;
 };
 
 }  // namespace vantage

@@ -68,6 +68,10 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
     if (!stats.ok()) return stats.status();
     if (request.sequence() > 0) session.set_last_sequence(request.sequence());
     wire::ToProto(*stats, response);
+    for (const ScanWarning& warning : stats->warnings) {
+      spdlog::warn("session={} scan {}: {}", session.id(), planning->model().scans_integrated(),
+                   warning.message);
+    }
     if (session.files() != nullptr && session.files()->NeedsCompaction()) {
       // The scan is safe in the journal already; a compaction that fails is tried again later.
       const Status compacted = session.files()->Compact(
