@@ -20,7 +20,7 @@ Status SelectGreedySet(const WorkspaceGrid& grid, const Sensor& sensor,
   std::vector<std::uint8_t> seen(grid.size(), 0);
   auto trace = [&](const ScoredView& view) {
     engine.Trace(view.view.sensor_pose, &scratch.trace, stop ? &stop : nullptr);
-    return scratch.trace.stopped ? PollStop(stop) : Status::Ok();
+    return scratch.trace.stopped ? TraceStopStatus(scratch.trace, stop) : Status::Ok();
   };
   auto take = [&](ScoredView view, std::vector<ScoredView>* chosen) {
     VANTAGE_RETURN_IF_ERROR(trace(view));

@@ -97,6 +97,54 @@ bool IsFeasibleView(const PartialModel& model, const Robot& robot, const View& v
 namespace {
 
 // The request's own fields; the strategies are checked where they are made.
+// The bytes of a plan's snapshot of the workspace (WorkspaceGrid: 5 bytes a cell, ring included).
+std::uint64_t SnapshotBytes(const PartialModel& model) {
+  const KeyBox& box = model.workspace_keys();
+  std::uint64_t cells = 1;
+  for (int axis = 0; axis < 3; ++axis) cells *= std::uint64_t(box.max[axis] - box.min[axis]) + 3;
+  return 5 * cells;
+}
+
+std::string Mib(std::uint64_t bytes) {
+  if (bytes < (std::uint64_t(1) << 20)) return std::to_string((bytes + 1023) >> 10) + " KiB";
+  return std::to_string(bytes >> 20) + " MiB";
+}
+
+// Sets aside each thread's per-ray buffers and its share of the traces, and returns the voxels a
+// thread's trace (with its walk's buffers) may hold.
+StatusOr<std::size_t> ReserveTraces(PlanMemory& memory, const WorkspaceGrid& grid,
+                                    const Sensor& sensor, std::size_t threads) {
+  const std::uint64_t rays = sensor.rays().size();
+  // The walk's per-ray buffers (ray spans, lanes, tags and spans, the direct records, the rays
+  // that meet the workspace) and the metric's and the stats' marks, a byte a cell each.
+  constexpr std::uint64_t kBytesPerRay = 48;
+  const std::uint64_t fixed = threads * (rays * kBytesPerRay + 2 * std::uint64_t(grid.size()));
+  VANTAGE_RETURN_IF_ERROR(
+      memory.Reserve(fixed, "the plan's per-ray buffers (" + std::to_string(rays) + " rays x " +
+                                std::to_string(threads) + " threads, " + Mib(fixed) + ")"));
+  // A ray crosses at most dim x + dim y + dim z cells; the walk holds its records and their
+  // layout, and may double a buffer once more (the factor 3 of the walks' allowance checks).
+  const std::uint64_t ray_cells = std::uint64_t(grid.dim(0) + grid.dim(1) + grid.dim(2));
+  const std::uint64_t most = 3 * rays * ray_cells;
+  const std::uint64_t least = std::max<std::uint64_t>(4 * rays, 512 * ray_cells);
+  // Half of what is left at most: scans and other plans still find room meanwhile.
+  const std::uint64_t share = memory.Available() / 2 / threads / sizeof(TracedVoxel);
+  const std::uint64_t grant = std::min(most, share);
+  if (grant < least) {
+    return Status::ResourceExhausted(
+        "the plan's traces: each of " + std::to_string(threads) + " threads needs at least " +
+        Mib(least * sizeof(TracedVoxel)) + " for " + std::to_string(rays) +
+        " rays and half of what the memory budgets have left (a server's --max-memory-mb and "
+        "quotas) allows " +
+        Mib(share * sizeof(TracedVoxel)) +
+        "; use a smaller sensor (sensor.width, sensor.height) or try again after sessions end");
+  }
+  VANTAGE_RETURN_IF_ERROR(
+      memory.Reserve(grant * threads * sizeof(TracedVoxel),
+                     "the plan's traces (" + Mib(grant * threads * sizeof(TracedVoxel)) + ")"));
+  return std::size_t(grant);
+}
+
 Status ValidatePlanRequest(const PlanRequest& request, const Robot& robot) {
   if (request.top_k < 1 || request.top_k > 10000) {
     return Status::InvalidArgument("top_k must be in [1, 10000], got " +
@@ -149,6 +197,11 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
 
   PlanResult result;
   Clock::time_point phase = Clock::now();
+  if (request.memory != nullptr) {
+    const std::uint64_t bytes = SnapshotBytes(model);
+    VANTAGE_RETURN_IF_ERROR(request.memory->Reserve(
+        bytes, "the plan's snapshot of the workspace (" + Mib(bytes) + ")"));
+  }
   const WorkspaceGrid grid(model);
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
   StatusOr<std::unique_ptr<VisibilityEngine>> engine = MakeEngine(request.engine, grid, sensor);
@@ -193,6 +246,14 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
         " a plan; ask for fewer candidates (synthesis params) or use a smaller sensor");
   }
 
+  std::size_t max_voxels = 0;  // a thread's trace; 0: no limit
+  if (request.memory != nullptr && !scored.empty()) {
+    StatusOr<std::size_t> granted =
+        ReserveTraces(*request.memory, grid, sensor, std::min(pool_.slots(), scored.size()));
+    if (!granted.ok()) return granted.status();
+    max_voxels = *granted;
+  }
+
   phase = Clock::now();
   // The distinct counts are wanted for the views returned only; when that is every view, they are
   // counted on the first pass instead of tracing the views again.
@@ -200,6 +261,7 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   {
     // Given back when the block ends, on each way out.
     const ScratchLease scratch(*this);
+    for (internal::PlanScratch& slot : *scratch) slot.trace.max_voxels = max_voxels;
     VANTAGE_RETURN_IF_ERROR(
         internal::ScoreViews(pool_, grid, sensor, **engine, metric, request.min_overlap,
                              /*distinct_counts=*/returns_all, stop, *scratch, &scored));

@@ -24,6 +24,9 @@ struct PlanScratch {
   VoxelMarks stats_marks;
 };
 
+// Why a trace stopped: the plan's memory allowance (resource_exhausted) or the stop check.
+Status TraceStopStatus(const ViewTrace& trace, const StopCheck& stop);
+
 // Traces and scores every view on the pool. The views' slots are filled in place; the first stop
 // status seen ends the loop early.
 Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sensor,

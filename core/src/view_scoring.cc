@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "planner_internal.h"
@@ -37,6 +38,17 @@ ViewStats ComputeStats(const ViewTrace& trace, bool distinct, VoxelMarks& marks)
 
 }  // namespace
 
+Status TraceStopStatus(const ViewTrace& trace, const StopCheck& stop) {
+  if (trace.over_allowance) {
+    return Status::ResourceExhausted(
+        "a view's trace needs more than the plan's memory allowance of " +
+        std::to_string((trace.max_voxels * sizeof(TracedVoxel) + 1023) >> 10) +
+        " KiB per thread (the server's memory budget): use a smaller sensor (sensor.width, "
+        "sensor.height), a coarser model or a smaller workspace");
+  }
+  return PollStop(stop);
+}
+
 Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sensor,
                   const VisibilityEngine& engine, const Metric& metric, double min_overlap,
                   bool distinct_counts, const StopCheck& stop, std::vector<PlanScratch>& scratch,
@@ -61,10 +73,16 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
     engine.Trace(scored.view.sensor_pose, &mine.trace, stop ? &stop : nullptr);
     if (mine.trace.stopped) {
       std::lock_guard<std::mutex> lock(stop_mutex);
-      if (!stopped.exchange(true)) stop_status = PollStop(stop);
+      if (!stopped.exchange(true)) stop_status = TraceStopStatus(mine.trace, stop);
       return;
     }
     scored.stats = ComputeStats(mine.trace, distinct_counts, mine.stats_marks);
+    // A large view's scoring takes a while: the stop is polled between its steps too.
+    if (Status status = PollStop(stop); !status.ok()) {
+      std::lock_guard<std::mutex> lock(stop_mutex);
+      if (!stopped.exchange(true)) stop_status = status;
+      return;
+    }
     const double overlap = scored.stats.rays == 0
                                ? 0.0
                                : double(scored.stats.rays_hit_occupied) / double(scored.stats.rays);
@@ -86,6 +104,8 @@ Status CountDistinctVoxels(ThreadPool& pool, const WorkspaceGrid& grid,
                            const VisibilityEngine& engine, const StopCheck& stop,
                            std::vector<PlanScratch>& scratch, std::vector<ScoredView>* views) {
   std::atomic<bool> stopped{false};
+  std::mutex stop_mutex;
+  Status stop_status;
   pool.ParallelFor(views->size(), [&](std::size_t i, std::size_t slot) {
     if (stopped.load(std::memory_order_relaxed)) return;
     PlanScratch& mine = scratch[slot];
@@ -93,12 +113,13 @@ Status CountDistinctVoxels(ThreadPool& pool, const WorkspaceGrid& grid,
     ScoredView& view = (*views)[i];
     engine.Trace(view.view.sensor_pose, &mine.trace, stop ? &stop : nullptr);
     if (mine.trace.stopped) {
-      stopped = true;
+      std::lock_guard<std::mutex> lock(stop_mutex);
+      if (!stopped.exchange(true)) stop_status = TraceStopStatus(mine.trace, stop);
       return;
     }
     view.stats = ComputeStats(mine.trace, /*distinct=*/true, mine.stats_marks);
   });
-  return stopped ? PollStop(stop) : Status::Ok();
+  return stop_status;
 }
 
 }  // namespace vantage::internal

@@ -42,6 +42,8 @@ void ReferenceEngine::Trace(const Pose& sensor_pose, ViewTrace* trace,
       trace->stopped = true;
       return;
     }
+    // A vector grows by doubling: half the allowance in use may become all of it.
+    if (trace->PassesAllowance(2 * trace->voxels.size())) return;
     const Vec3 direction = sensor_pose.linear() * sensor_ray;
     TracedRay ray;
     ray.begin = static_cast<std::uint32_t>(trace->voxels.size());

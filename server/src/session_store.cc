@@ -2,7 +2,9 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
 
 #include "vantage/wire/conversions.h"
 #include "vantage/wire/session_id.h"
@@ -66,6 +68,21 @@ StatusOr<SessionStore::Reservation> SessionStore::Reserve(const Session& session
   VANTAGE_RETURN_IF_ERROR(CheckMemory(&session, tenant, bytes));
   reserved_ += bytes;
   return Reservation(this, bytes);
+}
+
+std::uint64_t SessionStore::Available(const Session& session, const Tenant& tenant) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto room = [](std::uint64_t budget, std::uint64_t used) {
+    return budget == 0 ? std::numeric_limits<std::uint64_t>::max() / 4
+                       : (used >= budget ? 0 : budget - used);
+  };
+  std::uint64_t total = reserved_, own = 0;
+  for (const auto& [id, other] : sessions_) {
+    total += other->memory_bytes();
+    if (other->tenant() == tenant.name) own += other->memory_bytes();
+  }
+  return std::min({room(budget_.session, session.memory_bytes()), room(budget_.server, total),
+                   room(std::uint64_t(tenant.max_memory_mb) << 20, own)});
 }
 
 SessionStore::Reservation::~Reservation() {

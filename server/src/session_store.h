@@ -128,6 +128,9 @@ class SessionStore {
   // the server's budget, the session's or the tenant's quota; the message says which and by how
   // much.
   StatusOr<Reservation> Reserve(const Session& session, const Tenant& tenant, std::uint64_t bytes);
+  // What Reserve could still set aside for `session` of `tenant` now (the least room left under
+  // the server's budget, the session's and the tenant's quota).
+  std::uint64_t Available(const Session& session, const Tenant& tenant) const;
   // Every session's accounted memory and what is reserved.
   std::uint64_t MemoryInUse() const;
 

@@ -217,6 +217,74 @@ TEST_F(PlannerTest, BadRequestsNameTheField) {
   expect_invalid(request, "'count'");
 }
 
+// A budget that grants what it is asked while it has room, and keeps account.
+class CountedMemory final : public PlanMemory {
+ public:
+  explicit CountedMemory(std::uint64_t budget) : budget_(budget) {}
+  Status Reserve(std::uint64_t bytes, const std::string& what) override {
+    if (reserved_ + bytes > budget_) return Status::ResourceExhausted(what + ": no room");
+    reserved_ += bytes;
+    asked.emplace_back(what, bytes);
+    return Status::Ok();
+  }
+  std::uint64_t Available() const override { return budget_ - reserved_; }
+  std::vector<std::pair<std::string, std::uint64_t>> asked;
+
+ private:
+  std::uint64_t budget_;
+  std::uint64_t reserved_ = 0;
+};
+
+TEST_F(PlannerTest, APlanReservesItsBuffersFirstAndItsTracesStayWithinTheirAllowance) {
+  const PlanResult unbounded = Plan(request_);
+  // Plenty: the same plan, with the snapshot, the per-ray buffers and the traces reserved first.
+  CountedMemory plenty(std::uint64_t(1) << 32);
+  PlanRequest request = request_;
+  request.memory = &plenty;
+  const PlanResult bounded = Plan(request);
+  ASSERT_EQ(bounded.views.size(), unbounded.views.size());
+  for (std::size_t i = 0; i < bounded.views.size(); ++i) {
+    EXPECT_EQ(bounded.views[i].score, unbounded.views[i].score) << i;
+    EXPECT_EQ(bounded.views[i].candidate_index, unbounded.views[i].candidate_index) << i;
+  }
+  ASSERT_EQ(plenty.asked.size(), 3u);
+  EXPECT_THAT(plenty.asked[0].first, HasSubstr("snapshot of the workspace"));
+  EXPECT_EQ(plenty.asked[0].second, 5u * 32 * 32 * 32);  // 30 voxels a side and the ring
+  EXPECT_THAT(plenty.asked[1].first, HasSubstr("per-ray buffers (768 rays x 3 threads"));
+  EXPECT_THAT(plenty.asked[2].first, HasSubstr("the plan's traces"));
+  const std::uint64_t snapshot = plenty.asked[0].second;
+
+  // No room for the snapshot: refused before anything is built.
+  CountedMemory small(snapshot - 1);
+  request.memory = &small;
+  Status status = planner_.Plan(model_, sensor_, robot_, request).status();
+  EXPECT_EQ(status.code(), StatusCode::kResourceExhausted);
+  EXPECT_THAT(status.message(), HasSubstr("snapshot of the workspace"));
+  EXPECT_TRUE(small.asked.empty());
+
+  // A sensor of 128 x 96 rays: a view traces far more voxels than a thread's least allowance,
+  // max(4 rays, 512 x (32 + 32 + 32)) voxels of 8 bytes.
+  const Sensor large(SensorConfig{128, 96, 58, 45, 0.1, 3.0});
+  CountedMemory measure(std::uint64_t(1) << 32);
+  request.memory = &measure;
+  ASSERT_TRUE(planner_.Plan(model_, large, robot_, request).ok());
+  const std::uint64_t fixed = measure.asked[0].second + measure.asked[1].second;
+  const std::uint64_t least = 8 * std::max<std::uint64_t>(4 * 128 * 96, 512 * 96);
+  // Half of the rest over three threads (the pool's two and the caller) below the least: refused
+  // up front, naming the traces.
+  CountedMemory short_of_traces(fixed + 6 * least - 4096);
+  request.memory = &short_of_traces;
+  status = planner_.Plan(model_, large, robot_, request).status();
+  EXPECT_EQ(status.code(), StatusCode::kResourceExhausted);
+  EXPECT_THAT(status.message(), HasSubstr("the plan's traces: each of 3 threads needs at least"));
+  // Just the least: the plan starts, and the first view that passes its allowance stops it.
+  CountedMemory least_only(fixed + 6 * least);
+  request.memory = &least_only;
+  status = planner_.Plan(model_, large, robot_, request).status();
+  EXPECT_EQ(status.code(), StatusCode::kResourceExhausted);
+  EXPECT_THAT(status.message(), HasSubstr("a view's trace needs more than the plan's memory"));
+}
+
 TEST_F(PlannerTest, StopCheckCancelsOrTimesOut) {
   Status status =
       planner_.Plan(model_, sensor_, robot_, request_, [] { return Status::Cancelled("client"); })

@@ -22,6 +22,7 @@ foreach(name IN LISTS fuzz_harnesses)
     add_test(NAME fuzz_replay_${name} COMMAND fuzz_${name} ${inputs})
   endif()
   target_link_libraries(fuzz_${name} PRIVATE ${fuzz_needs_${name}})
+  target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
   vantage_target_options(fuzz_${name})
 endforeach()
 

@@ -2,7 +2,9 @@
 // first byte picks the RPC, the rest is its request as the wire carries it (ImportModel: its
 // chunks, each preceded by its length as a varint). A request without a session id is sent to a
 // session holding a scan of a sphere, so the fuzzer reaches the core calls behind the validation.
-// An INTERNAL or UNKNOWN answer is a finding: it means an exception or a broken invariant.
+// An INTERNAL or UNKNOWN answer is a finding: it means an exception or a broken invariant. A body
+// that does not parse as its request goes to the server as raw bytes (the generic stub), and any
+// answer but INVALID_ARGUMENT is a finding too.
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <google/protobuf/util/delimited_message_util.h>
@@ -17,6 +19,7 @@
 #include <string>
 #include <type_traits>
 
+#include "raw_call.h"
 #include "server.h"
 #include "vantage/v1/planner.grpc.pb.h"
 #include "vantage/wire/conversions.h"
@@ -47,7 +50,8 @@ class Fixture {
       std::abort();
     }
     server_ = std::move(*started);
-    stub_ = v1::ViewPlanner::NewStub(server_->InProcessChannel());
+    channel_ = server_->InProcessChannel();
+    stub_ = v1::ViewPlanner::NewStub(channel_);
   }
 
   // A fresh session with one scan of a sphere at the origin, seen from 0.6 m.
@@ -159,6 +163,15 @@ class Fixture {
       std::abort();
     }
   }
+  // The RPC that takes `Request` ("PlanViewsRequest" -> "PlanViews").
+  template <typename Request>
+  static const char* RpcName() {
+    static const std::string name = [] {
+      std::string type = Request::descriptor()->name();
+      return type.substr(0, type.size() - std::string("Request").size());
+    }();
+    return name.c_str();
+  }
   template <typename Request>
   bool Parse(const std::string& body, Request* request) const {
     if (!request->ParseFromString(body)) return false;
@@ -170,10 +183,26 @@ class Fixture {
     }
     return true;
   }
+  // Bytes that do not parse as `Request`, sent as they are: INVALID_ARGUMENT and nothing else.
+  template <typename Request>
+  void SendRaw(const char* method, const std::vector<std::string>& messages) {
+    const vantage::server::test::RawAnswer answer =
+        vantage::server::test::RawCall(channel_, method, messages);
+    if (answer.status.error_code() != grpc::StatusCode::INVALID_ARGUMENT ||
+        answer.status.error_message().find(Request::descriptor()->full_name()) ==
+            std::string::npos) {
+      std::fprintf(stderr, "%s with unparsable bytes answered %d: %s\n", method,
+                   int(answer.status.error_code()), answer.status.error_message().c_str());
+      std::abort();
+    }
+  }
   template <typename Request, typename Response, typename Method>
   void Unary(const std::string& body, Method method) {
     Request request;
-    if (!Parse(body, &request)) return;
+    if (!Parse(body, &request)) {
+      SendRaw<Request>(RpcName<Request>(), {body});
+      return;
+    }
     Response response;
     Check(((*stub_).*method)(Context().get(), request, &response),
           Request::descriptor()->name().c_str());
@@ -181,7 +210,10 @@ class Fixture {
   template <typename Request, typename Message, typename Method>
   void Streamed(const std::string& body, Method method) {
     Request request;
-    if (!Parse(body, &request)) return;
+    if (!Parse(body, &request)) {
+      SendRaw<Request>(RpcName<Request>(), {body});
+      return;
+    }
     auto context = Context();
     auto reader = ((*stub_).*method)(context.get(), request);
     Message message;
@@ -213,6 +245,7 @@ class Fixture {
   }
 
   std::unique_ptr<VantageServer> server_;
+  std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<Stub> stub_;
   std::string session_id_;
   bool dirty_ = false;

@@ -266,7 +266,9 @@ TEST(Governance, AnswersFitTheMessageCap) {
 }
 
 // The largest sensor (4096 x 4096 rays, seconds a view): a plan past its deadline lets go of the
-// session within 100 ms, so a scan that waits for it gets in at once.
+// session soon, so a scan that waits for it gets in. Within 100 ms on an idle machine; the bound
+// here is a second, which a view traced or scored to its end would pass, and which holds when
+// other work shares the cores (scripts/test --busy).
 TEST(Governance, APlanStopsSoonAfterItsDeadline) {
   ServerOptions options = Options();
   options.max_plan_rays = 0;  // no cap: the deadline has to stop it
@@ -297,7 +299,7 @@ TEST(Governance, APlanStopsSoonAfterItsDeadline) {
     const double past_deadline_ms =
         std::chrono::duration<double, std::milli>(std::chrono::system_clock::now() - deadline)
             .count();
-    EXPECT_LT(past_deadline_ms - alone_ms, 100.0) << "waited " << waited_ms << " ms";
+    EXPECT_LT(past_deadline_ms - alone_ms, 1000.0) << "waited " << waited_ms << " ms";
   });
   const grpc::Status status = server.stub().PlanViews(&context, request, &response);
   scan.join();
@@ -326,6 +328,82 @@ TEST(Governance, APlanPastTheRayCapIsRefusedBeforeAnyTrace) {
   (*request.mutable_synthesis()->mutable_params())["count"] = "100";  // 76800 rays
   grpc::ClientContext again;
   EXPECT_TRUE(server.stub().PlanViews(&again, request, &response).ok());
+}
+
+}  // namespace
+}  // namespace vantage::server
+
+namespace vantage::server {
+namespace {
+
+// A figure of /proc/<pid>/status ("VmRSS", "VmHWM": the resident and the peak resident memory), in
+// bytes.
+std::uint64_t ProcStatusBytes(pid_t pid, const std::string& field) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind(field + ":", 0) == 0) return std::stoull(line.substr(field.size() + 1)) << 10;
+  }
+  ADD_FAILURE() << "no " << field << " for " << pid;
+  return 0;
+}
+
+// A session with a 1024 x 768 sensor (786 432 rays) scanned once, on the real binary.
+struct BigSensorPlan {
+  explicit BigSensorPlan(const std::string& budget_mb)
+      : server({"--listen", "127.0.0.1:0", "--threads", "2", "--max-memory-mb", budget_mb}) {
+    stub = server.Stub();
+    v1::CreateSessionRequest create;
+    *create.mutable_config() = test::SmallConfig();
+    create.mutable_config()->mutable_sensor()->set_width(1024);
+    create.mutable_config()->mutable_sensor()->set_height(768);
+    grpc::ClientContext context;
+    const grpc::Status created = stub->CreateSession(&context, create, &session);
+    EXPECT_TRUE(created.ok()) << created.error_message();
+    grpc::ClientContext scan_context;
+    v1::IntegrateScanResponse scanned;
+    EXPECT_TRUE(stub->IntegrateScan(&scan_context,
+                                    test::SphereScan(session.session_id(), Vec3(1, 0, 0.3)),
+                                    &scanned)
+                    .ok());
+  }
+  // The plan's status, and how far the server's peak memory rose above its memory before it.
+  grpc::Status Plan(std::uint64_t* peak_rise) {
+    const std::uint64_t before = ProcStatusBytes(server.pid(), "VmRSS");
+    grpc::ClientContext context;
+    v1::PlanViewsRequest request;
+    request.set_session_id(session.session_id());
+    (*request.mutable_synthesis()->mutable_params())["count"] = "4";
+    v1::PlanViewsResponse response;
+    const grpc::Status status = stub->PlanViews(&context, request, &response);
+    const std::uint64_t peak = ProcStatusBytes(server.pid(), "VmHWM");
+    *peak_rise = peak > before ? peak - before : 0;
+    return status;
+  }
+
+  test::ServerProcess server;
+  std::unique_ptr<v1::ViewPlanner::Stub> stub;
+  v1::Session session;
+};
+
+TEST(Governance, APlanWhoseBuffersWouldPassTheBudgetIsRefusedBeforeTheyAreAllocated) {
+  // 786 432 rays: 75 MB of per-ray buffers for the 2 threads, and each thread's traces at least
+  // 24 MB (up to 3 rays x 96 cells x 8 bytes each).
+  std::uint64_t rise = 0;
+  {
+    BigSensorPlan roomy("8000");
+    const grpc::Status status = roomy.Plan(&rise);
+    ASSERT_TRUE(status.ok()) << status.error_message();
+    EXPECT_GT(rise, std::uint64_t(100) << 20) << "the measurement would not see the buffers";
+  }
+  BigSensorPlan tight("100");
+  const grpc::Status status = tight.Plan(&rise);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(status.error_message(),
+              ::testing::HasSubstr("the plan's traces: each of 2 threads needs at least 24 MiB"));
+  EXPECT_THAT(status.error_message(), ::testing::HasSubstr("--max-memory-mb"));
+  EXPECT_LT(rise, std::uint64_t(32) << 20);
+  EXPECT_EQ(tight.server.StopWith(SIGTERM), 0);
 }
 
 }  // namespace

@@ -3,68 +3,22 @@
 // counts it and keeps serving; and the server's log holds only its own lines (no protobuf or
 // OctoMap output), through exports, imports and a restart from a snapshot.
 #include <gmock/gmock.h>
-#include <grpcpp/generic/generic_stub.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <regex>
 #include <sstream>
 
+#include "raw_call.h"
 #include "service_helpers.h"
 
 namespace vantage::server {
 namespace {
 
+using test::RawAnswer;
+using test::RawCall;
 using test::ServerProcess;
 using ::testing::HasSubstr;
-
-struct RawAnswer {
-  grpc::Status status;
-  std::vector<std::string> messages;
-};
-
-// One call of `method` with `requests` as raw messages, whatever the method's kind: the generic
-// stub streams both ways, and the server treats the messages as its method's kind does.
-RawAnswer RawCall(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
-                  const std::vector<std::string>& requests) {
-  grpc::GenericStub stub(channel);
-  grpc::CompletionQueue queue;
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-  RawAnswer answer;
-  void* tag = nullptr;
-  bool ok = false;
-  auto next = [&] { return queue.Next(&tag, &ok) && ok; };
-  std::unique_ptr<grpc::GenericClientAsyncReaderWriter> call =
-      stub.PrepareCall(&context, "/vantage.v1.ViewPlanner/" + method, &queue);
-  call->StartCall(&tag);
-  bool open = next();
-  for (const std::string& bytes : requests) {
-    if (!open) break;
-    grpc::Slice slice(bytes);
-    grpc::ByteBuffer buffer(&slice, 1);
-    call->Write(buffer, &tag);
-    open = next();
-  }
-  if (open) {
-    call->WritesDone(&tag);
-    open = next();
-  }
-  while (open) {
-    grpc::ByteBuffer received;
-    call->Read(&received, &tag);
-    if (!next()) break;
-    grpc::Slice slice;
-    EXPECT_TRUE(received.DumpToSingleSlice(&slice).ok());
-    answer.messages.emplace_back(reinterpret_cast<const char*>(slice.begin()), slice.size());
-  }
-  call->Finish(&answer.status, &tag);
-  queue.Next(&tag, &ok);
-  queue.Shutdown();
-  while (queue.Next(&tag, &ok)) {
-  }
-  return answer;
-}
 
 // Bytes that parse as no message: a field tag of wire type 7 (there is none).
 const std::string kGarbage("\x0f\xff\xff\xff", 4);

@@ -475,6 +475,13 @@ TEST(Echo, UnparsableRequestsFailAndTheServerServesOn) {
       const grpc::Status status = RawCall(*server, method, bytes);
       EXPECT_FALSE(status.ok()) << method;
       EXPECT_NE(status.error_code(), grpc::StatusCode::UNAVAILABLE) << method;
+      // Each is garbage to CreateSessionRequest; the second is a valid IntegrateScanRequest (its
+      // field 2 is bytes), which names no session.
+      if (std::string(method).ends_with("CreateSession")) {
+        EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+        EXPECT_THAT(status.error_message(),
+                    HasSubstr("the request does not parse as vantage.v1.CreateSessionRequest"));
+      }
     }
   }
   EXPECT_EQ(server->sessions().size(), 0u);

@@ -38,6 +38,17 @@ enum class Selection {
 const char* SelectionName(Selection selection);
 StatusOr<Selection> SelectionFromName(const std::string& name);
 
+// The memory a plan sets aside before it allocates its large buffers (a server's budgets); what it
+// reserves stays reserved until the plan returns.
+class PlanMemory {
+ public:
+  virtual ~PlanMemory() = default;
+  // OK, or resource_exhausted saying which budget `bytes` more would pass; `what` names the buffer.
+  virtual Status Reserve(std::uint64_t bytes, const std::string& what) = 0;
+  // What could still be reserved now.
+  virtual std::uint64_t Available() const = 0;
+};
+
 struct PlanRequest {
   std::string synthesis = "view_sphere";
   ParamMap synthesis_params;
@@ -55,6 +66,9 @@ struct PlanRequest {
   // resource_exhausted before any view is traced. 0: no cap.
   std::uint64_t max_traced_rays = 0;
   Selection selection = Selection::kIndependent;
+  // Null: no budget. Otherwise the snapshot, the per-ray buffers and the traces are reserved here
+  // first, and a view whose trace would pass its share stops the plan (resource_exhausted).
+  PlanMemory* memory = nullptr;
 };
 
 struct ScoredView {

@@ -31,12 +31,23 @@ struct TracedRay {
 struct ViewTrace {
   std::vector<TracedVoxel> voxels;  // ray by ray, in the sensor's ray order
   std::vector<TracedRay> rays;
-  bool stopped = false;  // the stop check said stop: the trace is partial, to be dropped
+  bool stopped = false;  // the stop check said stop, or the allowance ran out: partial, dropped
+  // The voxels the trace and its walk's own buffers may hold (0: no limit), set by the caller and
+  // kept across Clear: a walk that would pass it stops, over_allowance and stopped set.
+  std::size_t max_voxels = 0;
+  bool over_allowance = false;
 
   void Clear() {
     voxels.clear();
     rays.clear();
     stopped = false;
+    over_allowance = false;
+  }
+  // Whether the walk must stop with `held` voxels in its buffers; sets the flags if so.
+  bool PassesAllowance(std::size_t held) {
+    if (max_voxels == 0 || held <= max_voxels) return false;
+    stopped = over_allowance = true;
+    return true;
   }
 };
 

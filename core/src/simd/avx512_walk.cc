@@ -115,6 +115,7 @@ class WideViewTracer {
         scratch_(scratch),
         trace_(trace) {
     trace->stopped = false;
+    trace->over_allowance = false;
     candidates_ = &scratch->candidate_rays;
     // The rays that cannot meet the workspace trace nothing: laid out from the direct buffer,
     // empty. A large sensor's buffers take seconds to touch the first time: they grow in steps
@@ -158,6 +159,16 @@ class WideViewTracer {
   __attribute__((noinline, target("avx512f,avx512dq,avx512vl"))) void SetUpBatch();
   __attribute__((noinline)) void Grow(unsigned lanes, std::uint64_t* base, std::uint64_t* out,
                                       std::uint64_t* out_limit);
+  // The voxels the eight lanes' buffers hold, twice (the layout copies them), and the largest
+  // once more (it may double while the lanes drain).
+  std::size_t LaneRecordVoxelsWithLayout() const {
+    std::size_t held = 0, largest = 0;
+    for (int lane = 0; lane < 8; ++lane) {
+      held += scratch_->lane_records[lane].size();
+      largest = std::max(largest, scratch_->lane_records[lane].size());
+    }
+    return 2 * held + largest;
+  }
   // The address past which a lane's buffer may not hold a whole ray.
   std::uint64_t OutLimit(int lane) const {
     const std::vector<TracedVoxel>& records = scratch_->lane_records[lane];
@@ -369,6 +380,12 @@ void WideViewTracer::Run() {
         // Polled between batches: a stop drains the lanes and leaves the trace partial.
         if (stop_ != nullptr && ++batches_ % 64 == 0 && !PollStop(*stop_).ok()) {
           trace_->stopped = true;
+          set_up_ = candidates_->size();
+          break;
+        }
+        // The layout copies the lanes' records, and a lane may double once more while they
+        // drain: twice the records and the largest lane must stay within the allowance.
+        if (trace_->PassesAllowance(LaneRecordVoxelsWithLayout())) {
           set_up_ = candidates_->size();
           break;
         }

@@ -29,6 +29,8 @@ class ScalarViewWalker final : public ViewWalker {
         trace->stopped = true;
         return;
       }
+      // A vector grows by doubling: half the allowance in use may become all of it.
+      if (trace->PassesAllowance(2 * voxels.size())) return;
       const Vec3 direction = sensor_pose.linear() * sensor_ray;
       TracedRay ray;
       ray.begin = static_cast<std::uint32_t>(voxels.size());

@@ -5,6 +5,31 @@
 #include "vantage/wire/conversions.h"
 
 namespace vantage::server::handlers {
+namespace {
+
+// The plan's large buffers, reserved against the session store's budgets until the plan returns.
+class SessionPlanMemory final : public PlanMemory {
+ public:
+  SessionPlanMemory(SessionStore& store, const Session& session, const Tenant& tenant)
+      : store_(store), session_(session), tenant_(tenant) {}
+  Status Reserve(std::uint64_t bytes, const std::string& what) override {
+    StatusOr<SessionStore::Reservation> reserved = store_.Reserve(session_, tenant_, bytes);
+    if (!reserved.ok()) {
+      return Status(reserved.status().code(), what + ": " + reserved.status().message());
+    }
+    held_.push_back(std::move(*reserved));
+    return Status::Ok();
+  }
+  std::uint64_t Available() const override { return store_.Available(session_, tenant_); }
+
+ private:
+  SessionStore& store_;
+  const Session& session_;
+  const Tenant& tenant_;
+  std::vector<SessionStore::Reservation> held_;
+};
+
+}  // namespace
 
 Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsResponse* response) {
   const double queue_ms = call.MillisecondsSinceReceived();
@@ -30,6 +55,8 @@ Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsR
   }();
   VANTAGE_RETURN_IF_ERROR(CheckAnswerFits("top_k", std::size_t(std::max(plan_request.top_k, 0)),
                                           view_bytes, 4096, call.limits().max_message_bytes));
+  SessionPlanMemory memory(call.sessions(), **session, call.tenant());
+  plan_request.memory = &memory;
   StatusOr<PlannedViews> planned =
       (*session)->Read()->Plan(call.services().planner, plan_request, criteria, call.stop());
   if (!planned.ok()) return planned.status();
