@@ -1,4 +1,7 @@
-add_executable(vantage-bench vantage_bench.cc durability.cc heap.cc scaling.cc scenes.cc)
+add_executable(vantage-bench vantage_bench.cc baseline.cc durability.cc heap.cc scaling.cc scenes.cc)
+# The baseline a full run is compared with (bench/baseline.h).
+target_compile_definitions(vantage-bench PRIVATE
+  VANTAGE_BENCH_BASELINE="${CMAKE_CURRENT_SOURCE_DIR}/baseline.json")
 target_link_libraries(vantage-bench PRIVATE vantage::core vantage::sim vantage::server vantage_sim_client benchmark::benchmark)
 vantage_target_options(vantage-bench)
 

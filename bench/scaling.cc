@@ -423,11 +423,18 @@ ServerOverhead MeasureServerOverhead(int runs) {
   v1::PlanViewsRequest plan;
   wire::ToProto(request, StopCriteria{}, &plan);
   plan.set_session_id(session.session_id());
+  grpc::Status failed;
   overhead.through_server_ms = MedianMs(runs, [&] {
     grpc::ClientContext context;
     v1::PlanViewsResponse response;
-    (void)stub->PlanViews(&context, plan, &response);
+    const grpc::Status status = stub->PlanViews(&context, plan, &response);
+    if (!status.ok()) failed = status;
   });
+  if (!failed.ok()) {  // a failed call's time is not a plan's
+    std::fprintf(stderr, "vantage-bench: the plan through the server failed: %d %s\n",
+                 int(failed.error_code()), failed.error_message().c_str());
+    overhead.through_server_ms = std::nan("");
+  }
   return overhead;
 }
 

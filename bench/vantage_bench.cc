@@ -18,13 +18,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
-#include <set>
 #include <memory>
 #include <new>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "baseline.h"
 #include "durability.h"
 #include "heap.h"
 #include "reconstruction.h"
@@ -218,9 +219,12 @@ int main(int argc, char** argv) {
   bool quick = false;
   bool scaling = false;
   bool durability = false;
+  bool server_overhead = false;
   std::string scaling_out = "bench-scaling";
   std::string scaling_only;  // --only=a,b: those scaling series
   std::string only_metrics;  // --metrics=a,b: those metrics only (for profiling one)
+  std::string baseline = VANTAGE_BENCH_BASELINE;  // --baseline=FILE: compared with (not --quick)
+  std::string write_baseline;                     // --write-baseline=FILE
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) {
@@ -229,10 +233,16 @@ int main(int argc, char** argv) {
       scaling = true;
     } else if (std::strcmp(argv[i], "--durability") == 0) {
       durability = true;
+    } else if (std::strcmp(argv[i], "--server-overhead") == 0) {
+      server_overhead = true;
     } else if (std::strncmp(argv[i], "--out=", 6) == 0) {
       scaling_out = argv[i] + 6;
     } else if (std::strncmp(argv[i], "--only=", 7) == 0) {
       scaling_only = argv[i] + 7;
+    } else if (std::strncmp(argv[i], "--baseline=", 11) == 0) {
+      baseline = argv[i] + 11;
+    } else if (std::strncmp(argv[i], "--write-baseline=", 17) == 0) {
+      write_baseline = argv[i] + 17;
     } else if (std::strncmp(argv[i], "--metrics=", 10) == 0) {
       only_metrics = "," + std::string(argv[i] + 10) + ",";
     } else {
@@ -245,6 +255,12 @@ int main(int argc, char** argv) {
               RayWalkName(DefaultRayWalk()));
   if (scaling) return bench::RunScaling({scaling_out, quick, scaling_only});
   if (durability) return bench::RunDurability(quick);
+  if (server_overhead) {  // --server-overhead: only the demo's plan in process and through it
+    const bench::ServerOverhead overhead = bench::MeasureServerOverhead(quick ? 2 : 9);
+    std::printf("plan of the demo: in process %.1f ms, through the server %.1f ms\n",
+                overhead.in_process_ms, overhead.through_server_ms);
+    return std::isnan(overhead.through_server_ms) ? 1 : 0;
+  }
 
   StatusOr<sim::Mesh> mesh = sim::LoadObject(quick ? "torus" : "bunny", 0.4);
   if (!mesh.ok()) {
@@ -522,10 +538,10 @@ int main(int argc, char** argv) {
   std::printf("\n%s, %d view-sphere candidates: distinct unknown voxels the k views see\n",
               stage_scene.name.c_str(), candidates);
   for (const SetFigures& set : sets) {
-    std::printf("  %-4s k = %2d: independent top k %8zu, greedy set %8zu (%+.1f %%)\n",
-                set.metric.c_str(), set.k, set.independent, set.greedy,
-                100.0 * (double(set.greedy) / double(std::max<std::size_t>(1, set.independent)) -
-                         1.0));
+    std::printf(
+        "  %-4s k = %2d: independent top k %8zu, greedy set %8zu (%+.1f %%)\n", set.metric.c_str(),
+        set.k, set.independent, set.greedy,
+        100.0 * (double(set.greedy) / double(std::max<std::size_t>(1, set.independent)) - 1.0));
   }
   std::printf("\n%-46s %14s %10s %10s %9s\n", "loop per view (bunny, view sphere 64, fig)",
               "integrate ms", "plan ms", "total ms", "coverage");
@@ -555,5 +571,20 @@ int main(int argc, char** argv) {
       maps_identical ? "true" : "false", pool.slots(), RayWalkName(DefaultRayWalk()),
       double(voxels.peak_heap) / 1e6, double(voxels.bytes) / 1e6, loops[1].loop_ms(),
       loops[0].loop_ms(), misses_ms, overhead.through_server_ms / overhead.in_process_ms);
+  // Every time measured, for the baseline: the benchmarks', the loop's and the server's.
+  bench::Figures figures = recorder.ms;
+  for (const LoopFigures& loop : loops) {
+    figures["loop/" + loop.name + "/integrate"] = loop.integrate_ms;
+    figures["loop/" + loop.name + "/plan"] = loop.plan_ms;
+  }
+  figures["server/plan_in_process"] = overhead.in_process_ms;
+  figures["server/plan_through_server"] = overhead.through_server_ms;
+  if (!quick) bench::CompareWithBaseline(baseline, figures);
+  if (!write_baseline.empty()) {
+    char machine[160];
+    std::snprintf(machine, sizeof(machine), "%zu threads, ray walk %s", pool.slots(),
+                  RayWalkName(DefaultRayWalk()));
+    if (!bench::WriteBaseline(write_baseline, figures, machine)) return 1;
+  }
   return scores_identical && maps_identical ? 0 : 1;
 }

@@ -123,7 +123,7 @@ StatusOr<std::size_t> ReserveTraces(PlanMemory& memory, const WorkspaceGrid& gri
       memory.Reserve(fixed, "the plan's per-ray buffers (" + std::to_string(rays) + " rays x " +
                                 std::to_string(threads) + " threads, " + Mib(fixed) + ")"));
   // A ray crosses at most dim x + dim y + dim z cells; the walk holds its records and their
-  // layout, and may double a buffer once more (the factor 3 of the walks' allowance checks).
+  // layout, and may double a buffer once more (the factor 3 of the AVX-512 walk's check).
   const std::uint64_t ray_cells = std::uint64_t(grid.dim(0) + grid.dim(1) + grid.dim(2));
   const std::uint64_t most = 3 * rays * ray_cells;
   const std::uint64_t least = std::max<std::uint64_t>(4 * rays, 512 * ray_cells);
@@ -287,8 +287,9 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
     }
   }
   result.views = std::move(scored);
-  // Costs between every two views: up to a thousand views (a million costs).
-  if (result.views.size() <= 1000) {
+  // Costs between every two views (n^2 motion costs: 10 ms for 320 free-flyer views, a quarter of
+  // such a plan), so up to 200 views: an order to visit more is not what a robot asks for.
+  if (result.views.size() <= kMaxVisitingOrderViews) {
     result.visiting_order =
         VisitingOrder(robot, request.current_state, result.views, &result.visiting_cost);
   }

@@ -283,6 +283,20 @@ TEST_F(PlannerTest, APlanReservesItsBuffersFirstAndItsTracesStayWithinTheirAllow
   status = planner_.Plan(model_, large, robot_, request).status();
   EXPECT_EQ(status.code(), StatusCode::kResourceExhausted);
   EXPECT_THAT(status.message(), HasSubstr("a view's trace needs more than the plan's memory"));
+
+  // What earlier, larger views left allocated in the walk's kept buffers is not this plan's: the
+  // small sensor's plan fits four times its least grant, after the large sensor's plans.
+  CountedMemory small_measure(std::uint64_t(1) << 32);
+  request.memory = &small_measure;
+  ASSERT_TRUE(planner_.Plan(model_, sensor_, robot_, request).ok());
+  const std::uint64_t small_fixed = small_measure.asked[0].second + small_measure.asked[1].second;
+  const std::uint64_t small_least = 8 * std::max<std::uint64_t>(4 * 32 * 24, 512 * 96);
+  ASSERT_TRUE(planner_.Plan(model_, large, robot_, request_).ok());  // the walk keeps its buffers
+  CountedMemory fits(small_fixed + 6 * 4 * small_least);
+  request.memory = &fits;
+  const StatusOr<PlanResult> after_large = planner_.Plan(model_, sensor_, robot_, request);
+  ASSERT_TRUE(after_large.ok()) << after_large.status().message();
+  EXPECT_EQ(after_large->views.front().score, unbounded.views.front().score);
 }
 
 TEST_F(PlannerTest, StopCheckCancelsOrTimesOut) {

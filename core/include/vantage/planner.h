@@ -88,6 +88,9 @@ struct PlanTimings {
   double total_ms = 0;
 };
 
+// The most views a plan orders for visiting (PlanResult::visiting_order).
+inline constexpr std::size_t kMaxVisitingOrderViews = 200;
+
 struct PlanResult {
   std::vector<ScoredView> views;  // best first: utility desc, then candidate index asc
   std::uint32_t candidates = 0;   // synthesised
@@ -95,8 +98,8 @@ struct PlanResult {
   std::uint64_t voxel_visits = 0;
   PlanTimings timings;
   // The views in an order to visit them that keeps the robot's motion cost low: indices into
-  // `views`, from the current state (or the first view) by nearest neighbour, then 2-opt (up to
-  // 200 views; nearest neighbour alone up to 1000; empty beyond).
+  // `views`, from the current state (or the first view) by nearest neighbour, then 2-opt; empty
+  // beyond kMaxVisitingOrderViews views.
   std::vector<std::uint32_t> visiting_order;
   double visiting_cost = 0;  // the robot's motion cost along that order
 };

@@ -159,15 +159,11 @@ class WideViewTracer {
   __attribute__((noinline, target("avx512f,avx512dq,avx512vl"))) void SetUpBatch();
   __attribute__((noinline)) void Grow(unsigned lanes, std::uint64_t* base, std::uint64_t* out,
                                       std::uint64_t* out_limit);
-  // The voxels the eight lanes' buffers hold, twice (the layout copies them), and the largest
-  // once more (it may double while the lanes drain).
-  std::size_t LaneRecordVoxelsWithLayout() const {
-    std::size_t held = 0, largest = 0;
-    for (int lane = 0; lane < 8; ++lane) {
-      held += scratch_->lane_records[lane].size();
-      largest = std::max(largest, scratch_->lane_records[lane].size());
-    }
-    return 2 * held + largest;
+  // The voxels the eight lanes have recorded for this view, from their record pointers.
+  static std::size_t RecordedVoxels(const std::uint64_t* base, const std::uint64_t* out) {
+    std::size_t recorded = 0;
+    for (int lane = 0; lane < 8; ++lane) recorded += (out[lane] - base[lane]) / sizeof(TracedVoxel);
+    return recorded;
   }
   // The address past which a lane's buffer may not hold a whole ray.
   std::uint64_t OutLimit(int lane) const {
@@ -383,9 +379,14 @@ void WideViewTracer::Run() {
           set_up_ = candidates_->size();
           break;
         }
-        // The layout copies the lanes' records, and a lane may double once more while they
-        // drain: twice the records and the largest lane must stay within the allowance.
-        if (trace_->PassesAllowance(LaneRecordVoxelsWithLayout())) {
+        // What this view recorded (not what earlier views left allocated), three times: the
+        // layout copies the records, and a lane may double once more while the lanes drain.
+        if (trace_->max_voxels != 0) {
+          _mm512_store_si512(base_lanes, base);
+          _mm512_store_si512(out_lanes, lanes.out);
+        }
+        if (trace_->max_voxels != 0 &&
+            trace_->PassesAllowance(3 * RecordedVoxels(base_lanes, out_lanes))) {
           set_up_ = candidates_->size();
           break;
         }
@@ -561,8 +562,12 @@ class Avx512ViewWalker final : public ViewWalker {
 
  private:
   static void GiveBack(std::unique_ptr<TraceScratch> scratch) {
-    // Kept only while small: a huge sensor's buffers are not held for good.
-    constexpr std::size_t kRetainedBytes = 64u << 20;
+    // Kept up to the planner's own cap (512 MiB a set): a 640x480 view at 5 mm needs 80 to 150
+    // MiB, and a scratch thrown away is regrown by doubling from fresh pages on every view, which
+    // doubled that plan's time (page faults; how many depends on where glibc puts the blocks).
+    // A huge sensor's buffers are still not held for good, and the server's janitor frees what is
+    // kept once no session is left (ReleaseBuffers).
+    constexpr std::size_t kRetainedBytes = std::size_t(512) << 20;
     std::size_t bytes = scratch->ray_lane.capacity() +
                         scratch->finished_rays.capacity() * sizeof(std::uint64_t) +
                         scratch->candidate_rays.capacity() * sizeof(std::uint32_t);
