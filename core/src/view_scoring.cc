@@ -6,6 +6,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "planner_internal.h"
@@ -36,6 +37,25 @@ ViewStats ComputeStats(const ViewTrace& trace, bool distinct, VoxelMarks& marks)
   return stats;
 }
 
+// The first reason a parallel loop stopped, kept once; later items see `stopped()` and skip.
+class FirstStop {
+ public:
+  bool stopped() const { return stopped_.load(std::memory_order_relaxed); }
+  // Keeps `status` if it is the first; false when `status` is OK (nothing stopped).
+  bool Keep(Status status) {
+    if (status.ok()) return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!stopped_.exchange(true)) status_ = std::move(status);
+    return true;
+  }
+  Status status() const { return status_; }
+
+ private:
+  std::atomic<bool> stopped_{false};
+  std::mutex mutex_;
+  Status status_;
+};
+
 }  // namespace
 
 Status TraceStopStatus(const ViewTrace& trace, const StopCheck& stop) {
@@ -54,16 +74,9 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
                   bool distinct_counts, const StopCheck& stop, std::vector<PlanScratch>& scratch,
                   std::vector<ScoredView>* views) {
   const EvaluationContext context{grid, sensor, grid.model().config().band};
-  std::atomic<bool> stopped{false};
-  std::mutex stop_mutex;
-  Status stop_status;
+  FirstStop first;
   pool.ParallelFor(views->size(), [&](std::size_t i, std::size_t slot) {
-    if (stopped.load(std::memory_order_relaxed)) return;
-    if (Status status = PollStop(stop); !status.ok()) {
-      std::lock_guard<std::mutex> lock(stop_mutex);
-      if (!stopped.exchange(true)) stop_status = status;
-      return;
-    }
+    if (first.stopped() || first.Keep(PollStop(stop))) return;
     PlanScratch& mine = scratch[slot];
     if (mine.metric_marks.size() != grid.size()) mine.metric_marks.Resize(grid.size());
     if (distinct_counts && mine.stats_marks.size() != grid.size()) {
@@ -72,17 +85,12 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
     ScoredView& scored = (*views)[i];
     engine.Trace(scored.view.sensor_pose, &mine.trace, stop ? &stop : nullptr);
     if (mine.trace.stopped) {
-      std::lock_guard<std::mutex> lock(stop_mutex);
-      if (!stopped.exchange(true)) stop_status = TraceStopStatus(mine.trace, stop);
+      first.Keep(TraceStopStatus(mine.trace, stop));
       return;
     }
     scored.stats = ComputeStats(mine.trace, distinct_counts, mine.stats_marks);
     // A large view's scoring takes a while: the stop is polled between its steps too.
-    if (Status status = PollStop(stop); !status.ok()) {
-      std::lock_guard<std::mutex> lock(stop_mutex);
-      if (!stopped.exchange(true)) stop_status = status;
-      return;
-    }
+    if (first.Keep(PollStop(stop))) return;
     const double overlap = scored.stats.rays == 0
                                ? 0.0
                                : double(scored.stats.rays_hit_occupied) / double(scored.stats.rays);
@@ -97,29 +105,26 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
       throw std::logic_error("metric returned a non-finite score");
     }
   });
-  return stop_status;
+  return first.status();
 }
 
 Status CountDistinctVoxels(ThreadPool& pool, const WorkspaceGrid& grid,
                            const VisibilityEngine& engine, const StopCheck& stop,
                            std::vector<PlanScratch>& scratch, std::vector<ScoredView>* views) {
-  std::atomic<bool> stopped{false};
-  std::mutex stop_mutex;
-  Status stop_status;
+  FirstStop first;
   pool.ParallelFor(views->size(), [&](std::size_t i, std::size_t slot) {
-    if (stopped.load(std::memory_order_relaxed)) return;
+    if (first.stopped()) return;
     PlanScratch& mine = scratch[slot];
     if (mine.stats_marks.size() != grid.size()) mine.stats_marks.Resize(grid.size());
     ScoredView& view = (*views)[i];
     engine.Trace(view.view.sensor_pose, &mine.trace, stop ? &stop : nullptr);
     if (mine.trace.stopped) {
-      std::lock_guard<std::mutex> lock(stop_mutex);
-      if (!stopped.exchange(true)) stop_status = TraceStopStatus(mine.trace, stop);
+      first.Keep(TraceStopStatus(mine.trace, stop));
       return;
     }
     view.stats = ComputeStats(mine.trace, /*distinct=*/true, mine.stats_marks);
   });
-  return stop_status;
+  return first.status();
 }
 
 }  // namespace vantage::internal

@@ -38,7 +38,6 @@ std::string Trimmed(std::string text) {
 }  // namespace
 
 Status ParseRequest(const grpc::ByteBuffer& bytes, google::protobuf::Message* message) {
-  RouteProtobufLogs();
   message->Clear();
   grpc::ByteBuffer buffer(bytes);  // shares the slices; the reader consumes this copy
   std::string reason;

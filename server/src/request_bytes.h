@@ -10,8 +10,10 @@
 
 namespace vantage::server {
 
-// Parses `bytes` into `message` (cleared first). INVALID_ARGUMENT naming the message type, with
-// protobuf's reason where it gives one (a string field's invalid UTF-8 names the field).
+// Parses `bytes` into `message` (cleared first); protobuf's reason reaches the status once
+// RouteProtobufLogs has run (the service runs it when it is made). INVALID_ARGUMENT naming the
+// message type, with protobuf's reason where it gives one (a string field's invalid UTF-8 names the
+// field).
 Status ParseRequest(const grpc::ByteBuffer& bytes, google::protobuf::Message* message);
 
 // Serializes an answer into `bytes` (its old contents dropped).
