@@ -28,6 +28,8 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(octomap 1.9 REQUIRED)
 find_package(dynamicEDT3D 1.9 REQUIRED)
+# Paths to views. OMPL 1.5 has no CMake target: its include directories and libraries.
+find_package(ompl 1.5 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 # Arms: URDF parsing (urdfdom, kdl_parser) and kinematics (KDL), linked by path (kdl_parser's

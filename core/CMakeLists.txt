@@ -8,6 +8,10 @@ add_library(vantage_core
   src/metric.cc
   src/model_config.cc
   src/model_io.cc
+  src/navigation/distance_field.cc
+  src/navigation/navigation_config.cc
+  src/navigation/navigation_grid.cc
+  src/navigation/path_planner.cc
   src/octomap_file.cc
   src/parameters.cc
   src/partial_model.cc
@@ -41,11 +45,12 @@ target_include_directories(vantage_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${strategy_list_dir})
+target_include_directories(vantage_core SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 # The public headers need Eigen only; OctoMap and dynamicEDT3D stay inside.
 target_link_libraries(vantage_core
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE octomap octomath dynamicedt3d ${KDL_PARSER_LIBRARY} ${URDFDOM_MODEL_LIBRARY}
-          ${KDL_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY})
+          ${KDL_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY} ${OMPL_LIBRARIES})
 set_target_properties(vantage_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 # The AVX-512 walk exists for x86-64 only; robot computers are often ARM boards, where the scalar
 # walk runs alone. VANTAGE_AVX512_WALK=OFF leaves it out on x86-64 too (the portable build's test).

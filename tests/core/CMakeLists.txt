@@ -4,6 +4,7 @@ add_executable(vantage_core_tests
   greedy_set_test.cc
   integration_test.cc
   metrics_test.cc
+  navigation_test.cc
   parameters_test.cc
   partial_model_test.cc
   planner_test.cc
