@@ -19,6 +19,9 @@ add_library(vantage_server_lib
   src/security/tls.cc
   src/server_options.cc
   src/session_store.cc
+  src/state/file_io.cc
+  src/state/journal.cc
+  src/state/session_files.cc
   src/state/state_store.cc
   src/work_queue.cc
 )

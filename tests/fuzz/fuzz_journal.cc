@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "state/state_store.h"
+#include "state/journal.h"
 #include "vantage/v1/planner.pb.h"
 #include "vantage/wire/conversions.h"
 

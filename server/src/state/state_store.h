@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "state/journal.h"
 #include "vantage/partial_model.h"
 #include "vantage/state/v1/state.pb.h"
 #include "vantage/status.h"
@@ -36,8 +37,6 @@ enum class FsyncPolicy {
 };
 StatusOr<FsyncPolicy> FsyncPolicyFromName(const std::string& name);
 const char* FsyncPolicyName(FsyncPolicy policy);
-
-enum class JournalCodec : std::uint8_t { kRaw = 0, kZstd = 1 };
 
 struct StateOptions {
   std::string dir;
@@ -123,20 +122,5 @@ class StateStore {
   bool stopping_ = false;
   std::thread flusher_;
 };
-
-// The journal's framing, for the reader and its tests: each record of `data`, in order, until the
-// end or the first record that is torn or fails its checksum. `clean_end` is where the good records
-// end; `torn_tail` says the rest is one bad record reaching to the end (dropped), `corrupt` that
-// good data follows a bad record (the journal cannot be trusted).
-struct JournalContents {
-  std::vector<std::string> records;
-  std::size_t clean_end = 0;
-  bool torn_tail = false;
-  bool corrupt = false;
-  std::string error;  // what was wrong
-};
-JournalContents ReadJournal(const std::string& data);
-// One record as the journal holds it.
-std::string FrameRecord(const std::string& payload, JournalCodec codec);
 
 }  // namespace vantage::server
