@@ -15,6 +15,7 @@ add_library(vantage_core
   src/octomap_file.cc
   src/parameters.cc
   src/partial_model.cc
+  src/plan_navigation.cc
   src/planner.cc
   src/reconstructor.cc
   src/registry.cc

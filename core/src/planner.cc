@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "plan_navigation.h"
 #include "planner_internal.h"
 #include "simd/ray_walker.h"
 #include "vantage/metric.h"
@@ -161,7 +162,38 @@ Status ValidatePlanRequest(const PlanRequest& request, const Robot& robot) {
   } else if (request.motion_cost_weight > 0) {
     return Status::InvalidArgument("motion_cost_weight > 0 needs current_robot_pose");
   }
-  return Status::Ok();
+  return internal::ValidateNavigationRequest(request);
+}
+
+// The synthesised candidates with a state each, those that pass the feasibility filter.
+StatusOr<std::vector<ScoredView>> FeasibleCandidates(const SynthesisContext& context,
+                                                     const SynthesisMethod& synthesis,
+                                                     const StopCheck& stop,
+                                                     std::uint32_t* synthesised) {
+  StatusOr<std::vector<View>> candidates = synthesis.GenerateViews(context, stop);
+  if (!candidates.ok()) return candidates.status();
+  *synthesised = static_cast<std::uint32_t>(candidates->size());
+  const Robot& robot = context.robot;
+  std::vector<ScoredView> scored;
+  for (std::size_t i = 0; i < candidates->size(); ++i) {
+    if (i % 256 == 255) VANTAGE_RETURN_IF_ERROR(PollStop(stop));
+    View& view = (*candidates)[i];
+    ScoredView candidate;
+    if (!view.state.empty()) {
+      // A sampled state: its pose is the robot's own, nothing to solve.
+      VANTAGE_RETURN_IF_ERROR(robot.ValidateState(view.state, "synthesis state"));
+      candidate.view = std::move(view);
+    } else {
+      std::optional<RobotState> state = robot.StateForSensorPose(view.sensor_pose);
+      if (!state) continue;
+      candidate.view = View{robot.ReachedSensorPose(*state, view.sensor_pose), std::move(*state)};
+    }
+    candidate.candidate_index = static_cast<std::uint32_t>(i);
+    if (IsFeasibleView(context.model, robot, candidate.view)) {
+      scored.push_back(std::move(candidate));
+    }
+  }
+  return scored;
 }
 
 }  // namespace
@@ -214,29 +246,23 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   phase = Clock::now();
   const SynthesisContext synthesis_context{model, grid, sensor, robot,
                                            model.config().workspace.Center()};
-  StatusOr<std::vector<View>> candidates = synthesis.GenerateViews(synthesis_context, stop);
-  if (!candidates.ok()) return candidates.status();
-  result.candidates = static_cast<std::uint32_t>(candidates->size());
-  std::vector<ScoredView> scored;
-  for (std::size_t i = 0; i < candidates->size(); ++i) {
-    if (i % 256 == 255) VANTAGE_RETURN_IF_ERROR(PollStop(stop));
-    View& view = (*candidates)[i];
-    ScoredView candidate;
-    if (!view.state.empty()) {
-      // A sampled state: its pose is the robot's own, nothing to solve.
-      VANTAGE_RETURN_IF_ERROR(robot.ValidateState(view.state, "synthesis state"));
-      candidate.view = std::move(view);
-    } else {
-      std::optional<RobotState> state = robot.StateForSensorPose(view.sensor_pose);
-      if (!state) continue;
-      candidate.view = View{robot.ReachedSensorPose(*state, view.sensor_pose), std::move(*state)};
-    }
-    candidate.candidate_index = static_cast<std::uint32_t>(i);
-    if (IsFeasibleView(model, robot, candidate.view)) scored.push_back(std::move(candidate));
-  }
+  StatusOr<std::vector<ScoredView>> feasible =
+      FeasibleCandidates(synthesis_context, synthesis, stop, &result.candidates);
+  if (!feasible.ok()) return feasible.status();
+  std::vector<ScoredView> scored = std::move(*feasible);
   result.feasible = static_cast<std::uint32_t>(scored.size());
   result.timings.synthesis_ms = MillisecondsSince(phase);
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
+  phase = Clock::now();
+  StatusOr<std::optional<internal::PlanNavigation>> navigation =
+      internal::PrepareNavigation(robot, request, stop);
+  if (!navigation.ok()) return navigation.status();
+  if (*navigation) {
+    VANTAGE_RETURN_IF_ERROR(
+        internal::CostByPaths(**navigation, robot, request, stop, &scored, &result.unreachable));
+    result.navigation_revision = (*navigation)->grid->map_revision();
+    result.timings.navigation_ms = MillisecondsSince(phase);
+  }
   const std::uint64_t rays = std::uint64_t(scored.size()) * sensor.rays().size();
   if (request.max_traced_rays > 0 && rays > request.max_traced_rays) {
     return Status::ResourceExhausted(
@@ -266,7 +292,7 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
         internal::ScoreViews(pool_, grid, sensor, **engine, metric, request.min_overlap,
                              /*distinct_counts=*/returns_all, stop, *scratch, &scored));
     for (ScoredView& view : scored) {
-      if (request.current_state) {
+      if (request.current_state && !*navigation) {
         view.motion_cost = robot.MotionCost(*request.current_state, view.view.state);
       }
       view.utility = view.score - request.motion_cost_weight * view.motion_cost;
@@ -294,6 +320,11 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
         VisitingOrder(robot, request.current_state, result.views, &result.visiting_cost);
   }
   result.timings.evaluation_ms = MillisecondsSince(phase);
+  if (*navigation) {
+    phase = Clock::now();
+    VANTAGE_RETURN_IF_ERROR(internal::AddPaths(**navigation, robot, request, stop, &result.views));
+    result.timings.paths_ms = MillisecondsSince(phase);
+  }
   result.timings.total_ms = MillisecondsSince(start);
   return result;
 }

@@ -36,8 +36,10 @@ struct NavigationConfig {
   double body_radius = 0.25;
   UnknownSpace unknown = UnknownSpace::kObstacle;
   // Unknown space within this distance of the robot's current position counts as free, so that a
-  // robot whose surroundings nobody has scanned yet can leave (m).
-  double clearing_radius = 0.5;
+  // robot whose surroundings nobody has scanned yet can leave (m). A camera's frustum is narrow
+  // near the camera: a body of radius r leaves it only where the frustum's inscribed radius
+  // exceeds r, about r / tan(vertical fov / 2) away (0.6 m for r = 0.25 and 45 degrees).
+  double clearing_radius = 1.0;
   // What one path may take to plan (s).
   double path_time_limit_s = 0.5;
 };
@@ -75,7 +77,7 @@ struct NavigationQuery {
   UnknownSpace unknown = UnknownSpace::kObstacle;
   // Unknown within clearing_radius of clearing_centre counts as free.
   std::optional<Vec3> clearing_centre;
-  double clearing_radius = 0.5;
+  double clearing_radius = 1.0;
 };
 
 class DistanceField;

@@ -10,8 +10,10 @@
 #include <vector>
 
 #include "vantage/metric.h"
+#include "vantage/navigation.h"
 #include "vantage/parameters.h"
 #include "vantage/partial_model.h"
+#include "vantage/path.h"
 #include "vantage/robot.h"
 #include "vantage/sensor.h"
 #include "vantage/synthesis.h"
@@ -69,6 +71,17 @@ struct PlanRequest {
   // Null: no budget. Otherwise the snapshot, the per-ray buffers and the traces are reserved here
   // first, and a view whose trace would pass its share stops the plan (resource_exhausted).
   PlanMemory* memory = nullptr;
+
+  // Paths, for a session with a navigation map (navigation_map set by the session). Candidates
+  // whose position the body may not take, or that no path reaches, are unreachable: left out of
+  // the ranking (PlanResult::unreachable) unless include_unreachable. With current_state, the
+  // motion cost is the length of the path the robot would fly.
+  const PartialModel* navigation_map = nullptr;
+  NavigationConfig navigation;
+  std::optional<UnknownSpace> unknown_space;  // the request's policy; empty: navigation.unknown
+  std::uint32_t paths = 0;  // the best `paths` views get a path from current_state (<= top_k)
+  bool include_unreachable = false;
+  PathPlanner path_planner = PathPlanner::kRrtConnect;
 };
 
 struct ScoredView {
@@ -79,12 +92,17 @@ struct ScoredView {
   bool overlap_rejected = false;
   std::uint32_t candidate_index = 0;  // position among the synthesised candidates
   ViewStats stats;
+  Reachability reachability = Reachability::kReachable;
+  std::optional<Path> path;  // when asked for (PlanRequest::paths)
+  std::string path_error;    // why no path came back though one was asked for
 };
 
 struct PlanTimings {
   double snapshot_ms = 0;
   double synthesis_ms = 0;
   double evaluation_ms = 0;
+  double navigation_ms = 0;  // the navigation snapshot and the costing of every candidate
+  double paths_ms = 0;       // the paths to the best views
   double total_ms = 0;
 };
 
@@ -102,6 +120,9 @@ struct PlanResult {
   // beyond kMaxVisitingOrderViews views.
   std::vector<std::uint32_t> visiting_order;
   double visiting_cost = 0;  // the robot's motion cost along that order
+  // Candidates the robot cannot get to (with their reasons), unless the request ranked them.
+  std::vector<ScoredView> unreachable;
+  std::uint64_t navigation_revision = 0;  // the navigation map's scans the plan saw
 };
 
 class Planner {

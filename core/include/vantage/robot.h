@@ -46,6 +46,12 @@ class Robot {
   virtual bool IsFeasible(const RobotState& state) const = 0;
   // Cost of moving between two states (>= 0).
   virtual double MotionCost(const RobotState& from, const RobotState& to) const = 0;
+  // The pose of a body that flies through a navigation map (a free flyer's); empty for a robot
+  // that does not fly. The state must be well-formed.
+  virtual std::optional<Pose> FlyingBodyPose(const RobotState& state) const {
+    (void)state;
+    return std::nullopt;
+  }
 };
 
 struct FreeFlyerConfig {
@@ -74,6 +80,9 @@ class FreeFlyer final : public Robot {
   Status ValidateState(const RobotState& state, const std::string& field) const override;
   bool IsFeasible(const RobotState& state) const override;
   double MotionCost(const RobotState& from, const RobotState& to) const override;
+  std::optional<Pose> FlyingBodyPose(const RobotState& state) const override {
+    return BodyPose(state);
+  }
 
   static Pose BodyPose(const RobotState& state);
   static RobotState StateOfBodyPose(const Pose& body_pose);

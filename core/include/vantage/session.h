@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/navigation.h"
 #include "vantage/partial_model.h"
 #include "vantage/planner.h"
 #include "vantage/robot.h"
@@ -23,6 +24,8 @@ struct SessionConfig {
   PartialModelConfig model;
   SensorConfig sensor;
   RobotConfig robot;
+  // Where the robot moves: off by default (views are then reached by straight lines).
+  NavigationConfig navigation;
 };
 
 // OK or the first invalid_argument, naming the field ("model.resolution ...").
@@ -75,12 +78,18 @@ class PlanningSession {
  public:
   static StatusOr<PlanningSession> Create(const SessionConfig& config);
   // A session as it was: its configuration, its model and the first best scores of its plans (a
-  // restored snapshot). The model's resolution is the configuration's.
+  // restored snapshot), and its navigation map (empty: a new one, when navigation is enabled).
+  // The model's resolution is the configuration's.
   static StatusOr<PlanningSession> Restore(SessionConfig config, PartialModel model,
-                                           std::map<std::string, double> first_best_scores);
+                                           std::map<std::string, double> first_best_scores,
+                                           std::optional<PartialModel> navigation = {});
 
   const SessionConfig& config() const { return config_; }
   const PartialModel& model() const { return model_; }
+  // The navigation map, when the configuration enables one.
+  const PartialModel* navigation_map() const { return navigation_ ? &*navigation_ : nullptr; }
+  // The octrees' memory: the model's and the navigation map's.
+  std::size_t MemoryBytes() const;
   const Sensor& sensor() const { return sensor_; }
   const Robot& robot() const { return *robot_; }
   StopTracker& stop_tracker() const { return stop_tracker_; }
@@ -100,10 +109,12 @@ class PlanningSession {
                               const StopCriteria& criteria, const StopCheck& stop = {}) const;
 
  private:
-  PlanningSession(SessionConfig config, PartialModel model, std::shared_ptr<const Robot> robot);
+  PlanningSession(SessionConfig config, PartialModel model, std::optional<PartialModel> navigation,
+                  std::shared_ptr<const Robot> robot);
 
   SessionConfig config_;
   PartialModel model_;
+  std::optional<PartialModel> navigation_;
   Sensor sensor_;
   std::shared_ptr<const Robot> robot_;  // shared by copies; robots are immutable
   mutable StopTracker stop_tracker_;
