@@ -194,7 +194,7 @@ int RunDurability(bool quick) {
     auto files = store->Create(record).value();
     std::uint64_t generation = 0;
     const double compact_ms = MedianMs(quick ? 1 : 5, [&] {
-      (void)files->Compact(session.model(), scans.size(), scans.size());
+      (void)files->Compact(session.model(), session.navigation_map(), scans.size(), scans.size());
       ++generation;
     });
     const auto snapshot_bytes = fs::file_size(state.dir + "/sessions/" + record.session_id() +

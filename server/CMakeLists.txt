@@ -11,6 +11,7 @@ add_library(vantage_server_lib
   src/handlers/integrate_scan.cc
   src/handlers/list_methods.cc
   src/handlers/list_sessions.cc
+  src/handlers/plan_path.cc
   src/handlers/plan_views.cc
   src/planner_service.cc
   src/request_bytes.cc

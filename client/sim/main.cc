@@ -99,6 +99,18 @@ void AddCommonOptions(CLI::App& app, SimConfig& config, std::string& sensor, std
   app.add_option("--engine", engine, "reference or fast")->capture_default_str();
   app.add_option("--samples", config.coverage_samples, "ground-truth surface samples")
       ->capture_default_str();
+  app.add_flag("--fly-paths", config.fly_paths,
+               "the free flyer flies the planner's collision-free paths (a navigation map in the "
+               "session), each checked against the true scene");
+  app.add_option("--body-radius", config.body_radius, "the flying body's radius (m)")
+      ->capture_default_str();
+  app.add_option("--navigation-resolution", config.navigation_resolution,
+                 "voxel edge of the navigation map (m)")
+      ->capture_default_str();
+  app.add_flag_callback(
+      "--optimistic", [&config] { config.unknown_space = UnknownSpace::kFree; },
+      "with --fly-paths: unknown space is flown through (default: it is an obstacle, but for "
+      "the clearing radius around the robot)");
 }
 
 Status FinishConfig(const std::string& sensor, const std::string& engine, const std::string& region,
@@ -293,6 +305,15 @@ int main(int argc, char** argv) {
   if (result->samples_on_table > 0) {
     std::printf("coverage leaves out the %zu of %zu surface samples resting on the table\n",
                 result->samples_on_table, config.coverage_samples);
+  }
+  if (config.fly_paths) {
+    const FlightFigures& flight = result->flight;
+    std::printf(
+        "flew %.2f m along %d paths (straight lines: %.2f m), %d moves without a path; "
+        "to 95 %% coverage %.2f m; collisions with the true surface %d (least clearance %.3f m, "
+        "body radius %.2f m)\n",
+        flight.travelled_m, flight.paths, flight.straight_m, flight.straight_moves, flight.to_95_m,
+        flight.collisions, flight.least_clearance, config.body_radius);
   }
   std::printf(
       "final coverage %.1f %% after %zu views (%s), %.1f s\nresults in %s: summary.json, "

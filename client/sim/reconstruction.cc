@@ -77,6 +77,7 @@ PlanRequest MakeRequest(const SimConfig& config, int view) {
     query.top_k = config.views_per_plan;
     query.selection = Selection::kGreedySet;
   }
+  if (config.fly_paths) query.paths = 1;
   return query;
 }
 
@@ -102,6 +103,12 @@ SessionConfig MakeSessionConfig(const SimConfig& config, const sim::Mesh& mesh) 
   FreeFlyerConfig flyer;
   flyer.position_limits = Box{Vec3::Constant(-reach), Vec3::Constant(reach)};
   spec.robot = PlaceRobot(config.robot, bounds, bounds.min.z(), flyer);
+  if (config.fly_paths && config.robot.kind == RobotKind::kFreeFlyer) {
+    spec.navigation.enabled = true;
+    spec.navigation.resolution = config.navigation_resolution;
+    spec.navigation.body_radius = config.body_radius;
+    spec.navigation.unknown = config.unknown_space;
+  }
   return spec;
 }
 
@@ -145,7 +152,13 @@ std::string ProgressLine(const StepRecord& step, const SimConfig& config) {
                 "points %6zu  plan %7.1f ms",
                 step.view, config.max_views, p.x(), p.y(), p.z(), step.score, 100.0 * step.coverage,
                 step.points, step.plan_ms);
-  return line;
+  std::string text = line;
+  if (config.fly_paths && step.view > 1) {
+    std::snprintf(line, sizeof(line), "  flew %5.2f m (straight %5.2f)%s", step.travelled_m,
+                  step.straight_m, step.flew_path ? "" : " without a path");
+    text += line;
+  }
+  return text;
 }
 
 StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& mesh,
@@ -176,6 +189,8 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
   SimResult result;
   const std::vector<Vec3> samples = CoverageSamples(config, mesh, scene, &result.samples_on_table);
   const sim::NoiseConfig noise{config.noise_stddev, config.seed};
+  StatusOr<View> initial = InitialView(config, session, **robot);
+  if (!initial.ok()) return initial.status();
 
   // Sensing: the simulated camera at the view. Rays without a return go as misses, which clear
   // free space out to the sensor's max depth (the session updates only the workspace).
@@ -208,6 +223,29 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
     return scan;
   };
 
+  // The simulated robot is wherever it is asked to be, along the path when there is one: each
+  // path is checked against the true scene, with the body's radius.
+  FlightFigures& flight = result.flight;
+  double last_clearance = 0, last_straight = 0;
+  Vec3 at = initial->sensor_pose.translation();
+  const auto move = [&](const View& view, const Path* path) -> Status {
+    last_straight = (view.sensor_pose.translation() - at).norm();
+    last_clearance = 0;
+    at = view.sensor_pose.translation();
+    if (path == nullptr) return Status::Ok();
+    double least = 1.0;
+    for (std::size_t i = 1; i < path->waypoints.size(); ++i) {
+      least = simulator.SegmentClearance(path->waypoints[i - 1].translation(),
+                                         path->waypoints[i].translation(), 0.01, least);
+    }
+    last_clearance = least;
+    flight.collisions += least < config.body_radius;
+    flight.least_clearance =
+        flight.least_clearance < 0 ? least : std::min(flight.least_clearance, least);
+    flight.unknown_voxels += path->unknown_voxels;
+    return Status::Ok();
+  };
+
   // After each view: the coverage of the model so far, and the progress line.
   const Reconstructor::StepFn record_step = [&](const ReconstructionStep& step) -> Status {
     StatusOr<std::vector<Vec3>> occupied = backend.OccupiedCentres();
@@ -222,19 +260,28 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
     record.integrate_ms = step.integrate_ms;
     record.plan_ms = step.plan_ms;
     record.plan_wall_ms = step.plan_wall_ms;
+    record.travelled_m = step.travelled_m;
+    record.flew_path = step.flew_path;
+    record.straight_m = step.iteration == 0 ? 0 : last_straight;
+    record.true_clearance = last_clearance;
+    if (step.iteration > 0) {
+      flight.travelled_m += step.travelled_m;
+      flight.straight_m += record.straight_m;
+      flight.paths += step.flew_path;
+      flight.straight_moves += !step.flew_path;
+    }
+    if (record.coverage >= 0.90 && flight.to_90_m < 0) flight.to_90_m = flight.travelled_m;
+    if (record.coverage >= 0.95 && flight.to_95_m < 0) flight.to_95_m = flight.travelled_m;
     if (progress) progress(record, config);
     result.steps.push_back(record);
     return Status::Ok();
   };
 
-  StatusOr<View> initial = InitialView(config, session, **robot);
-  if (!initial.ok()) return initial.status();
   StopCriteria criteria;
   criteria.max_scans = std::uint64_t(config.max_views);
   criteria.min_relative_information = config.min_relative_information;
   // The simulated robot is wherever it is asked to be.
-  Reconstructor reconstructor(
-      backend, [](const View&) { return Status::Ok(); }, sense);
+  Reconstructor reconstructor(backend, move, sense);
   reconstructor.set_views_per_plan(config.views_per_plan);
   StatusOr<ReconstructionResult> run = reconstructor.Run(
       *initial, [&](std::uint32_t iteration) { return MakeRequest(config, int(iteration) + 1); },
@@ -333,6 +380,21 @@ Status WriteReports(const std::string& dir, const SimConfig& config, const SimRe
                         {"scan_ms", scan_ms},
                         {"integrate_ms", integrate_ms},
                         {"total_s", result.total_s}};
+  if (config.fly_paths) {
+    const FlightFigures& flight = result.flight;
+    summary["flight"] = {{"travelled_m", flight.travelled_m},
+                         {"straight_m", flight.straight_m},
+                         {"travelled_to_90_m", flight.to_90_m},
+                         {"travelled_to_95_m", flight.to_95_m},
+                         {"paths", flight.paths},
+                         {"straight_moves", flight.straight_moves},
+                         {"collisions", flight.collisions},
+                         {"least_true_clearance_m", flight.least_clearance},
+                         {"unknown_voxels_crossed", flight.unknown_voxels},
+                         {"body_radius", config.body_radius},
+                         {"navigation_resolution", config.navigation_resolution},
+                         {"unknown_space", UnknownSpaceName(config.unknown_space)}};
+  }
   summary["configuration"] = {
       {"object", config.object},
       {"size", config.size},

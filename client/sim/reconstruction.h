@@ -7,6 +7,7 @@
 
 #include "backend.h"
 #include "robot_setup.h"
+#include "vantage/navigation.h"
 #include "vantage/reconstructor.h"
 #include "vantage/sim/mesh.h"
 
@@ -50,6 +51,12 @@ struct SimConfig {
   SimRobot robot;
   std::size_t coverage_samples = 20000;
   double coverage_tolerance = 0;  // 0: the resolution
+  // The free flyer flies the paths the planner returns (a navigation map in the session, a body of
+  // body_radius), and every path is checked against the true scene with that radius.
+  bool fly_paths = false;
+  double body_radius = 0.15;
+  double navigation_resolution = 0.05;
+  UnknownSpace unknown_space = UnknownSpace::kObstacle;
 };
 
 struct StepRecord {
@@ -62,6 +69,23 @@ struct StepRecord {
   double integrate_ms = 0;
   double plan_ms = 0;       // the planner's own time for the plan that followed (0 after the last)
   double plan_wall_ms = 0;  // that plan's wall time through the backend
+  double travelled_m = 0;   // the way to this view: the path flown, or the straight line
+  bool flew_path = false;
+  double straight_m = 0;      // the straight line to it
+  double true_clearance = 0;  // the least distance of the path from the true surface (capped)
+};
+
+// What the flown paths came to (fly_paths).
+struct FlightFigures {
+  double travelled_m = 0;  // in all
+  double straight_m = 0;   // what straight lines between the same views would have been
+  double to_90_m = -1;     // travelled when coverage first reached 90 % (-1: never)
+  double to_95_m = -1;
+  int paths = 0;                     // views reached along a path
+  int straight_moves = 0;            // views reached without one (the plan gave none)
+  int collisions = 0;                // paths that come nearer the true surface than the body radius
+  double least_clearance = -1;       // over all paths (m; capped at 1 m)
+  std::uint64_t unknown_voxels = 0;  // navigation voxels the paths crossed while unknown
 };
 
 struct SimResult {
@@ -71,6 +95,7 @@ struct SimResult {
   std::size_t samples_on_table = 0;
   std::string stop_reason;
   double total_s = 0;
+  FlightFigures flight;
 };
 
 // The session vantage-sim makes for this object: its bounds with a margin as the workspace (from a

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <deque>
+#include <optional>
 
 namespace vantage {
 namespace {
@@ -26,14 +27,18 @@ StatusOr<ReconstructionResult> Reconstructor::Run(const View& initial_view,
   ReconstructionResult result;
   View view = initial_view;
   double expected_score = 0;
+  std::optional<Path> path;              // the way to `view`, when the plan gave one
+  double travelled = 0;                  // the way to `view`
   std::deque<ScoredView> planned_views;  // views of the last plan still to take
   for (std::uint32_t iteration = 0;; ++iteration) {
     VANTAGE_RETURN_IF_ERROR(PollStop(stop));
-    VANTAGE_RETURN_IF_ERROR(position_(view));
+    VANTAGE_RETURN_IF_ERROR(position_(view, path ? &*path : nullptr));
     ReconstructionStep step;
     step.iteration = iteration;
     step.view = view;
     step.expected_score = expected_score;
+    step.travelled_m = travelled;
+    step.flew_path = path.has_value();
     Clock::time_point phase = Clock::now();
     StatusOr<Scan> scan = sense_(view);
     if (!scan.ok()) return scan.status();
@@ -104,8 +109,14 @@ StatusOr<ReconstructionResult> Reconstructor::Run(const View& initial_view,
     if (planned_views.empty()) {
       return Status::Internal("a plan that does not suggest stopping returned no view");
     }
+    const Vec3 from = view.sensor_pose.translation();
+    // A set's later views start where the first ends, not where its path does: no path for them.
+    const bool first_of_plan = planned.has_value();
     view = planned_views.front().view;
     expected_score = planned_views.front().score;
+    path.reset();
+    if (first_of_plan) path = std::move(planned_views.front().path);
+    travelled = path ? path->length : (view.sensor_pose.translation() - from).norm();
     planned_views.pop_front();
   }
 }

@@ -143,4 +143,38 @@ StatusOr<PlannedViews> PlanningSession::Plan(const Planner& planner, const PlanR
   return planned;
 }
 
+StatusOr<Path> PlanningSession::PlanPath(const Pose& start_body, const Pose& goal_body,
+                                         std::optional<UnknownSpace> unknown, PathPlanner planner,
+                                         PlanMemory* memory, const StopCheck& stop) const {
+  if (!navigation_) {
+    return Status::FailedPrecondition(
+        "this session has no navigation map: create it with navigation.enabled");
+  }
+  if (memory != nullptr) {
+    const std::uint64_t bytes = NavigationGrid::BytesFor(*navigation_);
+    VANTAGE_RETURN_IF_ERROR(memory->Reserve(
+        bytes, "the path's navigation snapshot (" + std::to_string(bytes >> 20) + " MiB)"));
+  }
+  NavigationQuery query;
+  query.body_radius = config_.navigation.body_radius;
+  query.unknown = unknown.value_or(config_.navigation.unknown);
+  query.clearing_centre = start_body.translation();
+  query.clearing_radius = config_.navigation.clearing_radius;
+  const NavigationGrid grid(*navigation_, query);
+  VANTAGE_RETURN_IF_ERROR(PollStop(stop));
+  PathOptions options;
+  options.time_limit_s = config_.navigation.path_time_limit_s;
+  options.planner = planner;
+  return vantage::PlanPath(grid, start_body, goal_body, options, stop);
+}
+
+StatusOr<Pose> PlanningSession::BodyPoseForView(const Pose& sensor_pose,
+                                                const std::string& field) const {
+  const std::optional<RobotState> state = robot_->StateForSensorPose(sensor_pose);
+  if (!state) return Status::InvalidArgument(field + ": the robot cannot reach this view");
+  const std::optional<Pose> body = robot_->FlyingBodyPose(*state);
+  if (!body) return Status::InvalidArgument(field + ": the session's robot does not fly");
+  return *body;
+}
+
 }  // namespace vantage

@@ -31,6 +31,7 @@ PlannerService::PlannerService(SessionStore& sessions, WorkQueue& work, ThreadPo
   Unary("DeleteSession", &handlers::DeleteSession);
   Unary("IntegrateScan", &handlers::IntegrateScan);
   Unary("PlanViews", &handlers::PlanViews);
+  Unary("PlanPath", &handlers::PlanPath);
   Unary("EvaluateViews", &handlers::EvaluateViews);
   Unary("ListMethods", &handlers::ListMethods);
   ServerStream("ExportModel", &handlers::ExportModel);

@@ -132,10 +132,22 @@ Status VantageServer::RestoreSessions() {
       continue;
     }
     model->set_scans_integrated(record.snapshot_scans());
+    std::optional<PartialModel> navigation;
+    if (!found.navigation_snapshot.empty() && config.navigation.enabled) {
+      StatusOr<PartialModel> map = PartialModel::Load(
+          std::string_view(found.navigation_snapshot), ModelFormat::kFull,
+          NavigationModelConfig(config.navigation, config.model, config.robot.position_limits));
+      if (!map.ok()) {
+        fail("its navigation snapshot does not load: " + map.status().message());
+        continue;
+      }
+      map->set_scans_integrated(record.snapshot_scans());
+      navigation = std::move(*map);
+    }
     const std::map<std::string, double> first_best(record.first_best_scores().begin(),
                                                    record.first_best_scores().end());
     StatusOr<PlanningSession> planning =
-        PlanningSession::Restore(config, std::move(*model), first_best);
+        PlanningSession::Restore(config, std::move(*model), first_best, std::move(navigation));
     if (!planning.ok()) {
       fail(planning.status().message());
       continue;

@@ -137,8 +137,7 @@ StatusOr<std::shared_ptr<Session>> SessionStore::Create(PlanningSession planning
                                    wire::Bounded(requested_id) + "'");
   }
   std::string id = requested_id.empty() ? wire::NewSessionId() : requested_id;
-  const std::uint64_t bytes =
-      Session::FixedBytes(planning.config()) + planning.model().MemoryBytes();
+  const std::uint64_t bytes = Session::FixedBytes(planning.config()) + planning.MemoryBytes();
   {
     // Checked before the files are written; checked again when the session is entered.
     std::lock_guard<std::mutex> lock(mutex_);
@@ -158,7 +157,7 @@ StatusOr<std::shared_ptr<Session>> SessionStore::Create(PlanningSession planning
       StatusOr<std::shared_ptr<SessionFiles>> created = state_->Create(record);
       if (!created.ok()) return created.status();
       files = std::move(*created);
-      const Status snapshot = files->Compact(planning.model(), 0, 0);
+      const Status snapshot = files->Compact(planning.model(), planning.navigation_map(), 0, 0);
       if (!snapshot.ok()) {
         files->Remove(false);
         return snapshot;

@@ -48,7 +48,7 @@ class Session {
         files_(std::move(files)),
         last_sequence_(last_sequence),
         fixed_bytes_(FixedBytes(config_)),
-        memory_bytes_(fixed_bytes_ + planning_.model().MemoryBytes()) {}
+        memory_bytes_(fixed_bytes_ + planning_.MemoryBytes()) {}
 
   // What a session holds besides its octree: the sensor's rays and the session itself.
   static std::uint64_t FixedBytes(const SessionConfig& config) {

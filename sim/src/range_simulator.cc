@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -12,9 +13,60 @@ namespace vantage::sim {
 struct RangeSimulator::Embree {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  std::vector<Vec3> vertices;
+  std::vector<Eigen::Vector3i> triangles;
 };
 
+namespace {
+
+// The point of triangle abc nearest p (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec3 ClosestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  }
+  const double denominator = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denominator) + ac * (vc * denominator);
+}
+
+struct PointQueryState {
+  const std::vector<Vec3>* vertices;
+  const std::vector<Eigen::Vector3i>* triangles;
+  Vec3 point;
+  double nearest;
+};
+
+bool NearestTriangle(RTCPointQueryFunctionArguments* args) {
+  auto* state = static_cast<PointQueryState*>(args->userPtr);
+  const Eigen::Vector3i& t = (*state->triangles)[args->primID];
+  const std::vector<Vec3>& v = *state->vertices;
+  const double distance =
+      (state->point - ClosestOnTriangle(state->point, v[t[0]], v[t[1]], v[t[2]])).norm();
+  if (distance >= state->nearest) return false;
+  state->nearest = distance;
+  args->query->radius = float(distance);  // only nearer triangles are visited from here on
+  return true;
+}
+
+}  // namespace
+
 RangeSimulator::RangeSimulator(const Mesh& mesh) : embree_(std::make_unique<Embree>()) {
+  for (const Eigen::Vector3f& vertex : mesh.vertices)
+    embree_->vertices.push_back(vertex.cast<double>());
+  embree_->triangles = mesh.triangles;
   embree_->device = rtcNewDevice(nullptr);
   if (embree_->device == nullptr) throw std::runtime_error("Embree: cannot create a device");
   embree_->scene = rtcNewScene(embree_->device);
@@ -60,6 +112,30 @@ double RangeSimulator::CastRay(const Vec3& origin, const Vec3& direction) const 
   hit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(embree_->scene, &context, &hit);
   return hit.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1.0 : double(hit.ray.tfar);
+}
+
+double RangeSimulator::DistanceToSurface(const Vec3& point, double max_distance) const {
+  RTCPointQuery query;
+  query.x = float(point.x());
+  query.y = float(point.y());
+  query.z = float(point.z());
+  query.time = 0.0f;
+  query.radius = float(max_distance);
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  PointQueryState state{&embree_->vertices, &embree_->triangles, point, max_distance};
+  rtcPointQuery(embree_->scene, &query, &context, NearestTriangle, &state);
+  return state.nearest;
+}
+
+double RangeSimulator::SegmentClearance(const Vec3& from, const Vec3& to, double step,
+                                        double max_distance) const {
+  const int steps = std::max(1, int(std::ceil((to - from).norm() / step)));
+  double least = max_distance;
+  for (int i = 0; i <= steps; ++i) {
+    least = std::min(least, DistanceToSurface(from + (to - from) * (double(i) / steps), least));
+  }
+  return least;
 }
 
 SimulatedScan RangeSimulator::Scan(const Sensor& sensor, const Pose& sensor_pose,

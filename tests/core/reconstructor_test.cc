@@ -26,7 +26,7 @@ class ReconstructorTest : public ::testing::Test {
     session_.emplace(PlanningSession::Create(config_).value());
     LocalBackend backend(*session_, planner_);
     if (!position)
-      position = [this](const View& view) {
+      position = [this](const View& view, const Path*) {
         visited_.push_back(view.sensor_pose.translation());
         return Status::Ok();
       };
@@ -144,7 +144,7 @@ TEST_F(ReconstructorTest, PositioningFailureEndsTheRunWithItsStatus) {
   int moves = 0;
   StopCriteria criteria;
   criteria.max_scans = 12;
-  const Status status = Run(criteria, [&](const View&) {
+  const Status status = Run(criteria, [&](const View&, const Path*) {
                           return ++moves == 2 ? Status::Internal("arm fault") : Status::Ok();
                         }).status();
   EXPECT_EQ(status.code(), StatusCode::kInternal);

@@ -2,6 +2,7 @@ add_executable(vantage_server_tests
   call_guard_test.cc
   durability_test.cc
   governance_test.cc
+  paths_service_test.cc
   raw_requests_test.cc
   robots_service_test.cc
   security_test.cc

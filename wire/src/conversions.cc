@@ -126,6 +126,7 @@ Status FromProto(const v1::SessionConfig& proto, SessionConfig* config) {
   if (sensor.has_max_depth()) s.max_depth = sensor.max_depth();
 
   VANTAGE_RETURN_IF_ERROR(FromProto(proto.robot(), &config->robot));
+  VANTAGE_RETURN_IF_ERROR(FromProto(proto.navigation(), &config->navigation));
   return ValidateSessionConfig(*config);
 }
 
@@ -152,6 +153,7 @@ void ToProto(const SessionConfig& config, v1::SessionConfig* proto) {
   sensor->set_max_depth(s.max_depth);
 
   ToProto(config.robot, proto->mutable_robot());
+  if (config.navigation.enabled) ToProto(config.navigation, proto->mutable_navigation());
 }
 
 void ToProto(const std::string& session_id, const SessionConfig& config, const ModelStats& stats,
@@ -255,6 +257,14 @@ Status FromProto(const v1::PlanViewsRequest& proto, EngineKind default_engine, P
       return Status::InvalidArgument("selection " + std::to_string(int(proto.selection())) +
                                      " is not one of the Selection values");
   }
+  request->paths = proto.paths();
+  StatusOr<std::optional<UnknownSpace>> unknown = FromProto(proto.unknown_space(), "unknown_space");
+  if (!unknown.ok()) return unknown.status();
+  request->unknown_space = *unknown;
+  request->include_unreachable = proto.include_unreachable();
+  StatusOr<PathPlanner> planner = FromProto(proto.path_planner(), "path_planner");
+  if (!planner.ok()) return planner.status();
+  request->path_planner = *planner;
   *criteria = StopCriteria{};
   const v1::StopCriteria& stop = proto.stop_criteria();
   criteria->max_scans = stop.max_scans();
@@ -276,6 +286,10 @@ void ToProto(const PlanRequest& request, const StopCriteria& criteria,
   proto->set_min_overlap(request.min_overlap);
   proto->set_selection(request.selection == Selection::kGreedySet ? v1::SELECTION_GREEDY_SET
                                                                   : v1::SELECTION_INDEPENDENT);
+  proto->set_paths(request.paths);
+  if (request.unknown_space) proto->set_unknown_space(ToProto(*request.unknown_space));
+  proto->set_include_unreachable(request.include_unreachable);
+  proto->set_path_planner(ToProto(request.path_planner));
   v1::StopCriteria* stop = proto->mutable_stop_criteria();
   stop->set_max_scans(std::uint32_t(criteria.max_scans));
   stop->set_min_information(criteria.min_information);
@@ -290,6 +304,10 @@ void ToProto(const PlannedViews& planned, RobotKind robot, v1::PlanViewsResponse
   proto->set_voxel_visits(plan.voxel_visits);
   for (std::uint32_t index : plan.visiting_order) proto->add_visiting_order(index);
   proto->set_visiting_cost(plan.visiting_cost);
+  for (const ScoredView& view : plan.unreachable) {
+    ToProto(view, true, robot, proto->add_unreachable());
+  }
+  proto->set_navigation_revision(plan.navigation_revision);
   ToProto(plan.timings, proto->mutable_timings());
   v1::StopSuggestion* stop = proto->mutable_stop();
   stop->set_stop(planned.stop.stop());
@@ -315,6 +333,12 @@ Status FromProto(const v1::PlanViewsResponse& proto, PlannedViews* planned) {
     plan.visiting_order.push_back(index);
   }
   plan.visiting_cost = proto.visiting_cost();
+  for (int i = 0; i < proto.unreachable_size(); ++i) {
+    VANTAGE_RETURN_IF_ERROR(FromProto(proto.unreachable(i),
+                                      "unreachable[" + std::to_string(i) + "]",
+                                      &plan.unreachable.emplace_back()));
+  }
+  plan.navigation_revision = proto.navigation_revision();
   FromProto(proto.timings(), &plan.timings);
   planned->stop.reason = FromProto(proto.stop().reason());
   planned->stop.detail = proto.stop().detail();
@@ -340,6 +364,9 @@ void ToProto(const ScoredView& view, bool feasible, RobotKind robot, v1::ScoredV
   stats->set_rays(view.stats.rays);
   stats->set_rays_hit_occupied(view.stats.rays_hit_occupied);
   stats->set_voxel_visits(view.stats.voxel_visits);
+  proto->set_reachability(ToProto(view.reachability));
+  if (view.path) ToProto(*view.path, proto->mutable_path());
+  proto->set_path_error(view.path_error);
 }
 
 Status FromProto(const v1::ScoredView& proto, const std::string& field, ScoredView* view) {
@@ -365,6 +392,11 @@ Status FromProto(const v1::ScoredView& proto, const std::string& field, ScoredVi
   view->stats.rays = stats.rays();
   view->stats.rays_hit_occupied = stats.rays_hit_occupied();
   view->stats.voxel_visits = stats.voxel_visits();
+  view->reachability = FromProto(proto.reachability());
+  if (proto.has_path()) {
+    VANTAGE_RETURN_IF_ERROR(FromProto(proto.path(), field + ".path", &view->path.emplace()));
+  }
+  view->path_error = proto.path_error();
   return Status::Ok();
 }
 
@@ -372,6 +404,8 @@ void ToProto(const PlanTimings& timings, v1::PlanTimings* proto) {
   proto->set_snapshot_ms(timings.snapshot_ms);
   proto->set_synthesis_ms(timings.synthesis_ms);
   proto->set_evaluation_ms(timings.evaluation_ms);
+  proto->set_navigation_ms(timings.navigation_ms);
+  proto->set_paths_ms(timings.paths_ms);
   proto->set_total_ms(timings.total_ms);
 }
 
@@ -379,6 +413,8 @@ void FromProto(const v1::PlanTimings& proto, PlanTimings* timings) {
   timings->snapshot_ms = proto.snapshot_ms();
   timings->synthesis_ms = proto.synthesis_ms();
   timings->evaluation_ms = proto.evaluation_ms();
+  timings->navigation_ms = proto.navigation_ms();
+  timings->paths_ms = proto.paths_ms();
   timings->total_ms = proto.total_ms();
 }
 

@@ -24,8 +24,10 @@ struct Path {
 };
 
 enum class PathPlanner {
-  kRrtConnect,  // OMPL's RRTConnect, exact solutions only, simplified
-  kGrid,        // the shortest 26-neighbour grid path, shortened by straight segments
+  // OMPL's RRTConnect, exact solutions only, simplified; the shortened grid path instead when
+  // that is shorter (Path::planner says which was flown).
+  kRrtConnect,
+  kGrid,  // the shortest 26-neighbour grid path, shortened by straight segments
 };
 const char* PathPlannerName(PathPlanner planner);
 StatusOr<PathPlanner> PathPlannerFromName(const std::string& name);

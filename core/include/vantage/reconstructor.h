@@ -21,6 +21,10 @@ struct ReconstructionStep {
   double integrate_ms = 0;  // wall time of the backend's integration
   double plan_ms = 0;       // the planner's own time for the plan that followed (0 after the last)
   double plan_wall_ms = 0;  // wall time of that plan, through the backend
+  // The way the robot moved to this view: its path's length when the plan gave one (a session
+  // with a navigation map), else the straight line between the sensor positions.
+  double travelled_m = 0;
+  bool flew_path = false;
 };
 
 struct ReconstructionResult {
@@ -30,8 +34,9 @@ struct ReconstructionResult {
 
 class Reconstructor {
  public:
-  // Moves the robot; a non-OK status ends the run with that status.
-  using PositionFn = std::function<Status(const View&)>;
+  // Moves the robot to the view, along `path` when the plan gave one (null for the initial view
+  // and without a navigation map); a non-OK status ends the run with that status.
+  using PositionFn = std::function<Status(const View&, const Path* path)>;
   // Senses at the current view. A scan without points or misses is not integrated.
   using SenseFn = std::function<StatusOr<Scan>(const View&)>;
   // Called after each step, once the next view is planned (progress reports); a non-OK status
@@ -48,7 +53,8 @@ class Reconstructor {
   void set_views_per_plan(int views) { views_per_plan_ = views < 1 ? 1 : views; }
 
   // Runs until the stop policy says so; criteria.max_scans (>= 1) is the budget of views, the
-  // initial one included. Each plan's current_state is the view the sensor is at.
+  // initial one included. Each plan's current_state is the view the sensor is at; a request that
+  // asks for paths gets the path to the view taken (views_per_plan 1: from where the robot is).
   StatusOr<ReconstructionResult> Run(const View& initial_view, const RequestFn& request_for,
                                      const StopCriteria& criteria, const StepFn& on_step = {},
                                      const StopCheck& stop = {});

@@ -103,6 +103,15 @@ class PlanningSession {
   StatusOr<IntegrationStats> Integrate(const PreparedScan& scan,
                                        const IntegrationOptions& options = {});
 
+  // A path for the robot's body through the navigation map (failed_precondition without one; see
+  // vantage::PlanPath for the rest). `memory` (may be null) is charged the snapshot first.
+  StatusOr<Path> PlanPath(const Pose& start_body, const Pose& goal_body,
+                          std::optional<UnknownSpace> unknown, PathPlanner planner,
+                          PlanMemory* memory, const StopCheck& stop = {}) const;
+  // The body pose that puts the sensor at `sensor_pose` (invalid_argument naming `field` when the
+  // robot cannot reach it).
+  StatusOr<Pose> BodyPoseForView(const Pose& sensor_pose, const std::string& field) const;
+
   // A plan with the stop policy's suggestion (the budget counts the model's scans). May run
   // concurrently with other plans and readers.
   StatusOr<PlannedViews> Plan(const Planner& planner, const PlanRequest& request,

@@ -69,6 +69,12 @@ std::vector<Vec3> Shortcut(const NavigationGrid& grid, const std::vector<Vec3>& 
   return shortened;
 }
 
+double Length(const std::vector<Vec3>& points) {
+  double length = 0;
+  for (std::size_t i = 1; i < points.size(); ++i) length += (points[i] - points[i - 1]).norm();
+  return length;
+}
+
 void SilenceOmpl() {
   static std::once_flag once;
   std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
@@ -183,25 +189,28 @@ StatusOr<Path> PlanPath(const NavigationGrid& grid, const Pose& start, const Pos
                               " to the goal " + Position(to) +
                               ": the goal's free space is not connected to the start's");
     }
-    planner = PathPlannerName(options.planner);
+    // The grid's path, shortened: the fallback, and the yardstick of the sampling planner's.
+    std::vector<Vec3> shortened = Shortcut(grid, grid_path);
+    if (!AllSegmentsFree(grid, shortened)) shortened.clear();
+    planner = "grid";
+    points = shortened;
     if (options.planner == PathPlanner::kRrtConnect) {
       const double elapsed = std::chrono::duration<double>(Clock::now() - began).count();
       std::optional<std::vector<Vec3>> found =
           RrtConnect(grid, from, to, std::max(0.01, options.time_limit_s - elapsed), stop);
       VANTAGE_RETURN_IF_ERROR(PollStop(stop));
-      if (!found) {
-        return Status::NotFound("no path from the start " + Position(from) + " to the goal " +
-                                Position(to) + " was found within " +
-                                std::to_string(options.time_limit_s) +
-                                " s (navigation.path_time_limit_s)");
+      // RRTConnect's simplified paths may still wander (up to 40 % longer than the grid's in the
+      // tests): the shorter of the two is flown.
+      if (found && (points.empty() || Length(*found) < Length(points))) {
+        points = std::move(*found);
+        planner = "rrt_connect";
       }
-      points = std::move(*found);
-    } else {
-      points = Shortcut(grid, grid_path);
-      if (!AllSegmentsFree(grid, points)) {
-        return Status::NotFound("the grid path from " + Position(from) + " to " + Position(to) +
-                                " passes a gap narrower than the checks allow");
-      }
+    }
+    if (points.empty()) {
+      return Status::NotFound("no path from the start " + Position(from) + " to the goal " +
+                              Position(to) + " was found within " +
+                              std::to_string(options.time_limit_s) +
+                              " s (navigation.path_time_limit_s)");
     }
   }
   Path path = MakePath(grid, points, start, goal);

@@ -18,6 +18,7 @@ Status DeleteSession(Call& call, const v1::DeleteSessionRequest& request,
 Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
                      v1::IntegrateScanResponse* response);
 Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsResponse* response);
+Status PlanPath(Call& call, const v1::PlanPathRequest& request, v1::PlanPathResponse* response);
 Status EvaluateViews(Call& call, const v1::EvaluateViewsRequest& request,
                      v1::EvaluateViewsResponse* response);
 Status ListMethods(Call& call, const v1::ListMethodsRequest& request,

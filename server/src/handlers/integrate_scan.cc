@@ -41,11 +41,15 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
     if (!prepared.ok()) return prepared.status();
     // What the model could grow by is set aside first: a scan that could pass a budget changes
     // nothing.
+    std::uint64_t growth = planning->model().GrowthBoundBytes(
+        prepared->points, prepared->misses, prepared->origin, prepared->max_range, prepared->region,
+        session.model_bytes());
+    if (const PartialModel* navigation = planning->navigation_map()) {
+      growth += navigation->GrowthBoundBytes(prepared->points, prepared->misses, prepared->origin,
+                                             prepared->max_range, IntegrationRegion::kWorkspace, 0);
+    }
     StatusOr<SessionStore::Reservation> reserved =
-        call.sessions().Reserve(session, call.tenant(),
-                                planning->model().GrowthBoundBytes(
-                                    prepared->points, prepared->misses, prepared->origin,
-                                    prepared->max_range, prepared->region, session.model_bytes()));
+        call.sessions().Reserve(session, call.tenant(), growth);
     if (!reserved.ok()) return reserved.status();
     // Journaled before it changes the model: what is acknowledged is in the journal, and a failed
     // write leaves the model as it was.
@@ -64,7 +68,7 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
     IntegrationOptions options;
     options.pool = &call.services().pool;
     StatusOr<IntegrationStats> stats = planning->Integrate(*prepared, options);
-    session.UpdateMemory(planning->model().MemoryBytes());
+    session.UpdateMemory(planning->MemoryBytes());
     if (!stats.ok()) return stats.status();
     if (request.sequence() > 0) session.set_last_sequence(request.sequence());
     wire::ToProto(*stats, response);
@@ -74,8 +78,9 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
     }
     if (session.files() != nullptr && session.files()->NeedsCompaction()) {
       // The scan is safe in the journal already; a compaction that fails is tried again later.
-      const Status compacted = session.files()->Compact(
-          planning->model(), planning->model().scans_integrated(), session.last_sequence());
+      const Status compacted =
+          session.files()->Compact(planning->model(), planning->navigation_map(),
+                                   planning->model().scans_integrated(), session.last_sequence());
       if (!compacted.ok()) {
         spdlog::warn("session={} compaction failed: {}", session.id(), compacted.message());
       }

@@ -2,34 +2,10 @@
 
 #include "handlers/answer_size.h"
 #include "handlers/handlers.h"
+#include "handlers/session_plan_memory.h"
 #include "vantage/wire/conversions.h"
 
 namespace vantage::server::handlers {
-namespace {
-
-// The plan's large buffers, reserved against the session store's budgets until the plan returns.
-class SessionPlanMemory final : public PlanMemory {
- public:
-  SessionPlanMemory(SessionStore& store, const Session& session, const Tenant& tenant)
-      : store_(store), session_(session), tenant_(tenant) {}
-  Status Reserve(std::uint64_t bytes, const std::string& what) override {
-    StatusOr<SessionStore::Reservation> reserved = store_.Reserve(session_, tenant_, bytes);
-    if (!reserved.ok()) {
-      return Status(reserved.status().code(), what + ": " + reserved.status().message());
-    }
-    held_.push_back(std::move(*reserved));
-    return Status::Ok();
-  }
-  std::uint64_t Available() const override { return store_.Available(session_, tenant_); }
-
- private:
-  SessionStore& store_;
-  const Session& session_;
-  const Tenant& tenant_;
-  std::vector<SessionStore::Reservation> held_;
-};
-
-}  // namespace
 
 Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsResponse* response) {
   const double queue_ms = call.MillisecondsSinceReceived();

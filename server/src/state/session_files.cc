@@ -27,6 +27,10 @@ std::string SnapshotName(std::uint64_t generation) {
   return "snapshot-" + std::to_string(generation) + ".ot";
 }
 
+std::string NavigationSnapshotName(std::uint64_t generation) {
+  return "navigation-" + std::to_string(generation) + ".ot";
+}
+
 StatusOr<int> OpenJournal(const std::string& path) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) return IoError("open " + path, errno);
@@ -83,14 +87,22 @@ bool SessionFiles::NeedsCompaction() const {
   return journal_records_ >= options_.compact_records || journal_bytes_ >= options_.compact_bytes;
 }
 
-Status SessionFiles::Compact(const PartialModel& model, std::uint64_t scans,
-                             std::uint64_t sequence) {
+Status SessionFiles::Compact(const PartialModel& model, const PartialModel* navigation,
+                             std::uint64_t scans, std::uint64_t sequence) {
   std::lock_guard<std::mutex> record_lock(record_mutex_);
   const std::uint64_t generation = record_.generation() + 1;
   std::ostringstream snapshot;
   VANTAGE_RETURN_IF_ERROR(model.Save(snapshot, ModelFormat::kFull));
   const std::string bytes = std::move(snapshot).str();
   VANTAGE_RETURN_IF_ERROR(WriteAtomically(dir_, SnapshotName(generation), bytes));
+  std::string navigation_bytes;
+  if (navigation != nullptr) {
+    std::ostringstream map;
+    VANTAGE_RETURN_IF_ERROR(navigation->Save(map, ModelFormat::kFull));
+    navigation_bytes = std::move(map).str();
+    VANTAGE_RETURN_IF_ERROR(
+        WriteAtomically(dir_, NavigationSnapshotName(generation), navigation_bytes));
+  }
   // The new journal exists (empty) before the record names it.
   StatusOr<int> fd = OpenJournal(dir_ + "/" + JournalName(generation));
   if (!fd.ok()) return fd.status();
@@ -100,6 +112,8 @@ Status SessionFiles::Compact(const PartialModel& model, std::uint64_t scans,
   record.set_snapshot_sequence(sequence);
   record.set_snapshot_bytes(bytes.size());
   record.set_snapshot_crc32(Crc32(bytes.data(), bytes.size()));
+  record.set_navigation_bytes(navigation_bytes.size());
+  record.set_navigation_crc32(Crc32(navigation_bytes.data(), navigation_bytes.size()));
   const Status updated = WriteSessionRecord(dir_, record);
   if (!updated.ok()) {
     ::close(*fd);
@@ -112,7 +126,10 @@ Status SessionFiles::Compact(const PartialModel& model, std::uint64_t scans,
   journal_bytes_ = journal_records_ = 0;
   dirty_ = false;
   ::unlink((dir_ + "/" + JournalName(record_.generation())).c_str());
-  if (record_.generation() > 0) ::unlink((dir_ + "/" + SnapshotName(record_.generation())).c_str());
+  if (record_.generation() > 0) {
+    ::unlink((dir_ + "/" + SnapshotName(record_.generation())).c_str());
+    ::unlink((dir_ + "/" + NavigationSnapshotName(record_.generation())).c_str());
+  }
   record_ = std::move(record);
   return Status::Ok();
 }

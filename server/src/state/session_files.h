@@ -14,6 +14,7 @@ inline constexpr const char* kRecordFile = "session.pb";
 
 std::string JournalName(std::uint64_t generation);
 std::string SnapshotName(std::uint64_t generation);
+std::string NavigationSnapshotName(std::uint64_t generation);
 
 // Opens a journal for appending at its end (creating it empty).
 StatusOr<int> OpenJournal(const std::string& path);

@@ -49,6 +49,21 @@ StatusOr<std::string> ReadSnapshot(const std::string& dir, const state::SessionR
   return snapshot;
 }
 
+// The navigation map's snapshot, when the record names one; checked the same way.
+StatusOr<std::string> ReadNavigationSnapshot(const std::string& dir,
+                                             const state::SessionRecord& record) {
+  if (record.generation() == 0 || record.navigation_bytes() == 0) return std::string();
+  const std::string name = NavigationSnapshotName(record.generation());
+  StatusOr<std::string> snapshot = ReadFile(dir + "/" + name);
+  if (!snapshot.ok()) return snapshot.status();
+  if (snapshot->size() != record.navigation_bytes() ||
+      Crc32(snapshot->data(), snapshot->size()) != record.navigation_crc32()) {
+    return Status::Internal("the navigation snapshot " + name +
+                            " is damaged (its size or checksum differs from session.pb's)");
+  }
+  return snapshot;
+}
+
 // The journal's good records. A torn last record was never acknowledged: it is dropped, and cut
 // off the file so that appends follow the good ones.
 StatusOr<JournalContents> ReadJournalFile(const std::string& path, const std::string& session_id) {
@@ -74,7 +89,7 @@ void RemoveOtherGenerations(const fs::path& dir, std::uint64_t generation) {
   for (const fs::directory_entry& entry : fs::directory_iterator(dir, error)) {
     const std::string name = entry.path().filename().string();
     if (name != kRecordFile && name != JournalName(generation) &&
-        name != SnapshotName(generation)) {
+        name != SnapshotName(generation) && name != NavigationSnapshotName(generation)) {
       fs::remove(entry.path(), error);
     }
   }
@@ -89,6 +104,9 @@ StatusOr<FoundSession> RecoverSession(const fs::path& dir, const StateOptions& o
   StatusOr<std::string> snapshot = ReadSnapshot(path, *record);
   if (!snapshot.ok()) return snapshot.status();
   session.snapshot = std::move(*snapshot);
+  StatusOr<std::string> navigation = ReadNavigationSnapshot(path, *record);
+  if (!navigation.ok()) return navigation.status();
+  session.navigation_snapshot = std::move(*navigation);
   const std::string journal_path = path + "/" + JournalName(record->generation());
   StatusOr<JournalContents> contents = ReadJournalFile(journal_path, record->session_id());
   if (!contents.ok()) return contents.status();

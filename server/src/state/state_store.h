@@ -66,7 +66,8 @@ class SessionFiles {
   bool NeedsCompaction() const;
   // A snapshot of `model` (holding `scans` scans, the last numbered `sequence`), then a fresh
   // journal; each file written atomically (temp, fsync, rename, fsync of the folder).
-  Status Compact(const PartialModel& model, std::uint64_t scans, std::uint64_t sequence);
+  Status Compact(const PartialModel& model, const PartialModel* navigation, std::uint64_t scans,
+                 std::uint64_t sequence);
   // Changes the record (the planner state changed) and writes it atomically if it changed.
   Status Update(const std::function<void(state::SessionRecord*)>& change);
   // Flushes the journal to disk if anything was appended since (fsync interval).
@@ -90,6 +91,7 @@ class SessionFiles {
 struct FoundSession {
   std::shared_ptr<SessionFiles> files;
   std::string snapshot;              // the .ot file; empty without one
+  std::string navigation_snapshot;   // the navigation map's .ot file; empty without one
   std::vector<std::string> records;  // the journal's scans since, in order
 };
 

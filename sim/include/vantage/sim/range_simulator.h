@@ -33,6 +33,11 @@ class RangeSimulator {
                      std::uint64_t scan_index = 0) const;
   // The range along one world-frame ray to the first hit, or a negative value for a miss.
   double CastRay(const Vec3& origin, const Vec3& direction) const;
+  // The distance from `point` to the nearest point of the surface, or `max_distance` when none is
+  // nearer (Embree's point query, exact per triangle).
+  double DistanceToSurface(const Vec3& point, double max_distance) const;
+  // The least distance from the segment's points, `step` apart at most, to the surface (capped).
+  double SegmentClearance(const Vec3& from, const Vec3& to, double step, double max_distance) const;
 
  private:
   struct Embree;

@@ -32,6 +32,29 @@ Status FromProto(const v1::RobotConfig& proto, RobotConfig* config);
 void ToProto(const RobotConfig& config, v1::RobotConfig* proto);
 void ToProto(const RobotKindInfo& info, v1::RobotKindInfo* proto);
 
+// Navigation and paths (navigation_conversions.cc). Unset fields take the core defaults.
+Status FromProto(const v1::NavigationConfig& proto, NavigationConfig* config);
+void ToProto(const NavigationConfig& config, v1::NavigationConfig* proto);
+// UNSPECIFIED is empty (the session's choice); unknown values name `field`.
+StatusOr<std::optional<UnknownSpace>> FromProto(v1::UnknownSpace unknown, const std::string& field);
+v1::UnknownSpace ToProto(UnknownSpace unknown);
+StatusOr<PathPlanner> FromProto(v1::PathPlanner planner, const std::string& field);
+v1::PathPlanner ToProto(PathPlanner planner);
+v1::Reachability ToProto(Reachability reachability);
+Reachability FromProto(v1::Reachability reachability);
+void ToProto(const Path& path, v1::Path* proto);
+Status FromProto(const v1::Path& proto, const std::string& field, Path* path);
+// A PlanPath call's goal as a body pose: goal_robot_pose, or the body pose that puts the sensor at
+// goal_sensor_pose.
+struct PathQuery {
+  Pose start = Pose::Identity();
+  std::optional<Pose> goal_body;
+  std::optional<Pose> goal_sensor;
+  std::optional<UnknownSpace> unknown;
+  PathPlanner planner = PathPlanner::kRrtConnect;
+};
+Status FromProto(const v1::PlanPathRequest& proto, PathQuery* query);
+
 // Packed little-endian float32 xyz: the length must be a positive multiple of 12 and hold at
 // most max_points points (resource_exhausted beyond).
 Status PointsFromBytes(const std::string& bytes, const std::string& field, std::size_t max_points,
