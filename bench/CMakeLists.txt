@@ -1,4 +1,5 @@
-add_executable(vantage-bench vantage_bench.cc baseline.cc durability.cc heap.cc scaling.cc scenes.cc)
+add_executable(vantage-bench vantage_bench.cc baseline.cc durability.cc heap.cc paths.cc scaling.cc
+  scenes.cc)
 # The baseline a full run is compared with (bench/baseline.h).
 target_compile_definitions(vantage-bench PRIVATE
   VANTAGE_BENCH_BASELINE="${CMAKE_CURRENT_SOURCE_DIR}/baseline.json")
@@ -14,5 +15,7 @@ if(VANTAGE_BUILD_TESTS)
     COMMAND vantage-bench --scaling --quick --out=${CMAKE_CURRENT_BINARY_DIR}/scaling-quick)
   set_tests_properties(vantage_bench_scaling_quick PROPERTIES TIMEOUT 300)
   add_test(NAME vantage_bench_durability_quick COMMAND vantage-bench --durability --quick)
+  add_test(NAME vantage_bench_paths_quick COMMAND vantage-bench --paths --quick)
+  set_tests_properties(vantage_bench_paths_quick PROPERTIES TIMEOUT 300)
   set_tests_properties(vantage_bench_durability_quick PROPERTIES TIMEOUT 300)
 endif()

@@ -5,7 +5,8 @@
 // per voxel visit (tracing with either engine, each metric's pass). The last line is one JSON
 // object with plan_speedup_min, integrate_speedup, scores_identical and maps_identical.
 //
-// --scaling and --durability run those benches instead (scaling.h, durability.h).
+// --scaling, --durability and --paths run those benches instead (scaling.h, durability.h,
+// paths.h).
 // --quick shrinks everything (the ctest smoke run checks the equalities, not the speed);
 // --metrics=a,b keeps those metrics; VANTAGE_BENCH_PHASES=1 prints each plan's phase timings.
 #include <benchmark/benchmark.h>
@@ -28,6 +29,7 @@
 #include "baseline.h"
 #include "durability.h"
 #include "heap.h"
+#include "paths.h"
 #include "reconstruction.h"
 #include "scaling.h"
 #include "server.h"
@@ -219,6 +221,7 @@ int main(int argc, char** argv) {
   bool quick = false;
   bool scaling = false;
   bool durability = false;
+  bool paths = false;
   bool server_overhead = false;
   std::string scaling_out = "bench-scaling";
   std::string scaling_only;  // --only=a,b: those scaling series
@@ -233,6 +236,8 @@ int main(int argc, char** argv) {
       scaling = true;
     } else if (std::strcmp(argv[i], "--durability") == 0) {
       durability = true;
+    } else if (std::strcmp(argv[i], "--paths") == 0) {
+      paths = true;
     } else if (std::strcmp(argv[i], "--server-overhead") == 0) {
       server_overhead = true;
     } else if (std::strncmp(argv[i], "--out=", 6) == 0) {
@@ -255,6 +260,7 @@ int main(int argc, char** argv) {
               RayWalkName(DefaultRayWalk()));
   if (scaling) return bench::RunScaling({scaling_out, quick, scaling_only});
   if (durability) return bench::RunDurability(quick);
+  if (paths) return bench::RunPaths(quick);
   if (server_overhead) {  // --server-overhead: only the demo's plan in process and through it
     const bench::ServerOverhead overhead = bench::MeasureServerOverhead(quick ? 2 : 9);
     std::printf("plan of the demo: in process %.1f ms, through the server %.1f ms\n",

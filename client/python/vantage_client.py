@@ -83,6 +83,13 @@ def pose(position, orientation):
                                              y=orientation[2], z=orientation[3]))
 
 
+def waypoints(path):
+    """A planner_pb2.Path's waypoints as (position, (w, x, y, z)) tuples, start first."""
+    return [((p.position.x, p.position.y, p.position.z),
+             (p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z))
+            for p in path.waypoints]
+
+
 class _RetryingStub:
     """The stub's unary calls, tried again on UNAVAILABLE with backoff for up to `window` seconds
     after the channel's own retries: a replica restarting behind nginx is answered meanwhile with
@@ -225,6 +232,28 @@ class VantageClient:
                                                     (metric_params or {}).items()}),
             top_k=top_k, **fields)
         return self.stub.PlanViews(request, timeout=self.timeout, metadata=self._meta(session_id))
+
+    def plan_path(self, session_id, start_robot_pose, goal_robot_pose=None, goal_sensor_pose=None,
+                  unknown_space=None, path_planner=None):
+        """A collision-free path through the session's navigation map (navigation.enabled): from
+        the robot's body pose to a body pose or to a view (a sensor pose). Poses are
+        (position, (w, x, y, z)). Returns the planner_pb2.Path; waypoints(path) gives its poses.
+        Errors: FAILED_PRECONDITION when the start or the goal is not free for the body (the
+        details say which and why), NOT_FOUND when no path connects them."""
+        if (goal_robot_pose is None) == (goal_sensor_pose is None):
+            raise ValueError("give exactly one of goal_robot_pose and goal_sensor_pose")
+        request = pb.PlanPathRequest(session_id=session_id,
+                                     start_robot_pose=pose(*start_robot_pose))
+        if goal_robot_pose is not None:
+            request.goal_robot_pose.CopyFrom(pose(*goal_robot_pose))
+        else:
+            request.goal_sensor_pose.CopyFrom(pose(*goal_sensor_pose))
+        if unknown_space is not None:
+            request.unknown_space = unknown_space
+        if path_planner is not None:
+            request.path_planner = path_planner
+        return self.stub.PlanPath(request, timeout=self.timeout,
+                                  metadata=self._meta(session_id)).path
 
     def evaluate_views(self, session_id, sensor_poses, metric="fig", metric_params=None):
         request = pb.EvaluateViewsRequest(

@@ -118,8 +118,9 @@ Status AddPaths(const PlanNavigation& navigation, const Robot& robot, const Plan
       continue;
     }
     const std::optional<Pose> goal = robot.FlyingBodyPose(view.view.state);
-    StatusOr<Path> path = PlanPath(*navigation.grid, *navigation.start,
-                                   goal.value_or(view.view.sensor_pose), options, stop);
+    StatusOr<Path> path =
+        PlanPath(*navigation.grid, *navigation.start, goal.value_or(view.view.sensor_pose), options,
+                 stop, navigation.field ? &*navigation.field : nullptr);
     if (path.ok()) {
       view.path = std::move(*path);
     } else if (path.status().code() == StatusCode::kCancelled ||

@@ -10,7 +10,7 @@ import unittest
 import grpc
 
 import example
-from vantage_client import VantageClient, look_at, pb
+from vantage_client import VantageClient, look_at, pb, waypoints
 
 
 class ServerTest(unittest.TestCase):
@@ -116,6 +116,46 @@ class ServerTest(unittest.TestCase):
                 self.assertAlmostEqual(centre[0], 0.1, delta=0.02)
                 self.assertGreater(probability, 0.55)
                 self.assertEqual(voxel_class, pb.VOXEL_CLASS_OCCUPIED)
+            client.delete_session(sid)
+
+    def test_paths_go_round_the_sphere_and_refusals_say_why(self):
+        with VantageClient(self.address) as client:
+            config = pb.SessionConfig()
+            config.model.resolution = 0.02
+            config.sensor.width, config.sensor.height = 32, 24
+            for axis in "xyz":
+                setattr(config.robot.position_limits.min, axis, -1.5)
+                setattr(config.robot.position_limits.max, axis, 1.5)
+            config.navigation.enabled = True
+            config.navigation.resolution = 0.05
+            config.navigation.body_radius = 0.15
+            sid = client.create_session(config).session_id
+            sensor_pose, points = example.sphere_scan((1.0, 0.0, 0.0), 32, 24, 58, 45)
+            client.integrate_scan(sid, points, sensor_pose=sensor_pose)
+            start = ((1.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0))
+            # Behind the sphere nothing is known: strictly refused, optimistically flown round.
+            goal = ((-0.6, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0))
+            with self.assertRaises(grpc.RpcError) as raised:
+                client.plan_path(sid, start, goal_robot_pose=goal)
+            self.assertEqual(raised.exception.code(), grpc.StatusCode.FAILED_PRECONDITION)
+            self.assertIn("the goal", raised.exception.details())
+            path = client.plan_path(sid, start, goal_robot_pose=goal,
+                                    unknown_space=pb.UNKNOWN_SPACE_FREE)
+            poses = waypoints(path)
+            self.assertEqual(poses[0][0], start[0])
+            self.assertAlmostEqual(poses[-1][0][0], -0.6)
+            self.assertGreater(path.length, 1.6)  # longer than the straight line through it
+            self.assertGreaterEqual(path.min_clearance, 0.15)
+            for (a, _), (b, _) in zip(poses, poses[1:]):
+                for step in range(101):
+                    p = [a[i] + (b[i] - a[i]) * step / 100 for i in range(3)]
+                    self.assertGreater(sum(c * c for c in p) ** 0.5, 0.15 + 0.15)
+            plan = client.plan_views(sid, top_k=3, paths=1, unknown_space=pb.UNKNOWN_SPACE_FREE,
+                                     current_robot_pose=pb.Pose(
+                                         position=pb.Vec3(x=1.0),
+                                         orientation=pb.Quaternion(w=1.0)))
+            self.assertTrue(plan.views[0].HasField("path"))
+            self.assertEqual(plan.views[0].reachability, pb.REACHABILITY_REACHABLE)
             client.delete_session(sid)
 
 

@@ -131,8 +131,9 @@ class NavigationGrid {
   Box box_;
   int dims_[3] = {0, 0, 0};
   std::int64_t strides_[3] = {0, 0, 0};
-  std::vector<VoxelClass> class_;  // the map's class of each cell (the ring: unknown)
-  std::vector<float> clearance_;   // metres from the cell centre to the nearest obstacle centre
+  std::vector<VoxelClass> class_;   // the map's class of each cell (the ring: unknown)
+  std::vector<float> clearance_;    // metres from the cell centre to the nearest obstacle centre
+  std::vector<std::uint8_t> free_;  // a body centred on the cell's centre is clear (CellIsFree)
 };
 
 // Shortest path lengths from one start over a NavigationGrid (which must outlive it).

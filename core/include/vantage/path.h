@@ -42,7 +42,10 @@ struct PathOptions {
 // and why: in collision, occupied, unknown, too close, outside the box); not_found when no path
 // through free space connects them or none was found within the time limit; cancelled or
 // deadline_exceeded as `stop` says.
+// `distances` (may be null): shortest paths from this start over this grid, computed with this
+// goal among its goals (a plan's), which spares the path its own search.
 StatusOr<Path> PlanPath(const NavigationGrid& grid, const Pose& start, const Pose& goal,
-                        const PathOptions& options = {}, const StopCheck& stop = {});
+                        const PathOptions& options = {}, const StopCheck& stop = {},
+                        const DistanceField* distances = nullptr);
 
 }  // namespace vantage

@@ -54,6 +54,9 @@ StatusOr<std::optional<DistanceField>> NavigationGrid::DistancesFrom(const Vec3&
       }
     }
   }
+  const double deep_clearance =
+      query_.body_radius + 0.5 * std::sqrt(3.0) * resolution_ + 2 * std::sqrt(3.0) * resolution_;
+  const auto deep = [&](std::uint32_t cell) { return clearance_[cell] >= deep_clearance; };
   using Entry = std::pair<float, std::uint32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
   queue.push({field.distance_[source], source});
@@ -73,8 +76,11 @@ StatusOr<std::optional<DistanceField>> NavigationGrid::DistancesFrom(const Vec3&
       const float through = distance + steps[i];
       if (through >= field.distance_[next] || !CellIsFree(next)) continue;
       // Between two free centres a step may still pass nearer a corner than either end: the step
-      // itself is checked as a path's segments are, so that every grid path can be flown.
-      if (!SegmentIsFree(CentreOf(cell), CentreOf(next))) continue;
+      // itself is checked as a path's segments are, so that every grid path can be flown. From a
+      // deep cell no step can fail: a point p of it lies within 1.5 voxel diagonals of the cell's
+      // centre, p's cell's clearance is at least this one's less that, and the bound takes one
+      // more half diagonal off.
+      if (!deep(cell) && !SegmentIsFree(CentreOf(cell), CentreOf(next))) continue;
       field.distance_[next] = through;
       field.parent_[next] = cell;
       queue.push({through, next});

@@ -62,8 +62,10 @@ void SquaredDistances3d(std::vector<double>& grid, const int dims[3],
 }  // namespace
 
 std::uint64_t NavigationGrid::BytesFor(const PartialModel& map) {
-  // Class, clearance and the transform's doubles; a distance field's distance and parent.
-  return map.workspace_keys().VoxelCount() * (1 + 4 + 8 + 8) + (std::uint64_t(1) << 20);
+  // Class, clearance, the free flags and the transform's doubles; a distance field's distance,
+  // parent and goal flags (the ring's cells too, a few percent more).
+  const std::uint64_t cells = map.workspace_keys().VoxelCount() * 11 / 10;
+  return cells * (1 + 4 + 1 + 8 + 4 + 4 + 1) + (std::uint64_t(1) << 20);
 }
 
 NavigationGrid::NavigationGrid(const PartialModel& map, const NavigationQuery& query)
@@ -101,8 +103,12 @@ NavigationGrid::NavigationGrid(const PartialModel& map, const NavigationQuery& q
   }
   SquaredDistances3d(squared, dims_, strides_);
   clearance_.resize(cells);
+  free_.resize(cells);
+  const double half_diagonal = 0.5 * std::sqrt(3.0) * resolution_;
   for (std::size_t cell = 0; cell < cells; ++cell) {
     clearance_[cell] = float(std::sqrt(squared[cell]) * resolution_);
+    // Kept per cell: the shortest-path search asks it for every neighbour it looks at.
+    free_[cell] = squared[cell] > 0 && clearance_[cell] - half_diagonal >= query_.body_radius;
   }
 }
 
@@ -155,10 +161,7 @@ double NavigationGrid::Clearance(const Vec3& position) const {
   return std::max(0.0, bound);
 }
 
-bool NavigationGrid::CellIsFree(std::uint32_t cell) const {
-  return !IsObstacle(cell) &&
-         clearance_[cell] - 0.5 * std::sqrt(3.0) * resolution_ >= query_.body_radius;
-}
+bool NavigationGrid::CellIsFree(std::uint32_t cell) const { return free_[cell] != 0; }
 
 Reachability NavigationGrid::Classify(const Vec3& position) const {
   if (!box_.Contains(position)) return Reachability::kOutsideMap;

@@ -169,7 +169,8 @@ StatusOr<PathPlanner> PathPlannerFromName(const std::string& name) {
 }
 
 StatusOr<Path> PlanPath(const NavigationGrid& grid, const Pose& start, const Pose& goal,
-                        const PathOptions& options, const StopCheck& stop) {
+                        const PathOptions& options, const StopCheck& stop,
+                        const DistanceField* distances) {
   const Clock::time_point began = Clock::now();
   const Vec3 from = start.translation(), to = goal.translation();
   if (!grid.IsFree(from)) return NotFreeStatus(grid, "the start", from);
@@ -181,9 +182,14 @@ StatusOr<Path> PlanPath(const NavigationGrid& grid, const Pose& start, const Pos
   } else {
     // The grid says first whether any path exists, so that an unreachable goal costs one search
     // instead of the sampling planner's whole time limit.
-    StatusOr<std::optional<DistanceField>> field = grid.DistancesFrom(from, {to}, stop);
-    if (!field.ok()) return field.status();
-    const std::vector<Vec3> grid_path = (*field)->GridPath(to);
+    std::vector<Vec3> grid_path;
+    if (distances != nullptr && distances->start() == from) {
+      grid_path = distances->GridPath(to);
+    } else {
+      StatusOr<std::optional<DistanceField>> field = grid.DistancesFrom(from, {to}, stop);
+      if (!field.ok()) return field.status();
+      grid_path = (*field)->GridPath(to);
+    }
     if (grid_path.empty()) {
       return Status::NotFound("no path through free space leads from the start " + Position(from) +
                               " to the goal " + Position(to) +
