@@ -311,9 +311,11 @@ int main(int argc, char** argv) {
     std::printf(
         "flew %.2f m along %d paths (straight lines: %.2f m), %d moves without a path; "
         "to 95 %% coverage %.2f m; collisions with the true surface %d (least clearance %.3f m, "
-        "body radius %.2f m)\n",
+        "body radius %.2f m); the straight lines would have come nearer than the body radius "
+        "%d times (least clearance %.3f m)\n",
         flight.travelled_m, flight.paths, flight.straight_m, flight.straight_moves, flight.to_95_m,
-        flight.collisions, flight.least_clearance, config.body_radius);
+        flight.collisions, flight.least_clearance, config.body_radius, flight.straight_collisions,
+        flight.straight_least_clearance);
   }
   std::printf(
       "final coverage %.1f %% after %zu views (%s), %.1f s\nresults in %s: summary.json, "

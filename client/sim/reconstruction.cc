@@ -231,6 +231,14 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
   const auto move = [&](const View& view, const Path* path) -> Status {
     last_straight = (view.sensor_pose.translation() - at).norm();
     last_clearance = 0;
+    if (config.fly_paths && last_straight > 0) {
+      // What the straight line would have come to, for the comparison.
+      const double line = simulator.SegmentClearance(at, view.sensor_pose.translation(), 0.01, 1.0);
+      flight.straight_collisions += line < config.body_radius;
+      flight.straight_least_clearance = flight.straight_least_clearance < 0
+                                            ? line
+                                            : std::min(flight.straight_least_clearance, line);
+    }
     at = view.sensor_pose.translation();
     if (path == nullptr) return Status::Ok();
     double least = 1.0;
@@ -390,6 +398,8 @@ Status WriteReports(const std::string& dir, const SimConfig& config, const SimRe
                          {"straight_moves", flight.straight_moves},
                          {"collisions", flight.collisions},
                          {"least_true_clearance_m", flight.least_clearance},
+                         {"straight_lines_nearer_than_the_body", flight.straight_collisions},
+                         {"straight_least_true_clearance_m", flight.straight_least_clearance},
                          {"unknown_voxels_crossed", flight.unknown_voxels},
                          {"body_radius", config.body_radius},
                          {"navigation_resolution", config.navigation_resolution},

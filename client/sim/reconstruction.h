@@ -86,6 +86,10 @@ struct FlightFigures {
   int collisions = 0;                // paths that come nearer the true surface than the body radius
   double least_clearance = -1;       // over all paths (m; capped at 1 m)
   std::uint64_t unknown_voxels = 0;  // navigation voxels the paths crossed while unknown
+  // The straight lines between the same views, for comparison: how many come nearer the true
+  // surface than the body radius, and the least clearance among them.
+  int straight_collisions = 0;
+  double straight_least_clearance = -1;
 };
 
 struct SimResult {
