@@ -23,6 +23,7 @@ add_library(vantage_core
   src/robots/arm.cc
   src/robots/chain.cc
   src/robots/composed.cc
+  src/robots/drone.cc
   src/robots/mobile_base.cc
   src/robots/robot_kinds.cc
   src/robots/turntable.cc

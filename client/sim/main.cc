@@ -241,7 +241,10 @@ int main(int argc, char** argv) {
   StatusOr<SimRobot> sim_robot = LoadSimRobot(robot, robot_config);
   if (!sim_robot.ok()) return Fail(sim_robot.status());
   config.robot = *sim_robot;
-  if (config.robot.kind != RobotKind::kFreeFlyer && app.count("--synthesis") == 0) {
+  // A drone flies its paths: its navigation map is part of it.
+  if (config.robot.kind == RobotKind::kDrone) config.fly_paths = true;
+  if (config.robot.kind != RobotKind::kFreeFlyer && config.robot.kind != RobotKind::kDrone &&
+      app.count("--synthesis") == 0) {
     // A robot's views are its states': an arm's drawn at random, a turntable's on a lattice.
     config.synthesis = "state_space";
     if (config.robot.kind == RobotKind::kArm) {

@@ -47,7 +47,8 @@ PlanRequest MakeRequest(const SimConfig& config, int view) {
   query.engine = config.engine;
   query.top_k = 1;
   const std::string seed = std::to_string((config.seed * 1000 + view) % 2147483647);
-  if (config.metric == "random_views" && config.robot.kind != RobotKind::kFreeFlyer) {
+  if (config.metric == "random_views" && config.robot.kind != RobotKind::kFreeFlyer &&
+      config.robot.kind != RobotKind::kDrone) {
     // The baseline for a robot: one random state of those that look at the object.
     query.synthesis = "state_space";
     query.synthesis_params = config.synthesis_params;
@@ -103,7 +104,9 @@ SessionConfig MakeSessionConfig(const SimConfig& config, const sim::Mesh& mesh) 
   FreeFlyerConfig flyer;
   flyer.position_limits = Box{Vec3::Constant(-reach), Vec3::Constant(reach)};
   spec.robot = PlaceRobot(config.robot, bounds, bounds.min.z(), flyer);
-  if (config.fly_paths && config.robot.kind == RobotKind::kFreeFlyer) {
+  const bool flies =
+      config.robot.kind == RobotKind::kFreeFlyer || config.robot.kind == RobotKind::kDrone;
+  if (flies && (config.fly_paths || config.robot.kind == RobotKind::kDrone)) {
     spec.navigation.enabled = true;
     spec.navigation.resolution = config.navigation_resolution;
     spec.navigation.body_radius = config.body_radius;
@@ -316,7 +319,7 @@ StatusOr<ReachableFigures> ReachableCoverage(const SimConfig& config, const sim:
 
   ParamMap params = {{"count", std::to_string(views)}};
   std::string synthesis = "view_sphere";
-  if (config.robot.kind == RobotKind::kFreeFlyer) {
+  if (config.robot.kind == RobotKind::kFreeFlyer || config.robot.kind == RobotKind::kDrone) {
     params["radius"] = std::to_string(config.view_radius);
   } else {
     synthesis = "state_space";

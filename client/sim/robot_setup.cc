@@ -226,8 +226,13 @@ StatusOr<SimRobot> LoadSimRobot(const std::string& kind, const std::string& conf
     }
     return robot;
   }
+  if (kind == "drone") {
+    robot.kind = RobotKind::kDrone;
+    return robot;
+  }
   if (kind != "arm" && kind != "turntable") {
-    return Status::InvalidArgument("--robot must be free_flyer, arm or turntable, got " + kind);
+    return Status::InvalidArgument("--robot must be free_flyer, drone, arm or turntable, got " +
+                                   kind);
   }
   robot.kind = kind == "arm" ? RobotKind::kArm : RobotKind::kTurntable;
   if (config_file.empty()) {
@@ -272,6 +277,7 @@ SimScene MakeScene(const sim::Mesh& object, const SimRobot& robot) {
   constexpr double kThickness = 0.03;
   // A turntable's platter a little wider than the object; an arm's table reaches its base.
   double half = 0.6 * std::max(bounds.Size().x(), bounds.Size().y());
+  if (robot.kind == RobotKind::kDrone) half = 3.0;  // the ground the object stands on
   if (robot.kind == RobotKind::kArm) {
     half = std::max(half, robot.arm.base_pose.translation().head<2>().cwiseAbs().maxCoeff() + 0.3);
   }
@@ -300,6 +306,9 @@ RobotConfig PlaceRobot(const SimRobot& robot, const Box& object_bounds, double t
     config.sensor_limits =
         Box{Vec3(centre.x() - reach, centre.y() - reach, table_top + robot.min_sensor_height),
             Vec3(centre.x() + reach, centre.y() + reach, table_top + reach)};
+  } else if (robot.kind == RobotKind::kDrone) {
+    // The ground the object stands on is the floor; the position limits are the geofence.
+    config.drone.floor_z = table_top;
   } else if (robot.kind == RobotKind::kTurntable) {
     TurntableConfig& turntable = config.turntable;
     turntable.table_pose = table;

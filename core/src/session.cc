@@ -5,16 +5,25 @@ namespace vantage {
 namespace {
 
 Status ValidateNavigation(const SessionConfig& config) {
-  if (!config.navigation.enabled) return Status::Ok();
-  if (config.robot.kind != RobotKind::kFreeFlyer) {
-    return Status::InvalidArgument(std::string("navigation is for robots that fly (free_flyer); "
-                                               "this session's robot is ") +
-                                   RobotKindName(config.robot.kind));
+  if (!config.navigation.enabled) {
+    if (config.robot.kind == RobotKind::kDrone) {
+      return Status::InvalidArgument(
+          "a drone needs navigation.enabled: its stand-off from occupied and unknown space "
+          "(navigation.body_radius) and its paths are the navigation map's");
+    }
+    return Status::Ok();
   }
-  VANTAGE_RETURN_IF_ERROR(ValidateNavigationConfig(config.navigation, config.model.resolution,
-                                                   config.robot.position_limits));
-  const Status map = ValidateModelConfig(
-      NavigationModelConfig(config.navigation, config.model, config.robot.position_limits));
+  if (config.robot.kind != RobotKind::kFreeFlyer && config.robot.kind != RobotKind::kDrone) {
+    return Status::InvalidArgument(
+        std::string("navigation is for robots that fly (free_flyer, drone); "
+                    "this session's robot is ") +
+        RobotKindName(config.robot.kind));
+  }
+  const Box limits = FlyingLimits(config.robot);
+  VANTAGE_RETURN_IF_ERROR(
+      ValidateNavigationConfig(config.navigation, config.model.resolution, limits));
+  const Status map =
+      ValidateModelConfig(NavigationModelConfig(config.navigation, config.model, limits));
   if (!map.ok()) return Status(map.code(), "navigation: " + map.message());
   return Status::Ok();
 }
@@ -59,7 +68,7 @@ StatusOr<PlanningSession> PlanningSession::Restore(SessionConfig config, Partial
     navigation.reset();
   } else if (!navigation) {
     StatusOr<PartialModel> created = PartialModel::Create(
-        NavigationModelConfig(config.navigation, config.model, config.robot.position_limits));
+        NavigationModelConfig(config.navigation, config.model, FlyingLimits(config.robot)));
     if (!created.ok()) return created.status();
     navigation = std::move(*created);
   }

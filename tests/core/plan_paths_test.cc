@@ -168,3 +168,92 @@ TEST_F(PlanPaths, NavigationIsForRobotsThatFly) {
 
 }  // namespace
 }  // namespace vantage
+
+namespace vantage {
+namespace {
+
+RobotConfig DroneRobotConfig() {
+  RobotConfig config;
+  config.kind = RobotKind::kDrone;
+  config.position_limits = Box{Vec3::Constant(-1.5), Vec3::Constant(1.5)};
+  config.drone.floor_z = -0.2;
+  return config;
+}
+
+TEST(Drone, ViewsKeepTheBodyLevelAndTheGimbalWithinItsLimits) {
+  const std::shared_ptr<const Robot> drone = MakeRobot(DroneRobotConfig()).value();
+  // Looking down at the origin from above and aside: yaw toward it, pitch down 45 degrees.
+  const Pose view = LookAt(Vec3(0.5, 0, 0.5), Vec3::Zero());
+  const RobotState state = drone->StateForSensorPose(view).value();
+  ASSERT_EQ(state.size(), 5u);
+  EXPECT_NEAR(state[3], M_PI, 1e-9);
+  EXPECT_NEAR(state[4], -M_PI / 4, 1e-9);
+  const Pose reached = drone->ReachedSensorPose(state, view);
+  EXPECT_TRUE(reached.translation().isApprox(view.translation()));
+  EXPECT_NEAR(reached.linear().col(2).dot(view.linear().col(2)), 1.0, 1e-9);  // the same axis
+  EXPECT_NEAR(reached.linear().col(0).z(), 0.0, 1e-12);  // a level horizon in the image
+  const Pose body = drone->FlyingBodyPose(state).value();
+  EXPECT_NEAR(body.linear().col(2).dot(Vec3::UnitZ()), 1.0, 1e-12);  // the body is level
+  // Looking up past the gimbal's 30 degrees, below the floor, outside the geofence: infeasible.
+  EXPECT_FALSE(drone->StateForSensorPose(LookAt(Vec3(0.5, 0, 0), Vec3(0, 0, 0.5))).has_value());
+  EXPECT_FALSE(drone->StateForSensorPose(LookAt(Vec3(0.5, 0, -0.3), Vec3::Zero())).has_value());
+  EXPECT_FALSE(drone->StateForSensorPose(LookAt(Vec3(2, 0, 0), Vec3::Zero())).has_value());
+  // Straight down: the image's right axis gives the heading.
+  const RobotState down = drone->StateForSensorPose(LookAt(Vec3(0, 0, 1), Vec3::Zero())).value();
+  EXPECT_NEAR(down[4], -M_PI / 2, 1e-9);
+  EXPECT_NEAR(drone->SensorPose(down).linear().col(2).z(), -1.0, 1e-9);
+  EXPECT_NE(drone->ValidateState({0, 0, 0}, "state").message().find("5 values"), std::string::npos);
+}
+
+TEST(Drone, APlanPutsEveryViewAboveTheFloorWithALevelBodyAndAPath) {
+  SessionConfig config;
+  config.model.resolution = 0.02;
+  config.model.workspace = Box{Vec3::Constant(-0.3), Vec3::Constant(0.3)};
+  config.sensor.width = 64;
+  config.sensor.height = 48;
+  config.robot = DroneRobotConfig();
+  EXPECT_NE(ValidateSessionConfig(config).message().find("a drone needs navigation.enabled"),
+            std::string::npos);
+  config.navigation.enabled = true;
+  config.navigation.resolution = 0.05;
+  config.navigation.body_radius = 0.15;
+  PlanningSession session = PlanningSession::Create(config).value();
+  const Sensor sensor(config.sensor);
+  const Pose first = LookAt(Vec3(1, 0, 0.3), Vec3::Zero());
+  const test::WorldScan world =
+      test::ScanSphere(sensor, first, Vec3::Zero(), kSphere, /*clear_misses=*/true);
+  Scan scan;
+  scan.frame = ScanFrame::kWorld;
+  scan.sensor_pose = first;
+  scan.points = world.points;
+  ASSERT_TRUE(session.Integrate(scan).ok());
+  ThreadPool pool(2);
+  const Planner planner(pool);
+  PlanRequest request;
+  request.synthesis_params = {{"count", "64"}, {"radius", "0.8"}};
+  request.top_k = 8;
+  request.paths = 2;
+  request.unknown_space = UnknownSpace::kFree;
+  request.current_state = session.robot().StateForSensorPose(first).value();
+  const StatusOr<PlannedViews> planned = session.Plan(planner, request, StopCriteria{});
+  ASSERT_TRUE(planned.ok()) << planned.status().message();
+  ASSERT_FALSE(planned->plan.views.empty());
+  // The view sphere reaches 0.8 m below the object; the floor at -0.2 m and the body keep the
+  // drone above -0.2 + 0.15.
+  for (const ScoredView& view : planned->plan.views) {
+    EXPECT_GE(view.view.sensor_pose.translation().z(), -0.2 + 0.15 - 1e-9);
+    const Pose body = session.robot().FlyingBodyPose(view.view.state).value();
+    EXPECT_NEAR(body.linear().col(2).z(), 1.0, 1e-12);
+    EXPECT_LE(view.view.state[4], M_PI / 6 + 1e-9);
+  }
+  for (int i = 0; i < 2; ++i) {
+    const ScoredView& view = planned->plan.views[i];
+    ASSERT_TRUE(view.path.has_value()) << view.path_error;
+    for (const Pose& waypoint : view.path->waypoints) {
+      EXPECT_GE(waypoint.translation().z(), -0.2 + 0.15 - 1e-9);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vantage

@@ -127,6 +127,10 @@ Status FromProto(const v1::SessionConfig& proto, SessionConfig* config) {
 
   VANTAGE_RETURN_IF_ERROR(FromProto(proto.robot(), &config->robot));
   VANTAGE_RETURN_IF_ERROR(FromProto(proto.navigation(), &config->navigation));
+  // A drone's stand-off and paths are its navigation map's: on unless the client set it up.
+  if (config->robot.kind == RobotKind::kDrone && !proto.has_navigation()) {
+    config->navigation.enabled = true;
+  }
   return ValidateSessionConfig(*config);
 }
 
@@ -349,6 +353,12 @@ void ToProto(const ScoredView& view, bool feasible, RobotKind robot, v1::ScoredV
   ToProto(view.view.sensor_pose, proto->mutable_sensor_pose());
   if (robot == RobotKind::kFreeFlyer && view.view.state.size() == 7) {
     ToProto(FreeFlyer::BodyPose(view.view.state), proto->mutable_robot_pose());
+  } else if (robot == RobotKind::kDrone && view.view.state.size() == 5) {
+    // The level body: its position and yaw.
+    const RobotState& s = view.view.state;
+    ToProto(MakePose(Vec3(s[0], s[1], s[2]),
+                     Eigen::Quaterniond(Eigen::AngleAxisd(s[3], Vec3::UnitZ()))),
+            proto->mutable_robot_pose());
   }
   for (double value : view.view.state) proto->add_robot_state(value);
   proto->set_score(view.score);

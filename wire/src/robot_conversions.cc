@@ -135,6 +135,17 @@ Status FromProto(const v1::RobotConfig& proto, RobotConfig* config) {
     case v1::RobotConfig::kMobileBase:
       config->kind = RobotKind::kMobileBase;
       return BaseFromProto(proto.mobile_base(), "robot.mobile_base", &config->mobile_base);
+    case v1::RobotConfig::kDrone: {
+      config->kind = RobotKind::kDrone;
+      const v1::DroneRobot& drone = proto.drone();
+      DroneConfig& d = config->drone;
+      if (drone.has_min_pitch_deg()) d.min_pitch_deg = drone.min_pitch_deg();
+      if (drone.has_max_pitch_deg()) d.max_pitch_deg = drone.max_pitch_deg();
+      if (drone.has_floor_z()) d.floor_z = drone.floor_z();
+      if (drone.has_yaw_weight()) d.yaw_weight = drone.yaw_weight();
+      if (drone.has_pitch_weight()) d.pitch_weight = drone.pitch_weight();
+      return Status::Ok();
+    }
     case v1::RobotConfig::kComposed: {
       config->kind = RobotKind::kComposed;
       const v1::ComposedRobot& composed = proto.composed();
@@ -178,6 +189,15 @@ void ToProto(const RobotConfig& config, v1::RobotConfig* proto) {
     case RobotKind::kMobileBase:
       BaseToProto(config.mobile_base, proto->mutable_mobile_base());
       break;
+    case RobotKind::kDrone: {
+      v1::DroneRobot* drone = proto->mutable_drone();
+      drone->set_min_pitch_deg(config.drone.min_pitch_deg);
+      drone->set_max_pitch_deg(config.drone.max_pitch_deg);
+      if (config.drone.floor_z) drone->set_floor_z(*config.drone.floor_z);
+      drone->set_yaw_weight(config.drone.yaw_weight);
+      drone->set_pitch_weight(config.drone.pitch_weight);
+      break;
+    }
     case RobotKind::kComposed: {
       v1::ComposedRobot* composed = proto->mutable_composed();
       BaseToProto(config.composed.base, composed->mutable_base());

@@ -94,9 +94,24 @@ struct ComposedConfig {
 };
 StatusOr<std::unique_ptr<Robot>> MakeComposed(const ComposedConfig& config);
 
+// ---- Drone ---------------------------------------------------------------------------------
+
+// A multirotor: the body holds itself level and turns about z; the camera hangs on a gimbal at the
+// body's centre that pitches it (the horizon stays level in the image). Its geofence is the
+// session's robot.position_limits; its stand-off from occupied and unknown space is the
+// navigation map's body radius (a drone session needs navigation.enabled).
+struct DroneConfig {
+  double min_pitch_deg = -90;  // the gimbal's pitch: down is negative
+  double max_pitch_deg = 30;
+  // No view or path goes below this height (world z); empty: robot.position_limits' floor.
+  std::optional<double> floor_z;
+  double yaw_weight = 0.1;  // motion cost: distance + yaw_weight * |dyaw| + pitch_weight * ...
+  double pitch_weight = 0.05;
+};
+
 // ---- A session's robot ----------------------------------------------------------------------
 
-enum class RobotKind { kFreeFlyer, kArm, kTurntable, kMobileBase, kComposed };
+enum class RobotKind { kFreeFlyer, kArm, kTurntable, kMobileBase, kComposed, kDrone };
 const char* RobotKindName(RobotKind kind);
 
 // The free flyer's fields (the default robot), or another kind's configuration.
@@ -106,6 +121,7 @@ struct RobotConfig : FreeFlyerConfig {
   TurntableConfig turntable;
   MobileBaseConfig mobile_base;
   ComposedConfig composed;
+  DroneConfig drone;
   // Where the sensor may be, in the world (above a table top, inside a cell's fence): a state
   // that puts it outside is infeasible. None: wherever the robot reaches. Any kind but the free
   // flyer, whose position_limits already bound it.
@@ -114,6 +130,8 @@ struct RobotConfig : FreeFlyerConfig {
 
 // The configured robot; invalid_argument naming the field under "robot." otherwise.
 StatusOr<std::shared_ptr<const Robot>> MakeRobot(const RobotConfig& config);
+// Where a robot that flies may be: the position limits, above a drone's floor.
+Box FlyingLimits(const RobotConfig& config);
 
 // What ListMethods says of each kind.
 struct RobotKindInfo {

@@ -15,9 +15,13 @@ const char* RobotKindName(RobotKind kind) {
       return "mobile_base";
     case RobotKind::kComposed:
       return "composed";
+    case RobotKind::kDrone:
+      return "drone";
   }
   return "invalid";
 }
+
+StatusOr<std::unique_ptr<Robot>> MakeDrone(const RobotConfig& config);  // drone.cc
 
 namespace {
 
@@ -83,6 +87,14 @@ StatusOr<std::shared_ptr<const Robot>> MakeRobot(const RobotConfig& config) {
     case RobotKind::kComposed:
       robot = MakeComposed(config.composed);
       break;
+    case RobotKind::kDrone:
+      VANTAGE_RETURN_IF_ERROR(ValidateFreeFlyerConfig(config));
+      if (config.sensor_limits) {
+        return Status::InvalidArgument(
+            "robot.sensor_limits is not for a drone: its geofence is robot.position_limits");
+      }
+      robot = MakeDrone(config);
+      break;
   }
   if (!robot.ok()) {
     const Status& status = robot.status();
@@ -134,6 +146,13 @@ std::vector<RobotKindInfo> RobotKinds() {
        {"composed.base: a mobile_base (its sensor_mount is the arm's base)",
         "composed.arm: an arm (its base_pose unused)", "composed.reach_m, composed.placements",
         "sensor_limits: a box the sensor stays in"}},
+      {"drone",
+       "a multirotor: a level body turned by yaw, the camera pitched on a gimbal; needs "
+       "navigation.enabled (its stand-off is navigation.body_radius)",
+       {"x", "y", "z", "yaw", "pitch"},
+       {"position_limits: the geofence", "drone.floor_z: no view or path below it",
+        "drone.min_pitch_deg, max_pitch_deg: the gimbal's limits",
+        "drone.yaw_weight, drone.pitch_weight: motion cost per radian"}},
   };
 }
 
