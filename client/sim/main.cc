@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   std::string robot = "free_flyer", robot_config, up = "z";
   app.add_option("--robot", robot,
-                 "free_flyer, arm or turntable; an arm or a turntable stands the object on a table")
+                 "free_flyer, drone, arm or turntable; an arm or a turntable stands the object on a table, a drone on the ground")
       ->capture_default_str();
   app.add_option("--robot-config", robot_config,
                  "the arm's or turntable's YAML file (client/sim/robots/ has examples)");

@@ -57,6 +57,35 @@ TEST(RobotsSim, ATurntableCirclesTheBoxOnItsTable) {
               (0.063 + 1.02 * 0.02) / 0.279, 0.02);
 }
 
+TEST(RobotsSim, TheFreeFlyerAndADroneFlyPathsThatMissTheTrueScene) {
+  for (const RobotKind kind : {RobotKind::kFreeFlyer, RobotKind::kDrone}) {
+    SCOPED_TRACE(RobotKindName(kind));
+    SimConfig config = BoxOnATable(kind);
+    config.synthesis = "view_sphere";
+    config.fly_paths = true;
+    config.body_radius = 0.15;
+    config.max_views = 5;
+    const sim::Mesh mesh = Box(config);
+    std::unique_ptr<Backend> backend = MakeInProcessBackend(2);
+    const SimResult result = RunReconstruction(config, mesh, *backend).value();
+    ASSERT_EQ(result.steps.size(), 5u);
+    const FlightFigures& flight = result.flight;
+    EXPECT_EQ(flight.paths, 4);
+    EXPECT_EQ(flight.straight_moves, 0);
+    // Every path was replayed against the mesh (and, for the drone, the ground under it).
+    EXPECT_EQ(flight.collisions, 0);
+    EXPECT_GE(flight.least_clearance, config.body_radius);
+    EXPECT_GE(flight.travelled_m, flight.straight_m - 1e-9);
+    if (kind == RobotKind::kDrone) {
+      for (const StepRecord& step : result.steps) {
+        EXPECT_GE(step.sensor_pose.translation().z(), mesh.Bounds().min.z() + 0.15 - 1e-9);
+        EXPECT_NEAR(step.sensor_pose.linear().col(0).z(), 0.0, 1e-9);  // a level horizon
+      }
+    }
+    EXPECT_GT(result.steps.back().coverage, result.steps.front().coverage);
+  }
+}
+
 TEST(RobotsSim, AnArmStaysAboveTheTableAndAgreesOverGrpc) {
   SimConfig config = BoxOnATable(RobotKind::kArm);
   config.robot = LoadSimRobot("arm", kRobots + "/ur5_on_table.yaml").value();
@@ -121,7 +150,7 @@ TEST(RobotsSim, RobotFilesAreCheckedKeyByKey) {
   EXPECT_TRUE(LoadSimRobot("turntable", kRobots + "/turntable.yaml").ok());
   EXPECT_TRUE(LoadSimRobot("turntable", "").ok());  // the defaults
   EXPECT_THAT(message(LoadSimRobot("arm", "")), HasSubstr("--robot arm needs --robot-config"));
-  EXPECT_THAT(message(LoadSimRobot("drone", "")), HasSubstr("free_flyer, arm or turntable"));
+  EXPECT_THAT(message(LoadSimRobot("submarine", "")), HasSubstr("free_flyer, drone, arm or turntable"));
   EXPECT_THAT(message(LoadSimRobot("free_flyer", "x.yaml")), HasSubstr("--robot-config is for"));
   EXPECT_THAT(message(LoadSimRobot("arm", dir + "/missing.yaml")), HasSubstr("cannot be read"));
   EXPECT_THAT(message(LoadSimRobot("arm", write("a.yaml", "urdf: [1"))), HasSubstr("not YAML"));
