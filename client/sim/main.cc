@@ -107,6 +107,14 @@ void AddCommonOptions(CLI::App& app, SimConfig& config, std::string& sensor, std
   app.add_option("--navigation-resolution", config.navigation_resolution,
                  "voxel edge of the navigation map (m)")
       ->capture_default_str();
+  app.add_option_function<std::string>(
+      "--obstacles",
+      [&config](const std::string& path) {
+        StatusOr<std::vector<Box>> boxes = LoadObstacles(path);
+        if (!boxes.ok()) throw CLI::ValidationError(boxes.status().message());
+        config.obstacles = std::move(*boxes);
+      },
+      "a YAML file of boxes besides the object (obstacles: [{centre: [x,y,z], size: [sx,sy,sz]}])");
   app.add_flag_callback(
       "--optimistic", [&config] { config.unknown_space = UnknownSpace::kFree; },
       "with --fly-paths: unknown space is flown through (default: it is an obstacle, but for "
@@ -186,7 +194,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   std::string robot = "free_flyer", robot_config, up = "z";
   app.add_option("--robot", robot,
-                 "free_flyer, drone, arm or turntable; an arm or a turntable stands the object on a table, a drone on the ground")
+                 "free_flyer, drone, arm or turntable; an arm or a turntable stands the object on "
+                 "a table, a drone on the ground")
       ->capture_default_str();
   app.add_option("--robot-config", robot_config,
                  "the arm's or turntable's YAML file (client/sim/robots/ has examples)");

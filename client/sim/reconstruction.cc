@@ -186,7 +186,7 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
   const Sensor sensor(session.sensor);
   StatusOr<std::shared_ptr<const Robot>> robot = MakeRobot(session.robot);
   if (!robot.ok()) return robot.status();
-  const SimScene scene = MakeScene(mesh, config.robot);
+  const SimScene scene = MakeScene(mesh, config.robot, config.obstacles);
   const sim::RangeSimulator simulator(scene.mesh);
   const double tolerance = CoverageTolerance(config);
   SimResult result;
@@ -312,7 +312,7 @@ StatusOr<ReachableFigures> ReachableCoverage(const SimConfig& config, const sim:
   StatusOr<PartialModel> model = PartialModel::Create(session.model);
   if (!model.ok()) return model.status();
   const Sensor sensor(session.sensor);
-  const SimScene scene = MakeScene(mesh, config.robot);
+  const SimScene scene = MakeScene(mesh, config.robot, config.obstacles);
   const double tolerance = CoverageTolerance(config);
   std::size_t on_table = 0;
   const std::vector<Vec3> samples = CoverageSamples(config, mesh, scene, &on_table);

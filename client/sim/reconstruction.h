@@ -57,6 +57,8 @@ struct SimConfig {
   double body_radius = 0.15;
   double navigation_resolution = 0.05;
   UnknownSpace unknown_space = UnknownSpace::kObstacle;
+  // Boxes besides the object (a pole, a wall): sensed, mapped, and flown round (--obstacles).
+  std::vector<Box> obstacles;
 };
 
 struct StepRecord {

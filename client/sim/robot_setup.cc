@@ -268,9 +268,53 @@ Status TurnUpright(const std::string& up, sim::Mesh* mesh) {
   return Status::Ok();
 }
 
-SimScene MakeScene(const sim::Mesh& object, const SimRobot& robot) {
+StatusOr<std::vector<Box>> LoadObstacles(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& error) {
+    return Status::InvalidArgument("--obstacles " + path + ": " + error.what());
+  }
+  const YAML::Node list = root["obstacles"];
+  if (!list || !list.IsSequence()) {
+    return Status::InvalidArgument("--obstacles " + path + ": obstacles must be a list");
+  }
+  std::vector<Box> boxes;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string entry = "--obstacles " + path + ": obstacles[" + std::to_string(i) + "]";
+    Vec3 values[2];
+    const char* keys[2] = {"centre", "size"};
+    for (int k = 0; k < 2; ++k) {
+      const YAML::Node node = list[i][keys[k]];
+      if (!node || !node.IsSequence() || node.size() != 3) {
+        return Status::InvalidArgument(entry + "." + keys[k] + " must be a list of 3 numbers");
+      }
+      for (int axis = 0; axis < 3; ++axis) {
+        try {
+          values[k][axis] = node[axis].as<double>();
+        } catch (const YAML::Exception&) {
+          return Status::InvalidArgument(entry + "." + keys[k] + " must hold numbers");
+        }
+      }
+    }
+    if (!(values[1].minCoeff() > 0) || !values[0].allFinite() || !values[1].allFinite()) {
+      return Status::InvalidArgument(entry + ".size must be > 0 and finite on every axis");
+    }
+    boxes.push_back(Box{values[0] - 0.5 * values[1], values[0] + 0.5 * values[1]});
+  }
+  return boxes;
+}
+
+SimScene MakeScene(const sim::Mesh& object, const SimRobot& robot,
+                   const std::vector<Box>& obstacles) {
   SimScene scene;
   scene.mesh = object;
+  for (const Box& box : obstacles) {
+    sim::Mesh part = sim::MakeBox(box.Size());
+    const Eigen::Vector3f shift = box.Center().cast<float>();
+    for (Eigen::Vector3f& vertex : part.vertices) vertex += shift;
+    Append(part, &scene.mesh);
+  }
   if (robot.kind == RobotKind::kFreeFlyer) return scene;
   const Box bounds = object.Bounds();
   const Vec3 centre = bounds.Center();

@@ -40,7 +40,14 @@ struct SimScene {
   sim::Mesh mesh;
   double table_top = -std::numeric_limits<double>::infinity();
 };
-SimScene MakeScene(const sim::Mesh& object, const SimRobot& robot);
+// `obstacles`: boxes besides the object (a pole, a wall), part of the scene the sensor sees and the
+// paths are checked against.
+SimScene MakeScene(const sim::Mesh& object, const SimRobot& robot,
+                   const std::vector<Box>& obstacles = {});
+
+// A YAML file of obstacles: `obstacles:` a list of {centre: [x, y, z], size: [sx, sy, sz]} boxes
+// in the world (the object's frame, z up); errors name the file and the entry.
+StatusOr<std::vector<Box>> LoadObstacles(const std::string& path);
 
 // The session's robot in the world, beside an object with these bounds standing on table_top.
 // The free flyer's is `flyer` as it is.

@@ -27,18 +27,21 @@ StatusOr<ReconstructionResult> Reconstructor::Run(const View& initial_view,
   ReconstructionResult result;
   View view = initial_view;
   double expected_score = 0;
-  std::optional<Path> path;              // the way to `view`, when the plan gave one
+  // The way to `view`, when the plan gave one (a plain Path and a flag: GCC 12 warns, wrongly, of
+  // an uninitialised std::optional<Path> moved into).
+  Path path;
+  bool has_path = false;
   double travelled = 0;                  // the way to `view`
   std::deque<ScoredView> planned_views;  // views of the last plan still to take
   for (std::uint32_t iteration = 0;; ++iteration) {
     VANTAGE_RETURN_IF_ERROR(PollStop(stop));
-    VANTAGE_RETURN_IF_ERROR(position_(view, path ? &*path : nullptr));
+    VANTAGE_RETURN_IF_ERROR(position_(view, has_path ? &path : nullptr));
     ReconstructionStep step;
     step.iteration = iteration;
     step.view = view;
     step.expected_score = expected_score;
     step.travelled_m = travelled;
-    step.flew_path = path.has_value();
+    step.flew_path = has_path;
     Clock::time_point phase = Clock::now();
     StatusOr<Scan> scan = sense_(view);
     if (!scan.ok()) return scan.status();
@@ -114,9 +117,9 @@ StatusOr<ReconstructionResult> Reconstructor::Run(const View& initial_view,
     const bool first_of_plan = planned.has_value();
     view = planned_views.front().view;
     expected_score = planned_views.front().score;
-    path.reset();
-    if (first_of_plan) path = std::move(planned_views.front().path);
-    travelled = path ? path->length : (view.sensor_pose.translation() - from).norm();
+    has_path = first_of_plan && planned_views.front().path.has_value();
+    if (has_path) path = std::move(*planned_views.front().path);
+    travelled = has_path ? path.length : (view.sensor_pose.translation() - from).norm();
     planned_views.pop_front();
   }
 }

@@ -86,6 +86,29 @@ TEST(RobotsSim, TheFreeFlyerAndADroneFlyPathsThatMissTheTrueScene) {
   }
 }
 
+TEST(RobotsSim, PathsGoRoundAPoleAndAWallBesideTheObject) {
+  SimConfig config = BoxOnATable(RobotKind::kFreeFlyer);
+  config.synthesis = "view_sphere";
+  config.fly_paths = true;
+  config.body_radius = 0.15;
+  config.max_views = 6;
+  config.obstacles =
+      LoadObstacles(std::string(VANTAGE_SOURCE_DIR) + "/client/sim/scenes/pole.yaml").value();
+  ASSERT_EQ(config.obstacles.size(), 2u);
+  const sim::Mesh mesh = Box(config);
+  std::unique_ptr<Backend> backend = MakeInProcessBackend(2);
+  const SimResult result = RunReconstruction(config, mesh, *backend).value();
+  // The paths are replayed against the object, the pole and the wall.
+  EXPECT_EQ(result.flight.collisions, 0);
+  EXPECT_GE(result.flight.least_clearance, config.body_radius);
+  EXPECT_EQ(result.flight.straight_moves, 0);
+  // A bad file names the entry.
+  const std::string bad = ::testing::TempDir() + "/bad_obstacles.yaml";
+  std::ofstream(bad) << "obstacles:\n  - centre: [0, 0]\n    size: [1, 1, 1]\n";
+  EXPECT_THAT(LoadObstacles(bad).status().message(),
+              HasSubstr("obstacles[0].centre must be a list of 3 numbers"));
+}
+
 TEST(RobotsSim, AnArmStaysAboveTheTableAndAgreesOverGrpc) {
   SimConfig config = BoxOnATable(RobotKind::kArm);
   config.robot = LoadSimRobot("arm", kRobots + "/ur5_on_table.yaml").value();
@@ -150,7 +173,8 @@ TEST(RobotsSim, RobotFilesAreCheckedKeyByKey) {
   EXPECT_TRUE(LoadSimRobot("turntable", kRobots + "/turntable.yaml").ok());
   EXPECT_TRUE(LoadSimRobot("turntable", "").ok());  // the defaults
   EXPECT_THAT(message(LoadSimRobot("arm", "")), HasSubstr("--robot arm needs --robot-config"));
-  EXPECT_THAT(message(LoadSimRobot("submarine", "")), HasSubstr("free_flyer, drone, arm or turntable"));
+  EXPECT_THAT(message(LoadSimRobot("submarine", "")),
+              HasSubstr("free_flyer, drone, arm or turntable"));
   EXPECT_THAT(message(LoadSimRobot("free_flyer", "x.yaml")), HasSubstr("--robot-config is for"));
   EXPECT_THAT(message(LoadSimRobot("arm", dir + "/missing.yaml")), HasSubstr("cannot be read"));
   EXPECT_THAT(message(LoadSimRobot("arm", write("a.yaml", "urdf: [1"))), HasSubstr("not YAML"));

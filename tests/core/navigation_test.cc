@@ -120,7 +120,9 @@ TEST(Paths, AWallBetweenStartAndGoalIsGoneRoundAtAComputableLength) {
     options.time_limit_s = 5;  // RRTConnect solves this in milliseconds; the limit is a safety net
     const StatusOr<Path> path = PlanPath(grid, start, goal, options);
     ASSERT_TRUE(path.ok()) << path.status().message();
-    if (planner == PathPlanner::kGrid) EXPECT_EQ(path->planner, "grid");
+    if (planner == PathPlanner::kGrid) {
+      EXPECT_EQ(path->planner, "grid");
+    }
     EXPECT_GE(path->length, shortest);
     EXPECT_LE(path->length, 1.1 * detour);
     EXPECT_GE(path->min_clearance, kBody);

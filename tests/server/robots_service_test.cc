@@ -252,8 +252,8 @@ TEST_F(RobotsServiceTest, ListMethodsListsTheRobotKinds) {
     EXPECT_FALSE(kind.description().empty());
     EXPECT_FALSE(kind.state().empty());
   }
-  EXPECT_THAT(names,
-              ::testing::ElementsAre("free_flyer", "arm", "turntable", "mobile_base", "composed"));
+  EXPECT_THAT(names, ::testing::ElementsAre("free_flyer", "arm", "turntable", "mobile_base",
+                                            "composed", "drone"));
 }
 
 }  // namespace
