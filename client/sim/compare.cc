@@ -78,6 +78,17 @@ std::string MarkdownTable(const std::vector<MethodSummary>& rows, int max_views)
           << views(row.views_to_95, row.reached_95, row.runs) << " | " << Fixed(row.auc, 3) << " | "
           << Fixed(row.ms_per_plan, 0) << " |\n";
   }
+  if (rows.empty() || !rows.front().flown) return table.str();
+  // The flights: what the paths came to against straight lines between the same views.
+  table << "\n| object | synthesis | metric | flown (m) | straight lines (m) | flown to 95 % (m) | "
+           "path collisions | straight lines nearer than the body | moves without a path |\n"
+        << "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  for (const MethodSummary& row : rows) {
+    table << "| " << row.object << " | " << row.synthesis << " | " << row.metric << " | "
+          << Fixed(row.travelled_m, 2) << " | " << Fixed(row.straight_m, 2) << " | "
+          << views(row.travelled_to_95_m, row.reached_95_flown, row.runs) << " | " << row.collisions
+          << " | " << row.straight_collisions << " | " << row.moves_without_path << " |\n";
+  }
   return table.str();
 }
 
@@ -129,6 +140,16 @@ StatusOr<std::vector<MethodSummary>> RunComparison(const CompareConfig& config, 
         row.auc += auc / double(config.seeds.size());
         if (to90 > 0) row.views_to_90 += to90, ++row.reached_90;
         if (to95 > 0) row.views_to_95 += to95, ++row.reached_95;
+        if (run.fly_paths) {
+          const FlightFigures& flight = result->flight;
+          row.flown = true;
+          row.travelled_m += flight.travelled_m / double(config.seeds.size());
+          row.straight_m += flight.straight_m / double(config.seeds.size());
+          if (flight.to_95_m >= 0) row.travelled_to_95_m += flight.to_95_m, ++row.reached_95_flown;
+          row.collisions += flight.collisions;
+          row.straight_collisions += flight.straight_collisions;
+          row.moves_without_path += flight.straight_moves;
+        }
         csv << object << "," << synthesis << "," << metric << "," << seed << "," << curve.back()
             << "," << to90 << "," << to95 << "," << auc << "," << (plans ? plan_ms / plans : 0.0)
             << "," << result->steps.size() << "\n";
@@ -139,6 +160,7 @@ StatusOr<std::vector<MethodSummary>> RunComparison(const CompareConfig& config, 
       }
       if (row.reached_90) row.views_to_90 /= row.reached_90;
       if (row.reached_95) row.views_to_95 /= row.reached_95;
+      if (row.reached_95_flown) row.travelled_to_95_m /= row.reached_95_flown;
       row.ms_per_plan = plans ? plan_ms / plans : 0.0;
       rows.push_back(row);
       plot.emplace_back(metric, mean_curve);

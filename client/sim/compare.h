@@ -32,6 +32,13 @@ struct MethodSummary {
   int reached_90 = 0, reached_95 = 0, runs = 0;
   double auc = 0;  // mean coverage over views 1..max_views (a run that stopped keeps its last)
   double ms_per_plan = 0;
+  // With base.fly_paths: the way flown and what straight lines between the same views would have
+  // been (means over seeds), the way to 95 % (over the seeds that got there), and counts summed
+  // over seeds: paths nearer the true surface than the body, straight lines that would have
+  // been, moves without a path.
+  bool flown = false;
+  double travelled_m = 0, straight_m = 0, travelled_to_95_m = 0;
+  int reached_95_flown = 0, collisions = 0, straight_collisions = 0, moves_without_path = 0;
 };
 
 // Runs every combination, writes DIR/comparison.md, .csv and comparison_<object>.svg, and

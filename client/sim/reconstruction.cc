@@ -65,6 +65,9 @@ PlanRequest MakeRequest(const SimConfig& config, int view) {
     query.synthesis_params = {
         {"count", "1"}, {"min_radius", radius}, {"max_radius", radius}, {"seed", seed}};
     query.metric = "fig";
+    // The one view drawn may be out of the robot's reach: taken all the same, without a path.
+    query.include_unreachable = config.fly_paths;
+    query.paths = config.fly_paths ? 1 : 0;
     return query;
   }
   query.synthesis = config.synthesis;

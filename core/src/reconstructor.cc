@@ -110,6 +110,14 @@ StatusOr<ReconstructionResult> Reconstructor::Run(const View& initial_view,
       return result;
     }
     if (planned_views.empty()) {
+      const std::size_t unreachable = planned ? planned->plan.unreachable.size() : 0;
+      if (unreachable > 0) {
+        // Not a broken invariant: the robot cannot get to any candidate from where it is.
+        return Status::FailedPrecondition(
+            "every candidate of the plan is unreachable (" + std::to_string(unreachable) +
+            ", the first " + ReachabilityName(planned->plan.unreachable.front().reachability) +
+            "): more candidates, a larger navigation.clearing_radius or the optimistic policy");
+      }
       return Status::Internal("a plan that does not suggest stopping returned no view");
     }
     const Vec3 from = view.sensor_pose.translation();
