@@ -35,33 +35,32 @@ StatusOr<state::SessionRecord> ReadSessionRecord(const fs::path& dir) {
   return record;
 }
 
-// The record's snapshot, checked against the size and checksum it names; empty at generation 0.
-StatusOr<std::string> ReadSnapshot(const std::string& dir, const state::SessionRecord& record) {
-  if (record.generation() == 0) return std::string();
-  const std::string name = SnapshotName(record.generation());
+// A snapshot file, checked against the size and checksum session.pb names for it.
+StatusOr<std::string> ReadCheckedFile(const std::string& dir, const std::string& what,
+                                      const std::string& name, std::uint64_t bytes,
+                                      std::uint32_t crc) {
   StatusOr<std::string> snapshot = ReadFile(dir + "/" + name);
   if (!snapshot.ok()) return snapshot.status();
-  if (snapshot->size() != record.snapshot_bytes() ||
-      Crc32(snapshot->data(), snapshot->size()) != record.snapshot_crc32()) {
-    return Status::Internal("the snapshot " + name +
+  if (snapshot->size() != bytes || Crc32(snapshot->data(), snapshot->size()) != crc) {
+    return Status::Internal("the " + what + " " + name +
                             " is damaged (its size or checksum differs from session.pb's)");
   }
   return snapshot;
 }
 
-// The navigation map's snapshot, when the record names one; checked the same way.
+// The record's snapshot; empty at generation 0.
+StatusOr<std::string> ReadSnapshot(const std::string& dir, const state::SessionRecord& record) {
+  if (record.generation() == 0) return std::string();
+  return ReadCheckedFile(dir, "snapshot", SnapshotName(record.generation()),
+                         record.snapshot_bytes(), record.snapshot_crc32());
+}
+
+// The navigation map's snapshot, when the record names one.
 StatusOr<std::string> ReadNavigationSnapshot(const std::string& dir,
                                              const state::SessionRecord& record) {
   if (record.generation() == 0 || record.navigation_bytes() == 0) return std::string();
-  const std::string name = NavigationSnapshotName(record.generation());
-  StatusOr<std::string> snapshot = ReadFile(dir + "/" + name);
-  if (!snapshot.ok()) return snapshot.status();
-  if (snapshot->size() != record.navigation_bytes() ||
-      Crc32(snapshot->data(), snapshot->size()) != record.navigation_crc32()) {
-    return Status::Internal("the navigation snapshot " + name +
-                            " is damaged (its size or checksum differs from session.pb's)");
-  }
-  return snapshot;
+  return ReadCheckedFile(dir, "navigation snapshot", NavigationSnapshotName(record.generation()),
+                         record.navigation_bytes(), record.navigation_crc32());
 }
 
 // The journal's good records. A torn last record was never acknowledged: it is dropped, and cut
