@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "service_helpers.h"
 
@@ -277,6 +278,32 @@ TEST(PathsService, TheNavigationMapComesBackAfterARestart) {
   EXPECT_EQ(after.path().map_revision(), 3u);
   EXPECT_EQ(after.path().waypoints_size(), before.path().waypoints_size());
   EXPECT_DOUBLE_EQ(after.path().length(), before.path().length());
+  fs::remove_all(dir);
+}
+
+TEST(PathsService, ADamagedNavigationSnapshotPutsTheSessionAside) {
+  const std::string dir =
+      ::testing::TempDir() + "/vantage_paths_damaged_" + std::to_string(getpid());
+  fs::remove_all(dir);
+  std::string id;
+  {
+    PathsService service(dir);
+    ASSERT_TRUE(service.Create(NavigationConfig(), &id).ok());
+    service.Scan(id);
+  }
+  const std::string file = dir + "/sessions/" + id + "/navigation-1.ot";
+  ASSERT_TRUE(fs::exists(file));
+  {
+    std::fstream bytes(file, std::ios::in | std::ios::out | std::ios::binary);
+    bytes.seekp(100);
+    bytes.put('\x5a');
+  }
+  PathsService service(dir);
+  v1::PlanPathResponse response;
+  EXPECT_EQ(service.Path(PathRequest(id, Vec3(-0.6, 0, 0)), &response).error_code(),
+            grpc::StatusCode::NOT_FOUND);
+  EXPECT_FALSE(fs::exists(dir + "/sessions/" + id));
+  EXPECT_TRUE(fs::exists(dir + "/quarantine"));
   fs::remove_all(dir);
 }
 
