@@ -102,10 +102,8 @@ int RunPaths(bool quick) {
       runs);
 
   // 2. Paths from the first view to free positions drawn in the navigation box.
-  NavigationQuery query;
-  query.body_radius = session.config().navigation.body_radius;
-  query.clearing_centre = start.translation();
-  query.clearing_radius = session.config().navigation.clearing_radius;
+  const NavigationQuery query =
+      MakeNavigationQuery(session.config().navigation, std::nullopt, start.translation());
   const Clock::time_point snapshot = Clock::now();
   const NavigationGrid grid(*session.navigation_map(), query);
   std::printf("  navigation snapshot %.1f ms\n", MillisecondsSince(snapshot));

@@ -33,24 +33,23 @@ StatusOr<std::optional<PlanNavigation>> PrepareNavigation(const Robot& robot,
         bytes, "the plan's navigation snapshot (" + std::to_string(bytes >> 20) + " MiB)"));
   }
   PlanNavigation navigation;
-  NavigationQuery query;
-  query.body_radius = request.navigation.body_radius;
-  query.unknown = request.unknown_space.value_or(request.navigation.unknown);
-  query.clearing_radius = request.navigation.clearing_radius;
+  std::optional<Vec3> clearing_centre;
   if (request.current_state) {
     navigation.start = robot.FlyingBodyPose(*request.current_state);
     if (!navigation.start) {
       return Status::InvalidArgument(robot.name() +
                                      " does not fly: a navigation map is for robots "
-                                     "that do (free_flyer)");
+                                     "that do (free_flyer, drone)");
     }
-    query.clearing_centre = navigation.start->translation();
+    clearing_centre = navigation.start->translation();
   }
-  navigation.grid = std::make_unique<NavigationGrid>(map, query);
+  navigation.grid = std::make_unique<NavigationGrid>(
+      map, MakeNavigationQuery(request.navigation, request.unknown_space, clearing_centre));
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
   if (navigation.start && !navigation.grid->IsFree(navigation.start->translation())) {
-    StatusOr<Path> refused = PlanPath(*navigation.grid, *navigation.start, *navigation.start);
-    return Status::FailedPrecondition("current_robot_pose: " + refused.status().message());
+    const Status refused =
+        NotFreeStatus(*navigation.grid, "the start", navigation.start->translation());
+    return Status::FailedPrecondition("current_robot_pose: " + refused.message());
   }
   return std::optional<PlanNavigation>(std::move(navigation));
 }
@@ -68,10 +67,11 @@ Status CostByPaths(PlanNavigation& navigation, const Robot& robot, const PlanReq
                    const StopCheck& stop, std::vector<ScoredView>* views,
                    std::vector<ScoredView>* unreachable) {
   const NavigationGrid& grid = *navigation.grid;
-  std::vector<Vec3> goals;
+  std::vector<Vec3> positions, goals;
   for (ScoredView& view : *views) {
-    view.reachability = grid.Classify(BodyPosition(robot, view));
-    if (view.reachability == Reachability::kReachable) goals.push_back(BodyPosition(robot, view));
+    positions.push_back(BodyPosition(robot, view));
+    view.reachability = grid.Classify(positions.back());
+    if (view.reachability == Reachability::kReachable) goals.push_back(positions.back());
   }
   if (navigation.start) {
     StatusOr<std::optional<DistanceField>> field =
@@ -79,8 +79,9 @@ Status CostByPaths(PlanNavigation& navigation, const Robot& robot, const PlanReq
     if (!field.ok()) return field.status();
     navigation.field = std::move(**field);
     const RobotState& from = *request.current_state;
-    for (ScoredView& view : *views) {
-      const Vec3 goal = BodyPosition(robot, view);
+    for (std::size_t i = 0; i < views->size(); ++i) {
+      ScoredView& view = (*views)[i];
+      const Vec3& goal = positions[i];
       const double straight = robot.MotionCost(from, view.view.state);
       view.motion_cost = straight;
       if (view.reachability != Reachability::kReachable) continue;

@@ -164,12 +164,8 @@ StatusOr<Path> PlanningSession::PlanPath(const Pose& start_body, const Pose& goa
     VANTAGE_RETURN_IF_ERROR(memory->Reserve(
         bytes, "the path's navigation snapshot (" + std::to_string(bytes >> 20) + " MiB)"));
   }
-  NavigationQuery query;
-  query.body_radius = config_.navigation.body_radius;
-  query.unknown = unknown.value_or(config_.navigation.unknown);
-  query.clearing_centre = start_body.translation();
-  query.clearing_radius = config_.navigation.clearing_radius;
-  const NavigationGrid grid(*navigation_, query);
+  const NavigationGrid grid(
+      *navigation_, MakeNavigationQuery(config_.navigation, unknown, start_body.translation()));
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
   PathOptions options;
   options.time_limit_s = config_.navigation.path_time_limit_s;

@@ -354,11 +354,7 @@ void ToProto(const ScoredView& view, bool feasible, RobotKind robot, v1::ScoredV
   if (robot == RobotKind::kFreeFlyer && view.view.state.size() == 7) {
     ToProto(FreeFlyer::BodyPose(view.view.state), proto->mutable_robot_pose());
   } else if (robot == RobotKind::kDrone && view.view.state.size() == 5) {
-    // The level body: its position and yaw.
-    const RobotState& s = view.view.state;
-    ToProto(MakePose(Vec3(s[0], s[1], s[2]),
-                     Eigen::Quaterniond(Eigen::AngleAxisd(s[3], Vec3::UnitZ()))),
-            proto->mutable_robot_pose());
+    ToProto(DroneBodyPose(view.view.state), proto->mutable_robot_pose());
   }
   for (double value : view.view.state) proto->add_robot_state(value);
   proto->set_score(view.score);

@@ -80,6 +80,12 @@ struct NavigationQuery {
   double clearing_radius = 1.0;
 };
 
+// The query of a session's settings: its body and policy (`unknown` overrides it), the clearing
+// sphere about `clearing_centre` when there is one.
+NavigationQuery MakeNavigationQuery(const NavigationConfig& config,
+                                    std::optional<UnknownSpace> unknown,
+                                    std::optional<Vec3> clearing_centre);
+
 class DistanceField;
 
 class NavigationGrid {

@@ -14,11 +14,13 @@
 namespace vantage {
 
 struct Path {
-  std::vector<Pose> waypoints;       // body poses, start first and goal last
-  double length = 0;                 // metres along the waypoints
-  double min_clearance = 0;          // the smallest clearance along it (a lower bound, m)
-  std::uint64_t unknown_voxels = 0;  // unknown voxels it crosses (0 under the strict policy...)
-  std::uint64_t map_revision = 0;    // the navigation map's scans when it was planned
+  std::vector<Pose> waypoints;  // body poses, start first and goal last
+  double length = 0;            // metres along the waypoints
+  double min_clearance = 0;     // the smallest clearance along it (a lower bound, m)
+  // Unknown voxels it crosses: the optimistic policy's, and under the strict one only those
+  // inside the clearing sphere.
+  std::uint64_t unknown_voxels = 0;
+  std::uint64_t map_revision = 0;  // the navigation map's scans when it was planned
   double planning_ms = 0;
   std::string planner;  // "straight", "rrt_connect" or "grid"
 };
@@ -36,6 +38,10 @@ struct PathOptions {
   double time_limit_s = 0.5;
   PathPlanner planner = PathPlanner::kRrtConnect;
 };
+
+// failed_precondition saying why the body may not be at `position` ("the goal (x, y, z) is inside
+// unknown space ..."), `what` naming the place; for a position grid.IsFree refuses.
+Status NotFreeStatus(const NavigationGrid& grid, const std::string& what, const Vec3& position);
 
 // A path from `start` to `goal` (body poses; orientations interpolated along the way by length).
 // failed_precondition when the start or the goal is not free for the body (the message says which

@@ -109,6 +109,9 @@ struct DroneConfig {
   double pitch_weight = 0.05;
 };
 
+// The drone's level body at state x y z yaw pitch: its position, turned by yaw.
+Pose DroneBodyPose(const RobotState& state);
+
 // ---- A session's robot ----------------------------------------------------------------------
 
 enum class RobotKind { kFreeFlyer, kArm, kTurntable, kMobileBase, kComposed, kDrone };

@@ -101,6 +101,17 @@ Status ValidateNavigationConfig(const NavigationConfig& config, double model_res
   return Status::Ok();
 }
 
+NavigationQuery MakeNavigationQuery(const NavigationConfig& config,
+                                    std::optional<UnknownSpace> unknown,
+                                    std::optional<Vec3> clearing_centre) {
+  NavigationQuery query;
+  query.body_radius = config.body_radius;
+  query.unknown = unknown.value_or(config.unknown);
+  query.clearing_centre = clearing_centre;
+  query.clearing_radius = config.clearing_radius;
+  return query;
+}
+
 PartialModelConfig NavigationModelConfig(const NavigationConfig& config,
                                          const PartialModelConfig& model,
                                          const Box& position_limits) {

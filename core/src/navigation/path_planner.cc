@@ -30,19 +30,6 @@ std::string Position(const Vec3& p) {
   return text.str();
 }
 
-Status NotFreeStatus(const NavigationGrid& grid, const std::string& what, const Vec3& position) {
-  const Reachability why = grid.Classify(position);
-  std::ostringstream text;
-  text.precision(3);
-  text << what << " " << Position(position) << " is " << ReachabilityName(why);
-  if (why == Reachability::kTooClose) {
-    text << " (clearance " << grid.Clearance(position) << " m, body radius "
-         << grid.query().body_radius << " m)";
-  }
-  if (why == Reachability::kUnknown) text << " (the strict policy: unknown space is an obstacle)";
-  return Status::FailedPrecondition(text.str());
-}
-
 bool AllSegmentsFree(const NavigationGrid& grid, const std::vector<Vec3>& points) {
   for (std::size_t i = 1; i < points.size(); ++i) {
     if (!grid.SegmentIsFree(points[i - 1], points[i])) return false;
@@ -156,6 +143,19 @@ Path MakePath(const NavigationGrid& grid, const std::vector<Vec3>& points, const
 }
 
 }  // namespace
+
+Status NotFreeStatus(const NavigationGrid& grid, const std::string& what, const Vec3& position) {
+  const Reachability why = grid.Classify(position);
+  std::ostringstream text;
+  text.precision(3);
+  text << what << " " << Position(position) << " is " << ReachabilityName(why);
+  if (why == Reachability::kTooClose) {
+    text << " (clearance " << grid.Clearance(position) << " m, body radius "
+         << grid.query().body_radius << " m)";
+  }
+  if (why == Reachability::kUnknown) text << " (the strict policy: unknown space is an obstacle)";
+  return Status::FailedPrecondition(text.str());
+}
 
 const char* PathPlannerName(PathPlanner planner) {
   return planner == PathPlanner::kGrid ? "grid" : "rrt_connect";

@@ -81,8 +81,7 @@ class Drone final : public Robot {
   }
   // The body is level: its yaw only.
   std::optional<Pose> FlyingBodyPose(const RobotState& state) const override {
-    return MakePose(Vec3(state[0], state[1], state[2]),
-                    Eigen::Quaterniond(Eigen::AngleAxisd(state[3], Vec3::UnitZ())));
+    return DroneBodyPose(state);
   }
 
  private:
@@ -91,6 +90,11 @@ class Drone final : public Robot {
 };
 
 }  // namespace
+
+Pose DroneBodyPose(const RobotState& state) {
+  return MakePose(Vec3(state[0], state[1], state[2]),
+                  Eigen::Quaterniond(Eigen::AngleAxisd(state[3], Vec3::UnitZ())));
+}
 
 Box FlyingLimits(const RobotConfig& config) {
   Box limits = config.position_limits;
