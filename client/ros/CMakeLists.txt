@@ -2,7 +2,7 @@
 # pkg-config, no catkin workspace). The ROS-facing files are C++17, since Debian's ROS headers do
 # not compile as C++20; what they call of Vantage sits behind C++17 headers in C++20 libraries.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(ROS IMPORTED_TARGET
+pkg_check_modules(ROS IMPORTED_TARGET GLOBAL
   roscpp tf2_ros tf2_msgs sensor_msgs geometry_msgs visualization_msgs std_srvs std_msgs)
 find_program(ROS_PYTHON /usr/bin/python3)
 set(gencpp /usr/lib/gencpp/gen_cpp.py)
@@ -77,10 +77,26 @@ target_include_directories(vantage_ros_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(vantage_ros_camera PUBLIC Eigen3::Eigen PRIVATE vantage_sim_client vantage::sim)
 vantage_target_options(vantage_ros_camera)
 
+# A cloud's bytes into a scan request (the core's sensor rays, the wire library's floats).
+add_library(vantage_ros_cloud src/cloud_conversion.cc)
+target_include_directories(vantage_ros_cloud PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(vantage_ros_cloud PUBLIC vantage::proto PRIVATE vantage::wire vantage::core)
+vantage_target_options(vantage_ros_cloud)
+
+# C++17 from here on. The bridge's parts besides the node: its parameters and its markers
+# (ros_conversions.h is header-only); tests/ros links them too.
+add_library(vantage_ros_bridge_parts src/ros_params.cc src/markers.cc)
+add_dependencies(vantage_ros_bridge_parts vantage_msgs)
+target_include_directories(vantage_ros_bridge_parts SYSTEM PUBLIC ${cpp_out})
+target_link_libraries(vantage_ros_bridge_parts PUBLIC PkgConfig::ROS vantage_ros_client
+                                                      vantage_ros_cloud)
+set_target_properties(vantage_ros_bridge_parts PROPERTIES CXX_STANDARD 17)
+vantage_target_options(vantage_ros_bridge_parts)
+
 foreach(node IN ITEMS vantage_ros_bridge vantage_sim_robot)
   if(node STREQUAL vantage_ros_bridge)
     add_executable(${node} src/bridge_node.cc)
-    target_link_libraries(${node} PRIVATE vantage_ros_client)
+    target_link_libraries(${node} PRIVATE vantage_ros_bridge_parts)
   else()
     add_executable(${node} src/sim_robot_node.cc)
     target_link_libraries(${node} PRIVATE vantage_ros_camera)

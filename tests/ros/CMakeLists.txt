@@ -18,3 +18,11 @@ if(VANTAGE_XVFB_RUN AND VANTAGE_RVIZ)
             ${CMAKE_BINARY_DIR}/ros/rviz.png)
   set_tests_properties(ros_rviz_screenshot PROPERTIES TIMEOUT 400)
 endif()
+
+# The bridge's conversions and markers without a ROS master (C++17, like the bridge).
+add_executable(vantage_ros_unit_tests cloud_conversion_test.cc)
+target_link_libraries(vantage_ros_unit_tests PRIVATE vantage_ros_bridge_parts GTest::gtest
+                                                     GTest::gtest_main)
+set_target_properties(vantage_ros_unit_tests PROPERTIES CXX_STANDARD 17)
+vantage_target_options(vantage_ros_unit_tests)
+gtest_discover_tests(vantage_ros_unit_tests TEST_PREFIX ros_ DISCOVERY_TIMEOUT 60)
