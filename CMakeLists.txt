@@ -39,6 +39,10 @@ find_library(KDL_LIBRARY orocos-kdl REQUIRED)
 find_library(KDL_PARSER_LIBRARY kdl_parser REQUIRED)
 find_library(URDFDOM_MODEL_LIBRARY urdfdom_model REQUIRED)
 find_library(CONSOLE_BRIDGE_LIBRARY console_bridge REQUIRED)
+# An arm's links against the maps: FCL (with its OctoMap type), the URDF's meshes read with Assimp;
+# linked by path, as KDL is, so that the installed static library needs no CMake packages of them.
+find_library(FCL_LIBRARY fcl REQUIRED)
+find_library(ASSIMP_LIBRARY assimp REQUIRED)
 
 add_subdirectory(core)
 

@@ -9,6 +9,9 @@ add_library(vantage_core
   src/model_config.cc
   src/model_io.cc
   src/navigation/distance_field.cc
+  src/navigation/joint_path.cc
+  src/navigation/link_body.cc
+  src/navigation/link_collision.cc
   src/navigation/navigation_config.cc
   src/navigation/navigation_grid.cc
   src/navigation/path_planner.cc
@@ -24,6 +27,7 @@ add_library(vantage_core
   src/robots/chain.cc
   src/robots/composed.cc
   src/robots/drone.cc
+  src/robots/link_shapes.cc
   src/robots/mobile_base.cc
   src/robots/robot_kinds.cc
   src/robots/turntable.cc
@@ -52,7 +56,8 @@ target_include_directories(vantage_core SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(vantage_core
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE octomap octomath dynamicedt3d ${KDL_PARSER_LIBRARY} ${URDFDOM_MODEL_LIBRARY}
-          ${KDL_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY} ${OMPL_LIBRARIES})
+          ${KDL_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY} ${OMPL_LIBRARIES} ${FCL_LIBRARY}
+          ${ASSIMP_LIBRARY})
 set_target_properties(vantage_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 # The AVX-512 walk exists for x86-64 only; robot computers are often ARM boards, where the scalar
 # walk runs alone. VANTAGE_AVX512_WALK=OFF leaves it out on x86-64 too (the portable build's test).

@@ -322,7 +322,7 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   result.timings.evaluation_ms = MillisecondsSince(phase);
   if (*navigation) {
     phase = Clock::now();
-    VANTAGE_RETURN_IF_ERROR(internal::AddPaths(**navigation, robot, request, stop, &result.views));
+    VANTAGE_RETURN_IF_ERROR(internal::AddPaths(**navigation, robot, request, stop, &result));
     result.timings.paths_ms = MillisecondsSince(phase);
   }
   result.timings.total_ms = MillisecondsSince(start);

@@ -13,15 +13,25 @@ Status ValidateNavigation(const SessionConfig& config) {
     }
     return Status::Ok();
   }
-  if (config.robot.kind != RobotKind::kFreeFlyer && config.robot.kind != RobotKind::kDrone) {
+  if (config.robot.kind != RobotKind::kFreeFlyer && config.robot.kind != RobotKind::kDrone &&
+      config.robot.kind != RobotKind::kArm) {
     return Status::InvalidArgument(
-        std::string("navigation is for robots that fly (free_flyer, drone); "
+        std::string("navigation is for robots that fly (free_flyer, drone) and arms; "
                     "this session's robot is ") +
         RobotKindName(config.robot.kind));
   }
-  const Box limits = FlyingLimits(config.robot);
+  const Box limits = MovementLimits(config.robot);
   VANTAGE_RETURN_IF_ERROR(
       ValidateNavigationConfig(config.navigation, config.model.resolution, limits));
+  if (config.robot.kind == RobotKind::kArm) {
+    // Its meshes are read now, so that a session does not start with links it cannot check.
+    StatusOr<std::shared_ptr<const Robot>> robot = MakeRobot(config.robot);
+    if (!robot.ok()) return robot.status();
+    StatusOr<std::shared_ptr<const LinkBody>> body =
+        LinkBody::Make(*robot, config.navigation.link_radius);
+    if (!body.ok())
+      return Status(body.status().code(), "robot.arm.urdf: " + body.status().message());
+  }
   const Status map =
       ValidateModelConfig(NavigationModelConfig(config.navigation, config.model, limits));
   if (!map.ok()) return Status(map.code(), "navigation: " + map.message());
@@ -68,12 +78,20 @@ StatusOr<PlanningSession> PlanningSession::Restore(SessionConfig config, Partial
     navigation.reset();
   } else if (!navigation) {
     StatusOr<PartialModel> created = PartialModel::Create(
-        NavigationModelConfig(config.navigation, config.model, FlyingLimits(config.robot)));
+        NavigationModelConfig(config.navigation, config.model, MovementLimits(config.robot)));
     if (!created.ok()) return created.status();
     navigation = std::move(*created);
   }
+  std::shared_ptr<const LinkBody> link_body;
+  if (config.navigation.enabled && (*robot)->Links() != nullptr) {
+    StatusOr<std::shared_ptr<const LinkBody>> body =
+        LinkBody::Make(*robot, config.navigation.link_radius);
+    if (!body.ok()) return body.status();
+    link_body = std::move(*body);
+  }
   PlanningSession session(std::move(config), std::move(model), std::move(navigation),
                           std::move(*robot));
+  session.link_body_ = std::move(link_body);
   session.stop_tracker_ = StopTracker(std::move(first_best_scores));
   return session;
 }
@@ -143,6 +161,7 @@ StatusOr<PlannedViews> PlanningSession::Plan(const Planner& planner, const PlanR
   if (navigation_) {
     with_map.navigation_map = &*navigation_;
     with_map.navigation = config_.navigation;
+    with_map.link_body = link_body_;
   }
   StatusOr<PlanResult> plan = planner.Plan(model_, sensor_, *robot_, with_map, stop);
   if (!plan.ok()) return plan.status();
@@ -171,6 +190,46 @@ StatusOr<Path> PlanningSession::PlanPath(const Pose& start_body, const Pose& goa
   options.time_limit_s = config_.navigation.path_time_limit_s;
   options.planner = planner;
   return vantage::PlanPath(grid, start_body, goal_body, options, stop);
+}
+
+StatusOr<Path> PlanningSession::PlanArmPath(const RobotState& start,
+                                            const std::optional<RobotState>& goal_state,
+                                            const Pose& goal_sensor_pose,
+                                            std::optional<UnknownSpace> unknown, PlanMemory* memory,
+                                            const StopCheck& stop) const {
+  if (!navigation_ || !link_body_) {
+    return Status::FailedPrecondition(
+        "this session plans no arm paths: create it with an arm and navigation.enabled");
+  }
+  VANTAGE_RETURN_IF_ERROR(robot_->ValidateState(start, "start_robot_state"));
+  if (goal_state) VANTAGE_RETURN_IF_ERROR(robot_->ValidateState(*goal_state, "goal_robot_state"));
+  if (memory != nullptr) {
+    const std::uint64_t bytes = NavigationGrid::BytesFor(*navigation_);
+    VANTAGE_RETURN_IF_ERROR(memory->Reserve(
+        bytes, "the path's navigation snapshot (" + std::to_string(bytes >> 20) + " MiB)"));
+  }
+  const NavigationGrid grid(
+      *navigation_,
+      MakeNavigationQuery(config_.navigation, unknown, robot_->SensorPose(start).translation()));
+  VANTAGE_RETURN_IF_ERROR(PollStop(stop));
+  const LinkCollision links(grid, link_body_, start);
+  std::optional<RobotState> goal = goal_state;
+  if (!goal) {
+    if (!robot_->StateForSensorPose(goal_sensor_pose)) {
+      return Status::InvalidArgument("goal_sensor_pose: the robot cannot reach this view");
+    }
+    goal = robot_->StateForSensorPoseWhere(goal_sensor_pose, [&links](const RobotState& state) {
+      return !links.CollidingLink(state);
+    });
+    if (!goal) {
+      return Status::FailedPrecondition(
+          "goal_sensor_pose: every arm state for the view puts a link in an obstacle (occupied "
+          "space, or unknown space under the strict policy)");
+    }
+  }
+  PathOptions options;
+  options.time_limit_s = config_.navigation.path_time_limit_s;
+  return PlanJointPath(links, start, *goal, options, stop);
 }
 
 StatusOr<Pose> PlanningSession::BodyPoseForView(const Pose& sensor_pose,

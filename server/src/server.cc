@@ -136,7 +136,7 @@ Status VantageServer::RestoreSessions() {
     if (!found.navigation_snapshot.empty() && config.navigation.enabled) {
       StatusOr<PartialModel> map = PartialModel::Load(
           std::string_view(found.navigation_snapshot), ModelFormat::kFull,
-          NavigationModelConfig(config.navigation, config.model, FlyingLimits(config.robot)));
+          NavigationModelConfig(config.navigation, config.model, MovementLimits(config.robot)));
       if (!map.ok()) {
         fail("its navigation snapshot does not load: " + map.status().message());
         continue;

@@ -1,4 +1,5 @@
 add_executable(vantage_core_tests
+  arm_navigation_test.cc
   dda_test.cc
   engine_equivalence_test.cc
   greedy_set_test.cc

@@ -110,6 +110,38 @@ TEST_F(PlanPaths, UnreachableViewsAreReportedAndPathsAvoidTheSphere) {
   EXPECT_EQ(paths, 3);
 }
 
+TEST_F(PlanPaths, VisitingPathsLeadFromTheRobotThroughTheViewsInOrder) {
+  const PlanningSession session = ScannedSession();
+  PlanRequest request = Request(session);
+  request.paths = 0;
+  request.visiting_paths = true;
+  request.unknown_space = UnknownSpace::kFree;  // more of the sphere's views are reachable
+  const StatusOr<PlannedViews> planned = session.Plan(planner_, request, StopCriteria{});
+  ASSERT_TRUE(planned.ok()) << planned.status().message();
+  const PlanResult& plan = planned->plan;
+  ASSERT_EQ(plan.visiting_order.size(), plan.views.size());
+  ASSERT_EQ(plan.visiting_paths.size(), plan.visiting_order.size()) << plan.visiting_paths_error;
+  EXPECT_TRUE(plan.visiting_paths_error.empty());
+  Vec3 at = FreeFlyer::BodyPose(*request.current_state).translation();
+  for (std::size_t leg = 0; leg < plan.visiting_paths.size(); ++leg) {
+    const Path& path = plan.visiting_paths[leg];
+    const Pose goal = FreeFlyer::BodyPose(plan.views[plan.visiting_order[leg]].view.state);
+    EXPECT_TRUE(path.waypoints.front().translation().isApprox(at)) << "leg " << leg;
+    EXPECT_TRUE(path.waypoints.back().isApprox(goal)) << "leg " << leg;
+    for (std::size_t w = 1; w < path.waypoints.size(); ++w) {
+      const Vec3 a = path.waypoints[w - 1].translation(), b = path.waypoints[w].translation();
+      for (int s = 0; s <= 100; ++s) {
+        ASSERT_GE((a + (b - a) * (s / 100.0)).norm(), kSphere + kBody) << "leg " << leg;
+      }
+    }
+    at = goal.translation();
+  }
+  request.current_state.reset();
+  EXPECT_NE(
+      session.Plan(planner_, request, StopCriteria{}).status().message().find("visiting_paths"),
+      std::string::npos);
+}
+
 TEST_F(PlanPaths, TheOptimisticPolicyReachesMoreAndUnreachableViewsCanBeRanked) {
   const PlanningSession session = ScannedSession();
   PlanRequest request = Request(session);
@@ -158,12 +190,13 @@ TEST_F(PlanPaths, ARobotInCollisionAndBadRequestsAreRefused) {
             std::string::npos);
 }
 
-TEST_F(PlanPaths, NavigationIsForRobotsThatFly) {
+TEST_F(PlanPaths, NavigationIsForRobotsThatFlyAndArms) {
   SessionConfig config = config_;
   config.robot.kind = RobotKind::kTurntable;
   const Status status = ValidateSessionConfig(config);
   EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(status.message().find("navigation is for robots that fly"), std::string::npos);
+  EXPECT_NE(status.message().find("navigation is for robots that fly (free_flyer, drone) and arms"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -266,6 +266,7 @@ Status FromProto(const v1::PlanViewsRequest& proto, EngineKind default_engine, P
   if (!unknown.ok()) return unknown.status();
   request->unknown_space = *unknown;
   request->include_unreachable = proto.include_unreachable();
+  request->visiting_paths = proto.visiting_paths();
   StatusOr<PathPlanner> planner = FromProto(proto.path_planner(), "path_planner");
   if (!planner.ok()) return planner.status();
   request->path_planner = *planner;
@@ -293,6 +294,7 @@ void ToProto(const PlanRequest& request, const StopCriteria& criteria,
   proto->set_paths(request.paths);
   if (request.unknown_space) proto->set_unknown_space(ToProto(*request.unknown_space));
   proto->set_include_unreachable(request.include_unreachable);
+  proto->set_visiting_paths(request.visiting_paths);
   proto->set_path_planner(ToProto(request.path_planner));
   v1::StopCriteria* stop = proto->mutable_stop_criteria();
   stop->set_max_scans(std::uint32_t(criteria.max_scans));
@@ -312,6 +314,8 @@ void ToProto(const PlannedViews& planned, RobotKind robot, v1::PlanViewsResponse
     ToProto(view, true, robot, proto->add_unreachable());
   }
   proto->set_navigation_revision(plan.navigation_revision);
+  for (const Path& path : plan.visiting_paths) ToProto(path, proto->add_visiting_paths());
+  proto->set_visiting_paths_error(plan.visiting_paths_error);
   ToProto(plan.timings, proto->mutable_timings());
   v1::StopSuggestion* stop = proto->mutable_stop();
   stop->set_stop(planned.stop.stop());
@@ -343,6 +347,12 @@ Status FromProto(const v1::PlanViewsResponse& proto, PlannedViews* planned) {
                                       &plan.unreachable.emplace_back()));
   }
   plan.navigation_revision = proto.navigation_revision();
+  for (int i = 0; i < proto.visiting_paths_size(); ++i) {
+    VANTAGE_RETURN_IF_ERROR(FromProto(proto.visiting_paths(i),
+                                      "visiting_paths[" + std::to_string(i) + "]",
+                                      &plan.visiting_paths.emplace_back()));
+  }
+  plan.visiting_paths_error = proto.visiting_paths_error();
   FromProto(proto.timings(), &plan.timings);
   planned->stop.reason = FromProto(proto.stop().reason());
   planned->stop.detail = proto.stop().detail();

@@ -20,6 +20,7 @@ Status FromProto(const v1::NavigationConfig& proto, NavigationConfig* config) {
   if (*unknown) config->unknown = **unknown;
   if (proto.has_clearing_radius()) config->clearing_radius = proto.clearing_radius();
   if (proto.has_path_time_limit_s()) config->path_time_limit_s = proto.path_time_limit_s();
+  if (proto.has_link_radius()) config->link_radius = proto.link_radius();
   return Status::Ok();
 }
 
@@ -31,6 +32,7 @@ void ToProto(const NavigationConfig& config, v1::NavigationConfig* proto) {
   proto->set_unknown(ToProto(config.unknown));
   proto->set_clearing_radius(config.clearing_radius);
   proto->set_path_time_limit_s(config.path_time_limit_s);
+  proto->set_link_radius(config.link_radius);
 }
 
 StatusOr<std::optional<UnknownSpace>> FromProto(v1::UnknownSpace unknown,
@@ -83,6 +85,8 @@ v1::Reachability ToProto(Reachability reachability) {
       return v1::REACHABILITY_TOO_CLOSE;
     case Reachability::kNoPath:
       return v1::REACHABILITY_NO_PATH;
+    case Reachability::kInCollision:
+      return v1::REACHABILITY_IN_COLLISION;
   }
   return v1::REACHABILITY_UNSPECIFIED;
 }
@@ -99,6 +103,8 @@ Reachability FromProto(v1::Reachability reachability) {
       return Reachability::kTooClose;
     case v1::REACHABILITY_NO_PATH:
       return Reachability::kNoPath;
+    case v1::REACHABILITY_IN_COLLISION:
+      return Reachability::kInCollision;
     default:
       return Reachability::kReachable;
   }
@@ -112,6 +118,10 @@ void ToProto(const Path& path, v1::Path* proto) {
   proto->set_map_revision(path.map_revision);
   proto->set_planning_ms(path.planning_ms);
   proto->set_planner(path.planner);
+  for (const std::vector<double>& state : path.states) {
+    v1::RobotState* values = proto->add_states();
+    for (double value : state) values->add_values(value);
+  }
 }
 
 Status FromProto(const v1::Path& proto, const std::string& field, Path* path) {
@@ -127,15 +137,26 @@ Status FromProto(const v1::Path& proto, const std::string& field, Path* path) {
   path->map_revision = proto.map_revision();
   path->planning_ms = proto.planning_ms();
   path->planner = proto.planner();
+  for (const v1::RobotState& state : proto.states()) {
+    path->states.emplace_back(state.values().begin(), state.values().end());
+  }
   return Status::Ok();
 }
 
 Status FromProto(const v1::PlanPathRequest& proto, PathQuery* query) {
   *query = PathQuery{};
-  if (!proto.has_start_robot_pose()) {
-    return Status::InvalidArgument("start_robot_pose is required (the robot's body pose now)");
+  if (proto.has_start_robot_pose() == (proto.start_robot_state_size() > 0)) {
+    return Status::InvalidArgument(
+        "one of start_robot_pose (a flying robot's body pose now) and start_robot_state (the "
+        "robot's state now) is required");
   }
-  VANTAGE_RETURN_IF_ERROR(FromProto(proto.start_robot_pose(), "start_robot_pose", &query->start));
+  if (proto.has_start_robot_pose()) {
+    Pose start;
+    VANTAGE_RETURN_IF_ERROR(FromProto(proto.start_robot_pose(), "start_robot_pose", &start));
+    query->start = start;
+  } else {
+    query->start_state.emplace(proto.start_robot_state().begin(), proto.start_robot_state().end());
+  }
   Pose goal;
   switch (proto.goal_case()) {
     case v1::PlanPathRequest::kGoalRobotPose:
@@ -146,9 +167,14 @@ Status FromProto(const v1::PlanPathRequest& proto, PathQuery* query) {
       VANTAGE_RETURN_IF_ERROR(FromProto(proto.goal_sensor_pose(), "goal_sensor_pose", &goal));
       query->goal_sensor = goal;
       break;
+    case v1::PlanPathRequest::kGoalRobotState:
+      query->goal_state.emplace(proto.goal_robot_state().values().begin(),
+                                proto.goal_robot_state().values().end());
+      break;
     default:
       return Status::InvalidArgument(
-          "goal_robot_pose or goal_sensor_pose is required (where the path ends)");
+          "goal_robot_pose, goal_sensor_pose or goal_robot_state is required (where the path "
+          "ends)");
   }
   StatusOr<std::optional<UnknownSpace>> unknown = FromProto(proto.unknown_space(), "unknown_space");
   if (!unknown.ok()) return unknown.status();

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,6 +35,9 @@ struct NavigationConfig {
   std::optional<Box> box;
   // The robot's body: a sphere about the sensor's position (m).
   double body_radius = 0.25;
+  // An arm: the radius of the capsule from each link's frame to the next's that stands for a link
+  // without collision shapes (every link of a DH arm) (m).
+  double link_radius = 0.05;
   UnknownSpace unknown = UnknownSpace::kObstacle;
   // Unknown space within this distance of the robot's current position counts as free, so that a
   // robot whose surroundings nobody has scanned yet can leave (m). A camera's frustum is narrow
@@ -63,11 +67,12 @@ PartialModelConfig NavigationModelConfig(const NavigationConfig& config,
 // Why a position is not one the robot's body may take, or a view it cannot get to.
 enum class Reachability : std::uint8_t {
   kReachable = 0,
-  kOutsideMap,  // outside the navigation box
-  kOccupied,    // inside occupied space
-  kUnknown,     // inside unknown space (strict policy)
-  kTooClose,    // closer to an obstacle than the body allows
-  kNoPath,      // free, but no path through free space leads there
+  kOutsideMap,   // outside the navigation box
+  kOccupied,     // inside occupied space
+  kUnknown,      // inside unknown space (strict policy)
+  kTooClose,     // closer to an obstacle than the body allows
+  kNoPath,       // free, but no path through free space leads there
+  kInCollision,  // an arm: every state for the view puts a link in an obstacle
 };
 const char* ReachabilityName(Reachability reachability);
 
@@ -115,6 +120,20 @@ class NavigationGrid {
   // Unknown voxels of the map the segment passes (sampled so), the clearing sphere's included:
   // what a path flies through without anybody having seen it.
   std::uint64_t UnknownVoxelsAlong(const Vec3& from, const Vec3& to) const;
+
+  // Every cell that is an obstacle (occupied; unknown under the strict policy outside the clearing
+  // sphere; the ring of cells about the box), by its centre and class: an arm's collision world.
+  void ForEachObstacle(
+      const std::function<void(std::uint32_t index, const Vec3& centre, VoxelClass)>& fn) const;
+  // The cell holding `position`: its centre and class and whether it is an obstacle; empty
+  // outside the grid (the box and its ring).
+  struct CellInfo {
+    std::uint32_t index;  // the cell's own number in the grid
+    Vec3 centre;
+    VoxelClass voxel_class;
+    bool obstacle;
+  };
+  std::optional<CellInfo> CellAt(const Vec3& position) const;
 
   // The shortest paths from `start` over the cells a body may take (26 neighbours), until every
   // cell of `goals` is settled; empty if the start itself is not free. Cancelled or past its

@@ -14,8 +14,8 @@
 namespace vantage {
 
 struct Path {
-  std::vector<Pose> waypoints;  // body poses, start first and goal last
-  double length = 0;            // metres along the waypoints
+  std::vector<Pose> waypoints;  // body poses (an arm's: sensor poses), start first and goal last
+  double length = 0;            // metres along the waypoints (an arm's: its motion cost)
   double min_clearance = 0;     // the smallest clearance along it (a lower bound, m)
   // Unknown voxels it crosses: the optimistic policy's, and under the strict one only those
   // inside the clearing sphere.
@@ -23,6 +23,8 @@ struct Path {
   std::uint64_t map_revision = 0;  // the navigation map's scans when it was planned
   double planning_ms = 0;
   std::string planner;  // "straight", "rrt_connect" or "grid"
+  // An arm's joint states, one per waypoint.
+  std::vector<std::vector<double>> states;
 };
 
 enum class PathPlanner {

@@ -24,6 +24,8 @@
 
 namespace vantage {
 
+class LinkBody;
+
 namespace internal {
 struct PlanScratch;
 }
@@ -82,6 +84,11 @@ struct PlanRequest {
   std::uint32_t paths = 0;  // the best `paths` views get a path from current_state (<= top_k)
   bool include_unreachable = false;
   PathPlanner path_planner = PathPlanner::kRrtConnect;
+  // With current_state: paths along visiting_order (PlanResult::visiting_paths).
+  bool visiting_paths = false;
+  // An arm's links (set by the session with its navigation map): candidates are checked link by
+  // link, and paths are joint-space paths.
+  std::shared_ptr<const LinkBody> link_body;
 };
 
 struct ScoredView {
@@ -123,6 +130,11 @@ struct PlanResult {
   // Candidates the robot cannot get to (with their reasons), unless the request ranked them.
   std::vector<ScoredView> unreachable;
   std::uint64_t navigation_revision = 0;  // the navigation map's scans the plan saw
+  // With PlanRequest::visiting_paths: from the current state to visiting_order's first view, then
+  // from view to view; they stop at the first leg that could not be planned, and
+  // visiting_paths_error says why.
+  std::vector<Path> visiting_paths;
+  std::string visiting_paths_error;
 };
 
 class Planner {

@@ -2,6 +2,9 @@
 // motion cost between states.
 #pragma once
 
+#include <array>
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +16,27 @@ namespace vantage {
 
 // A robot configuration; its meaning belongs to the robot (a free flyer: x y z qw qx qy qz).
 using RobotState = std::vector<double>;
+
+// One collision shape of a robot's link (a URDF <collision> element), fixed in the link's frame.
+struct LinkShape {
+  enum class Type { kBox, kSphere, kCylinder, kMesh };
+  Type type = Type::kSphere;
+  std::size_t frame = 0;           // index into RobotLinks::frames and Robot::LinkFrames
+  Pose origin = Pose::Identity();  // in the link frame; a cylinder's axis is its z, centred
+  Vec3 size = Vec3::Zero();        // a box's edges; a mesh's scale
+  double radius = 0;               // a sphere's, a cylinder's
+  double length = 0;               // a cylinder's
+  std::string mesh;                // a mesh's file name, as the URDF gives it
+};
+
+// The links of a robot whose body is not one rigid shape (an arm), for collision checks: one
+// frame per link along the chain, base first, and the shapes the URDF gives them.
+struct RobotLinks {
+  std::vector<std::string> frames;  // link names; LinkFrames gives their poses
+  std::vector<LinkShape> shapes;
+  // The revolute joints' indices into the state (a turn of one sweeps its links round).
+  std::vector<bool> revolute;
+};
 
 // One variable of a robot's state, for sampling its state space.
 struct StateVariable {
@@ -51,6 +75,24 @@ class Robot {
   virtual std::optional<Pose> FlyingBodyPose(const RobotState& state) const {
     (void)state;
     return std::nullopt;
+  }
+  // A box every point of the robot's links stays in (an arm's reach about its base); empty for a
+  // robot without Links().
+  virtual std::optional<Box> ReachBox() const { return std::nullopt; }
+  // An arm's links; empty for a robot that is not checked link by link.
+  virtual const RobotLinks* Links() const { return nullptr; }
+  // The world poses of Links()->frames at `state` (well-formed).
+  virtual std::vector<Pose> LinkFrames(const RobotState& state) const {
+    (void)state;
+    return {};
+  }
+  // A state for the view at `sensor_pose` that `accept` takes, trying the robot's other
+  // solutions (an arm's other inverse kinematics seeds); empty when none is taken.
+  virtual std::optional<RobotState> StateForSensorPoseWhere(
+      const Pose& sensor_pose, const std::function<bool(const RobotState&)>& accept) const {
+    std::optional<RobotState> state = StateForSensorPose(sensor_pose);
+    if (state && !accept(*state)) state.reset();
+    return state;
   }
 };
 

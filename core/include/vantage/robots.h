@@ -135,6 +135,9 @@ struct RobotConfig : FreeFlyerConfig {
 StatusOr<std::shared_ptr<const Robot>> MakeRobot(const RobotConfig& config);
 // Where a robot that flies may be: the position limits, above a drone's floor.
 Box FlyingLimits(const RobotConfig& config);
+// The box a robot's body moves in, the navigation map's default box: an arm's reach about its
+// base, else FlyingLimits.
+Box MovementLimits(const RobotConfig& config);
 
 // What ListMethods says of each kind.
 struct RobotKindInfo {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/arm_navigation.h"
 #include "vantage/navigation.h"
 #include "vantage/partial_model.h"
 #include "vantage/planner.h"
@@ -108,6 +109,15 @@ class PlanningSession {
   StatusOr<Path> PlanPath(const Pose& start_body, const Pose& goal_body,
                           std::optional<UnknownSpace> unknown, PathPlanner planner,
                           PlanMemory* memory, const StopCheck& stop = {}) const;
+  // An arm's joint-space path through the navigation map from `start` to `goal_state`, or (without
+  // one) to a state for the view at `goal_sensor_pose` whose links are clear: failed_precondition
+  // when the session has no navigation map or its robot no links, or when no state for the view
+  // keeps the links clear; see vantage::PlanJointPath for the rest.
+  StatusOr<Path> PlanArmPath(const RobotState& start, const std::optional<RobotState>& goal_state,
+                             const Pose& goal_sensor_pose, std::optional<UnknownSpace> unknown,
+                             PlanMemory* memory, const StopCheck& stop = {}) const;
+  // Whether the session plans an arm's paths (navigation with a robot that has links).
+  bool plans_arm_paths() const { return link_body_ != nullptr; }
   // The body pose that puts the sensor at `sensor_pose` (invalid_argument naming `field` when the
   // robot cannot reach it).
   StatusOr<Pose> BodyPoseForView(const Pose& sensor_pose, const std::string& field) const;
@@ -125,7 +135,8 @@ class PlanningSession {
   PartialModel model_;
   std::optional<PartialModel> navigation_;
   Sensor sensor_;
-  std::shared_ptr<const Robot> robot_;  // shared by copies; robots are immutable
+  std::shared_ptr<const Robot> robot_;         // shared by copies; robots are immutable
+  std::shared_ptr<const LinkBody> link_body_;  // an arm's, with a navigation map
   mutable StopTracker stop_tracker_;
 };
 

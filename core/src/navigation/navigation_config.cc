@@ -41,6 +41,8 @@ const char* ReachabilityName(Reachability reachability) {
       return "closer to an obstacle than the body radius";
     case Reachability::kNoPath:
       return "no path through free space leads there";
+    case Reachability::kInCollision:
+      return "every arm state for it puts a link in occupied or unknown space";
   }
   return "unknown reason";
 }
@@ -85,6 +87,10 @@ Status ValidateNavigationConfig(const NavigationConfig& config, double model_res
                                    " m holds " + std::to_string(std::uint64_t(total)) +
                                    " cells, more than " + std::to_string(kMaxNavigationCells) +
                                    ": make the box smaller or the resolution coarser");
+  }
+  if (!(config.link_radius > 0) || config.link_radius > 1) {
+    return Status::InvalidArgument("navigation.link_radius must be in (0, 1] m, got " +
+                                   Number(config.link_radius));
   }
   if (!(config.body_radius >= 0) || config.body_radius > 10) {
     return Status::InvalidArgument("navigation.body_radius must be in [0, 10] m, got " +

@@ -163,6 +163,19 @@ double NavigationGrid::Clearance(const Vec3& position) const {
 
 bool NavigationGrid::CellIsFree(std::uint32_t cell) const { return free_[cell] != 0; }
 
+void NavigationGrid::ForEachObstacle(
+    const std::function<void(std::uint32_t index, const Vec3& centre, VoxelClass)>& fn) const {
+  for (std::uint32_t cell = 0; cell < class_.size(); ++cell) {
+    if (IsObstacle(cell)) fn(cell, CentreOf(cell), class_[cell]);
+  }
+}
+
+std::optional<NavigationGrid::CellInfo> NavigationGrid::CellAt(const Vec3& position) const {
+  const std::optional<std::uint32_t> cell = CellOf(position);
+  if (!cell) return std::nullopt;
+  return CellInfo{*cell, CentreOf(*cell), class_[*cell], IsObstacle(*cell)};
+}
+
 Reachability NavigationGrid::Classify(const Vec3& position) const {
   if (!box_.Contains(position)) return Reachability::kOutsideMap;
   const std::optional<std::uint32_t> cell = CellOf(position);

@@ -13,7 +13,8 @@ class Arm final : public Robot {
         base_pose_(config.base_pose),
         weights_(config.joint_weights),
         tolerance_(config.tolerance),
-        attempts_(config.ik_attempts) {}
+        attempts_(config.ik_attempts),
+        reach_(robots::ChainReach(chain_)) {}
 
   std::string name() const override { return "arm"; }
   std::vector<StateVariable> StateSpace() const override { return chain_.variables(); }
@@ -22,6 +23,21 @@ class Arm final : public Robot {
   }
   std::optional<RobotState> StateForSensorPose(const Pose& sensor_pose) const override {
     return chain_.Inverse(base_pose_.inverse() * sensor_pose, tolerance_, attempts_);
+  }
+  std::optional<RobotState> StateForSensorPoseWhere(
+      const Pose& sensor_pose,
+      const std::function<bool(const RobotState&)>& accept) const override {
+    return chain_.InverseWhere(base_pose_.inverse() * sensor_pose, tolerance_, attempts_, accept);
+  }
+  const RobotLinks* Links() const override { return &chain_.links(); }
+  std::optional<Box> ReachBox() const override {
+    const Vec3 base = base_pose_.translation();
+    return Box{base - Vec3::Constant(reach_), base + Vec3::Constant(reach_)};
+  }
+  std::vector<Pose> LinkFrames(const RobotState& state) const override {
+    std::vector<Pose> frames = chain_.Frames(state);
+    for (Pose& frame : frames) frame = base_pose_ * frame;
+    return frames;
   }
   Pose ReachedSensorPose(const RobotState& state, const Pose&) const override {
     return SensorPose(state);
@@ -47,6 +63,7 @@ class Arm final : public Robot {
   std::vector<double> weights_;
   ViewTolerance tolerance_;
   int attempts_;
+  double reach_;
 };
 
 }  // namespace

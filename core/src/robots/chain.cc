@@ -2,6 +2,7 @@
 
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cmath>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -10,6 +11,8 @@
 #include <kdl_parser/kdl_parser.hpp>
 #include <random>
 #include <stdexcept>
+
+#include "robots/link_shapes.h"
 
 namespace vantage::robots {
 namespace {
@@ -33,7 +36,8 @@ Pose FromKdl(const KDL::Frame& frame) {
 
 // The URDF's chain from base_link to tip_link, with each joint's limits.
 Status ChainFromUrdf(const ArmConfig& config, const std::string& field, KDL::Chain* chain,
-                     std::vector<StateVariable>* variables, std::vector<bool>* revolute) {
+                     std::vector<StateVariable>* variables, RobotLinks* links) {
+  std::vector<bool>* revolute = &links->revolute;
   if (config.urdf.empty()) return Status::InvalidArgument(field + ".urdf is empty");
   urdf::ModelInterfaceSharedPtr model;
   try {
@@ -80,11 +84,14 @@ Status ChainFromUrdf(const ArmConfig& config, const std::string& field, KDL::Cha
         joint.getType() != KDL::Joint::TransAxis && joint.getType() != KDL::Joint::TransX &&
         joint.getType() != KDL::Joint::TransY && joint.getType() != KDL::Joint::TransZ);
   }
-  return Status::Ok();
+  links->frames.push_back(config.base_link);
+  for (const KDL::Segment& segment : chain->segments) links->frames.push_back(segment.getName());
+  return AddUrdfShapes(*model, field, links);
 }
 
 Status ChainFromDh(const ArmConfig& config, const std::string& field, KDL::Chain* chain,
-                   std::vector<StateVariable>* variables, std::vector<bool>* revolute) {
+                   std::vector<StateVariable>* variables, RobotLinks* links) {
+  links->frames.push_back("base");
   for (std::size_t i = 0; i < config.dh.size(); ++i) {
     const DhJoint& row = config.dh[i];
     const std::string at = field + ".dh[" + std::to_string(i) + "]";
@@ -100,11 +107,13 @@ Status ChainFromDh(const ArmConfig& config, const std::string& field, KDL::Chain
                        KDL::Frame(KDL::Rotation::RotX(row.alpha), KDL::Vector(row.a, 0, 0))));
       chain->addSegment(KDL::Segment(
           joint, KDL::Frame(KDL::Rotation::RotZ(row.theta), KDL::Vector(0, 0, row.d))));
+      links->frames.push_back("link" + std::to_string(i + 1) + "_alpha");
     } else {
       chain->addSegment(KDL::Segment(joint, KDL::Frame::DH(row.a, row.alpha, row.d, row.theta)));
     }
+    links->frames.push_back("link" + std::to_string(i + 1));
     variables->push_back({"joint" + std::to_string(i + 1), row.min, row.max, false});
-    revolute->push_back(!row.prismatic);
+    links->revolute.push_back(!row.prismatic);
   }
   return Status::Ok();
 }
@@ -117,15 +126,14 @@ struct Chain::Kdl {
   KDL::Chain chain;  // base -> tip -> optical frame
 };
 
-Chain::Chain(std::unique_ptr<Kdl> kdl, std::vector<StateVariable> variables,
-             std::vector<bool> revolute)
-    : kdl_(std::move(kdl)), variables_(std::move(variables)), revolute_(std::move(revolute)) {}
+Chain::Chain(std::unique_ptr<Kdl> kdl, std::vector<StateVariable> variables, RobotLinks links)
+    : kdl_(std::move(kdl)), variables_(std::move(variables)), links_(std::move(links)) {}
 Chain::Chain(Chain&&) noexcept = default;
 Chain& Chain::operator=(Chain&&) noexcept = default;
 Chain::Chain(const Chain& other)
     : kdl_(std::make_unique<Kdl>(*other.kdl_)),
       variables_(other.variables_),
-      revolute_(other.revolute_) {}
+      links_(other.links_) {}
 Chain::~Chain() = default;
 
 StatusOr<Chain> Chain::Make(const ArmConfig& config, const std::string& field) {
@@ -139,10 +147,9 @@ StatusOr<Chain> Chain::Make(const ArmConfig& config, const std::string& field) {
   VANTAGE_RETURN_IF_ERROR(ValidateRigidPose(config.sensor_mount, field + ".sensor_mount"));
   auto kdl = std::make_unique<Kdl>();
   std::vector<StateVariable> variables;
-  std::vector<bool> revolute;
-  VANTAGE_RETURN_IF_ERROR(has_urdf
-                              ? ChainFromUrdf(config, field, &kdl->chain, &variables, &revolute)
-                              : ChainFromDh(config, field, &kdl->chain, &variables, &revolute));
+  RobotLinks links;
+  VANTAGE_RETURN_IF_ERROR(has_urdf ? ChainFromUrdf(config, field, &kdl->chain, &variables, &links)
+                                   : ChainFromDh(config, field, &kdl->chain, &variables, &links));
   if (variables.empty()) return Status::InvalidArgument(field + ": the chain has no joints");
   if (!config.joint_weights.empty() && config.joint_weights.size() != variables.size()) {
     return Status::InvalidArgument(field + ".joint_weights must have one weight per joint (" +
@@ -158,7 +165,8 @@ StatusOr<Chain> Chain::Make(const ArmConfig& config, const std::string& field) {
     return Status::InvalidArgument(field + ".ik_attempts must be in [1, 64]");
   }
   kdl->chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), ToKdl(config.sensor_mount)));
-  return Chain(std::move(kdl), std::move(variables), std::move(revolute));
+  links.frames.push_back("sensor");
+  return Chain(std::move(kdl), std::move(variables), std::move(links));
 }
 
 Pose Chain::Forward(const std::vector<double>& q) const {
@@ -168,6 +176,19 @@ Pose Chain::Forward(const std::vector<double>& q) const {
   KDL::Frame frame;
   if (solver.JntToCart(joints, frame) < 0) throw std::logic_error("KDL forward kinematics failed");
   return FromKdl(frame);
+}
+
+std::vector<Pose> Chain::Frames(const std::vector<double>& q) const {
+  KDL::JntArray joints(static_cast<unsigned int>(q.size()));
+  for (std::size_t i = 0; i < q.size(); ++i) joints(static_cast<unsigned int>(i)) = q[i];
+  KDL::ChainFkSolverPos_recursive solver(kdl_->chain);
+  std::vector<KDL::Frame> frames(kdl_->chain.getNrOfSegments());
+  if (solver.JntToCart(joints, frames) < 0) {
+    throw std::logic_error("KDL forward kinematics failed");
+  }
+  std::vector<Pose> poses{Pose::Identity()};
+  for (const KDL::Frame& frame : frames) poses.push_back(FromKdl(frame));
+  return poses;
 }
 
 bool Chain::WithinLimits(const std::vector<double>& q) const {
@@ -184,6 +205,19 @@ bool Chain::WithinLimits(const std::vector<double>& q) const {
 std::optional<std::vector<double>> Chain::Inverse(const Pose& target,
                                                   const ViewTolerance& tolerance, int attempts,
                                                   const std::vector<double>* first_seed) const {
+  return Solve(target, tolerance, attempts, first_seed, nullptr);
+}
+
+std::optional<std::vector<double>> Chain::InverseWhere(
+    const Pose& target, const ViewTolerance& tolerance, int attempts,
+    const std::function<bool(const std::vector<double>&)>& accept) const {
+  return Solve(target, tolerance, attempts, nullptr, &accept);
+}
+
+std::optional<std::vector<double>> Chain::Solve(
+    const Pose& target, const ViewTolerance& tolerance, int attempts,
+    const std::vector<double>* first_seed,
+    const std::function<bool(const std::vector<double>&)>* accept) const {
   // LMA weighs the error in its base frame. With the goal's own rotation undone in front of the
   // chain, the base frame is the goal's, so the last weight is the roll about the optical axis:
   // 0 leaves it free.
@@ -215,7 +249,7 @@ std::optional<std::vector<double>> Chain::Inverse(const Pose& target,
     for (unsigned int i = 0; i < n; ++i) {
       q[i] = solved(i);
       const StateVariable& v = variables_[i];
-      if (!std::isfinite(q[i]) || !revolute_[i]) continue;
+      if (!std::isfinite(q[i]) || !links_.revolute[i]) continue;
       if (v.wraps) {
         q[i] = WrapToPi(q[i]);
       } else if (q[i] < v.min || q[i] > v.max) {
@@ -226,7 +260,8 @@ std::optional<std::vector<double>> Chain::Inverse(const Pose& target,
       }
     }
     if (!WithinLimits(q)) continue;
-    if (ViewWithin(Forward(q), target, tolerance)) return q;
+    if (!ViewWithin(Forward(q), target, tolerance)) continue;
+    if (accept == nullptr || (*accept)(q)) return q;
   }
   return std::nullopt;
 }
@@ -256,6 +291,27 @@ double JointDistance(const std::vector<StateVariable>& variables,
     sum += weight * weight * delta * delta;
   }
   return std::sqrt(sum);
+}
+
+}  // namespace vantage::robots
+
+namespace vantage::robots {
+
+double ChainReach(const Chain& chain) {
+  const std::vector<Pose> frames = chain.Frames(std::vector<double>(chain.joints(), 0.0));
+  double reach = 0;
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    reach += (frames[i].translation() - frames[i - 1].translation()).norm();
+  }
+  double shape = 0;
+  for (const LinkShape& link_shape : chain.links().shapes) {
+    const double extent = link_shape.type == LinkShape::Type::kBox
+                              ? 0.5 * link_shape.size.norm()
+                              : std::hypot(link_shape.radius, 0.5 * link_shape.length);
+    shape = std::max(shape, link_shape.origin.translation().norm() + extent);
+  }
+  // A margin for the capsules that stand for links without shapes, and for meshes.
+  return reach + shape + 0.1;
 }
 
 }  // namespace vantage::robots

@@ -3,6 +3,7 @@
 // roll about the axis left free, joint limits respected.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,15 +36,34 @@ class Chain {
   std::optional<std::vector<double>> Inverse(const Pose& target, const ViewTolerance& tolerance,
                                              int attempts,
                                              const std::vector<double>* first_seed = nullptr) const;
+  // Like Inverse, trying every seed until `accept` takes a solution.
+  std::optional<std::vector<double>> InverseWhere(
+      const Pose& target, const ViewTolerance& tolerance, int attempts,
+      const std::function<bool(const std::vector<double>&)>& accept) const;
   bool WithinLimits(const std::vector<double>& q) const;
+
+  // The frames along the chain (the base's, then one after each segment, the optical frame last)
+  // and the URDF's collision shapes in them.
+  const RobotLinks& links() const { return links_; }
+  // Those frames' poses in the chain's base frame at `q`.
+  std::vector<Pose> Frames(const std::vector<double>& q) const;
 
  private:
   struct Kdl;
-  Chain(std::unique_ptr<Kdl> kdl, std::vector<StateVariable> variables, std::vector<bool> revolute);
+  Chain(std::unique_ptr<Kdl> kdl, std::vector<StateVariable> variables, RobotLinks links);
+  std::optional<std::vector<double>> Solve(
+      const Pose& target, const ViewTolerance& tolerance, int attempts,
+      const std::vector<double>* first_seed,
+      const std::function<bool(const std::vector<double>&)>* accept) const;
   std::unique_ptr<Kdl> kdl_;
   std::vector<StateVariable> variables_;
-  std::vector<bool> revolute_;  // per joint: an angle (a turn away is the same pose) or a length
+  RobotLinks links_;  // links_.revolute: per joint, an angle (a turn away is the same pose)
 };
+
+// The farthest any point of the chain's links lies from the axis of any joint before it (and so
+// from the base): the frames' distances from each to the next, plus the farthest shape point from
+// its own frame. Every joint of a chain turns about an axis through its own frame's origin.
+double ChainReach(const Chain& chain);
 
 // invalid_argument naming `field` unless both tolerances are positive and finite.
 Status CheckTolerance(const ViewTolerance& tolerance, const std::string& field);

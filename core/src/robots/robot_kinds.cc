@@ -53,6 +53,21 @@ class SensorBounded final : public Robot {
   double MotionCost(const RobotState& from, const RobotState& to) const override {
     return robot_->MotionCost(from, to);
   }
+  std::optional<Pose> FlyingBodyPose(const RobotState& state) const override {
+    return robot_->FlyingBodyPose(state);
+  }
+  const RobotLinks* Links() const override { return robot_->Links(); }
+  std::vector<Pose> LinkFrames(const RobotState& state) const override {
+    return robot_->LinkFrames(state);
+  }
+  std::optional<Box> ReachBox() const override { return robot_->ReachBox(); }
+  std::optional<RobotState> StateForSensorPoseWhere(
+      const Pose& sensor_pose,
+      const std::function<bool(const RobotState&)>& accept) const override {
+    if (!limits_.Contains(sensor_pose.translation())) return std::nullopt;
+    return robot_->StateForSensorPoseWhere(
+        sensor_pose, [&](const RobotState& state) { return IsFeasible(state) && accept(state); });
+  }
 
  private:
   std::unique_ptr<Robot> robot_;
@@ -60,6 +75,14 @@ class SensorBounded final : public Robot {
 };
 
 }  // namespace
+
+Box MovementLimits(const RobotConfig& config) {
+  if (config.kind == RobotKind::kArm) {
+    StatusOr<std::unique_ptr<Robot>> arm = MakeArm(config.arm);
+    if (arm.ok() && (*arm)->ReachBox()) return *(*arm)->ReachBox();
+  }
+  return FlyingLimits(config);
+}
 
 StatusOr<std::shared_ptr<const Robot>> MakeRobot(const RobotConfig& config) {
   StatusOr<std::unique_ptr<Robot>> robot = Status::Internal("no robot kind");

@@ -44,12 +44,13 @@ v1::Reachability ToProto(Reachability reachability);
 Reachability FromProto(v1::Reachability reachability);
 void ToProto(const Path& path, v1::Path* proto);
 Status FromProto(const v1::Path& proto, const std::string& field, Path* path);
-// A PlanPath call's goal as a body pose: goal_robot_pose, or the body pose that puts the sensor at
-// goal_sensor_pose.
+// A PlanPath call: its start (a body pose or a robot state) and its goal (one of three).
 struct PathQuery {
-  Pose start = Pose::Identity();
+  std::optional<Pose> start;
+  std::optional<RobotState> start_state;
   std::optional<Pose> goal_body;
   std::optional<Pose> goal_sensor;
+  std::optional<RobotState> goal_state;
   std::optional<UnknownSpace> unknown;
   PathPlanner planner = PathPlanner::kRrtConnect;
 };
