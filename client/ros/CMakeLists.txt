@@ -3,7 +3,7 @@
 # not compile as C++20; what they call of Vantage sits behind C++17 headers in C++20 libraries.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ROS IMPORTED_TARGET GLOBAL
-  roscpp tf2_ros tf2_msgs sensor_msgs geometry_msgs visualization_msgs std_srvs std_msgs)
+  roscpp tf2_ros tf2_msgs sensor_msgs geometry_msgs nav_msgs visualization_msgs std_srvs std_msgs)
 find_program(ROS_PYTHON /usr/bin/python3)
 set(gencpp /usr/lib/gencpp/gen_cpp.py)
 set(genpy_dir /usr/lib/genpy)
@@ -24,7 +24,8 @@ set(py_out ${VANTAGE_ROS_PYTHON_DIR}/vantage_msgs)
 set(include_flags
   -Ivantage_msgs:${CMAKE_CURRENT_SOURCE_DIR}/msg
   -Istd_msgs:/usr/share/std_msgs/msg
-  -Igeometry_msgs:/usr/share/geometry_msgs/msg)
+  -Igeometry_msgs:/usr/share/geometry_msgs/msg
+  -Inav_msgs:/usr/share/nav_msgs/msg)
 set(generated_headers)
 set(generated_python ${py_out}/__init__.py ${py_out}/msg/__init__.py ${py_out}/srv/__init__.py)
 set(sources)

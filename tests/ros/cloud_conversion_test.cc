@@ -1,6 +1,6 @@
 // The bridge's conversions without a ROS master: a PointCloud2's layout checked and its points
-// and NaN pixels read into a scan request, voxel centres decoded, poses and views converted,
-// markers built. C++17, like the bridge (Debian's ROS headers do not compile as C++20).
+// and NaN pixels read into a scan request, voxel centres decoded, poses, views and paths
+// converted, markers built. C++17, like the bridge (Debian's ROS headers do not compile as C++20).
 #include "cloud_conversion.h"
 
 #include <gtest/gtest.h>
@@ -211,6 +211,45 @@ TEST(RosConversions, AScoredViewKeepsItsFieldsFrameAndStamp) {
   EXPECT_EQ(out.robot_state, std::vector<double>{0.8});
   EXPECT_EQ(out.stats.rays, 768u);
   EXPECT_EQ(out.stats.unknown, 40u);
+  // No navigation map: no reachability and no path.
+  EXPECT_EQ(out.reachability, vantage_msgs::ScoredView::REACHABILITY_UNSPECIFIED);
+  EXPECT_TRUE(out.path.poses.empty());
+  EXPECT_EQ(out.path.header.frame_id, "map");
+}
+
+TEST(RosConversions, AViewsPathIsOneStampedBodyPosePerWaypoint) {
+  v1::ScoredView view;
+  view.mutable_robot_pose()->mutable_position()->set_z(0.4);
+  view.mutable_robot_pose()->mutable_orientation()->set_z(1);
+  view.set_reachability(v1::REACHABILITY_REACHABLE);
+  v1::Path* path = view.mutable_path();
+  for (double x : {1.0, 0.5, 0.0}) {
+    v1::Pose* waypoint = path->add_waypoints();
+    waypoint->mutable_position()->set_x(x);
+    waypoint->mutable_position()->set_z(0.4);
+    waypoint->mutable_orientation()->set_z(1);
+  }
+  path->set_length(1.0);
+  path->set_min_clearance(0.3);
+  const vantage_msgs::ScoredView out = ToRos(view, "world", ros::Time(4, 2));
+  EXPECT_EQ(out.reachability, vantage_msgs::ScoredView::REACHABILITY_REACHABLE);
+  EXPECT_EQ(out.robot_pose.position.z, 0.4);
+  EXPECT_EQ(out.robot_pose.orientation.z, 1);
+  EXPECT_EQ(out.path.header.frame_id, "world");
+  EXPECT_EQ(out.path.header.stamp, ros::Time(4, 2));
+  ASSERT_EQ(out.path.poses.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(out.path.poses[i].header, out.path.header);
+    EXPECT_EQ(out.path.poses[i].pose.position.x, 1.0 - 0.5 * double(i));
+    EXPECT_EQ(out.path.poses[i].pose.orientation.z, 1);
+  }
+  EXPECT_EQ(out.path.poses.back().pose, out.robot_pose);
+  EXPECT_EQ(out.path_length, 1.0);
+  EXPECT_EQ(out.path_clearance, 0.3);
+  EXPECT_EQ(out.path_error, "");
+  view.clear_path();
+  view.set_path_error("no path within 0.5 s");
+  EXPECT_EQ(ToRos(view, "world", ros::Time()).path_error, "no path within 0.5 s");
 }
 
 TEST(Markers, VoxelsAreACubeListInTheirClassColour) {

@@ -2,8 +2,8 @@
 ports (ROS_MASTER_URI points at this test's master; nothing is left running).
 
 Known answers: a sphere of radius 0.15 m at the origin seen by a 32x24 camera, NaN pixels that
-clear free space, a cloud without a transform that is dropped, a server that is down. Then the
-loop over ROS on the bunny against vantage-sim through gRPC, and a rosbag of that loop replayed.
+clear free space, a cloud without a transform that is dropped, a server that is down, a
+navigation map's path to the best view (from a pose given or from tf). Then the loop over ROS on the bunny against vantage-sim through gRPC, and a rosbag of that loop replayed.
 Needs Debian's python3 (rospy, rosbag, tf2_ros) and the paths in the environment (tests/ros/
 CMakeLists.txt sets them).
 """
@@ -50,14 +50,20 @@ import rosgraph  # noqa: E402
 import rospy  # noqa: E402
 import tf2_ros  # noqa: E402
 from geometry_msgs.msg import PoseArray, PoseStamped, TransformStamped  # noqa: E402
+from nav_msgs.msg import Path  # noqa: E402
 from sensor_msgs.msg import PointCloud2, PointField  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
-from vantage_msgs.msg import ModelStats  # noqa: E402
+from vantage_msgs.msg import ModelStats, ScoredView  # noqa: E402
 from vantage_msgs.srv import EvaluateViews, PlanViews, SaveModel  # noqa: E402
 from visualization_msgs.msg import MarkerArray  # noqa: E402
 
 WIDTH, HEIGHT, HFOV, VFOV = 32, 24, 58.0, 45.0
 RADIUS = 0.15
+# A navigation map of this box (strict about unknown space), a body of 0.1 m, three paths.
+BOX_MIN, BOX_MAX = (-1.2, -1.2, -0.5), (1.2, 1.2, 1.0)
+NAVIGATION = {"navigation": True, "navigation_box_min": list(BOX_MIN),
+              "navigation_box_max": list(BOX_MAX), "navigation_resolution": 0.05,
+              "body_radius": 0.1, "unknown_space": "obstacle", "paths": 3}
 
 
 def pixel_direction(u, v):
@@ -99,6 +105,13 @@ def sphere_cloud(eye, frame, stamp, hit=True, organized=True, nan_left=0):
     cloud.is_dense = False
     cloud.data = bytes(data)
     return cloud
+
+
+def level_body(eye):
+    """The free flyer's body at eye, level, its x axis (the default mount's optical axis)
+    towards the origin: (position, (w, x, y, z))."""
+    yaw = math.atan2(-eye[1], -eye[0])
+    return eye, (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
 
 
 def wait_until(condition, timeout):
@@ -198,10 +211,9 @@ class BridgeTest(unittest.TestCase):
             time.sleep(0.02)
         return process, publisher
 
-    def send(self, publisher, eye, frame="camera", **cloud_options):
-        """The camera's transform, then its cloud, stamped alike."""
-        stamp = rospy.Time.now()
-        position, (qw, qx, qy, qz) = look_at(eye, (0, 0, 0))
+    @staticmethod
+    def transform(stamp, frame, pose):
+        position, (qw, qx, qy, qz) = pose
         transform = TransformStamped()
         transform.header.stamp = stamp
         transform.header.frame_id = "world"
@@ -210,10 +222,41 @@ class BridgeTest(unittest.TestCase):
             transform.transform.translation.z = position
         (transform.transform.rotation.x, transform.transform.rotation.y,
          transform.transform.rotation.z, transform.transform.rotation.w) = qx, qy, qz, qw
+        return transform
+
+    def send(self, publisher, eye, frame="camera", body=None, **cloud_options):
+        """The camera's transform (and body's, a (frame, pose) pair, in the same message), then
+        its cloud, stamped alike."""
+        stamp = rospy.Time.now()
+        transforms = [self.transform(stamp, frame, look_at(eye, (0, 0, 0)))]
+        if body:
+            transforms.insert(0, self.transform(stamp, *body))
         if frame != "nowhere":
-            self.tf.sendTransform(transform)
+            self.tf.sendTransform(transforms)
         publisher.publish(sphere_cloud(eye, frame, stamp, **cloud_options))
         return stamp
+
+    def assert_pose(self, pose, expected):
+        """A geometry_msgs/Pose equal to (position, (w, x, y, z)); q and -q are one rotation."""
+        position, q = expected
+        self.assertAlmostEqual(pose.position.x, position[0], places=6)
+        self.assertAlmostEqual(pose.position.y, position[1], places=6)
+        self.assertAlmostEqual(pose.position.z, position[2], places=6)
+        o = pose.orientation
+        dot = o.w * q[0] + o.x * q[1] + o.y * q[2] + o.z * q[3]
+        self.assertAlmostEqual(abs(dot), 1.0, places=6)
+
+    def assert_path_in_box(self, path, stamp):
+        """A nav_msgs/Path of body poses in the world frame, stamped `stamp`, inside the box."""
+        self.assertEqual(path.header.frame_id, "world")
+        self.assertEqual(path.header.stamp, stamp)
+        self.assertGreaterEqual(len(path.poses), 2)
+        for waypoint in path.poses:
+            self.assertEqual(waypoint.header.frame_id, "world")
+            self.assertEqual(waypoint.header.stamp, stamp)
+            p = waypoint.pose.position
+            for value, low, high in zip((p.x, p.y, p.z), BOX_MIN, BOX_MAX):
+                self.assertTrue(low <= value <= high, "waypoint %s outside the box" % p)
 
     def test_a_sphere_cloud_gives_ranked_views_and_markers_by_class(self):
         process, cloud = self.bridge("bridge_sphere")
@@ -392,6 +435,83 @@ class BridgeTest(unittest.TestCase):
         # A wrong order would have shown: the rays mirrored left to right clear other voxels.
         _, mirrored_visible = integrate(mirrored)
         self.assertNotEqual(mirrored_visible, direct_visible)
+        self.assertIsNone(process.poll())
+
+    def test_navigation_publishes_the_path_from_the_pose_given_to_the_best_view(self):
+        process, cloud = self.bridge("bridge_nav", path_planner="grid", **NAVIGATION)
+        stats = Latest("/bridge_nav/model_stats", ModelStats)
+        best_path = Latest("/bridge_nav/best_path", Path)
+        eye = (1.0, 0.0, 0.3)
+        stamp = self.send(cloud, eye)
+        self.assertIsNotNone(stats.wait(lambda m: m.header.stamp == stamp))
+        body = level_body(eye)
+        start = PoseStamped()
+        start.header.frame_id = "world"
+        start.pose.position.x, start.pose.position.y, start.pose.position.z = body[0]
+        (start.pose.orientation.w, start.pose.orientation.x, start.pose.orientation.y,
+         start.pose.orientation.z) = body[1]
+        plan_views = rospy.ServiceProxy("/bridge_nav/plan_views", PlanViews)
+        plan = plan_views(synthesis="view_sphere", synthesis_params=["count=48", "radius=0.8"],
+                          current_robot_pose=start)
+        self.assertEqual(len(plan.views), 5)
+        # Strict about unknown space: the views behind the sphere, and those below the box, are
+        # left out.
+        self.assertGreater(plan.unreachable, 0)
+        self.assertEqual(plan.candidates, 48)
+        best = plan.views[0]
+        self.assertEqual(best.reachability, ScoredView.REACHABILITY_REACHABLE)
+        self.assertEqual(best.path_error, "")
+        published = best_path.wait(lambda m: m.header.stamp == best.pose.header.stamp)
+        self.assertIsNotNone(published, "no path published for the plan")
+        self.assert_path_in_box(published, best.pose.header.stamp)
+        self.assert_pose(published.poses[0].pose, body)
+        last = published.poses[-1].pose
+        self.assertEqual(last, best.robot_pose)
+        # The same path in the service's answer; the best `paths` views have one, the rest not.
+        self.assertEqual([p.pose for p in best.path.poses], [p.pose for p in published.poses])
+        straight = math.dist(eye, (last.position.x, last.position.y, last.position.z))
+        self.assertGreaterEqual(best.path_length, straight - 1e-6)
+        for view in plan.views[:3]:
+            self.assertEqual(view.reachability, ScoredView.REACHABILITY_REACHABLE)
+            self.assertTrue(view.path.poses, view.path_error)
+            self.assert_path_in_box(view.path, best.pose.header.stamp)
+            self.assertEqual(view.path.poses[-1].pose, view.robot_pose)
+        for view in plan.views[3:]:
+            self.assertEqual(view.path.poses, [])
+        # A start in another frame is refused, naming it; the node lives on.
+        start.header.frame_id = "map"
+        with self.assertRaisesRegex(rospy.ServiceException, "current_robot_pose is in 'map'"):
+            plan_views(current_robot_pose=start)
+        self.assertIsNone(process.poll())
+        # A policy for unknown space that is neither stops a new node at start, naming it.
+        rospy.set_param("/bridge_bad_nav/navigation", True)
+        rospy.set_param("/bridge_bad_nav/unknown_space", "maybe")
+        failed = subprocess.run([BRIDGE, "__name:=bridge_bad_nav"], capture_output=True, text=True,
+                                timeout=30)
+        self.assertEqual(failed.returncode, 1)
+        self.assertIn("~unknown_space must be obstacle or free, got maybe",
+                      failed.stdout + failed.stderr)
+
+    def test_auto_plan_publishes_the_path_from_the_robot_frame_on_tf(self):
+        process, cloud = self.bridge(
+            "bridge_nav_auto", auto_plan=True, robot_frame="base_link",
+            synthesis_params={"count": 48, "radius": 0.8}, **NAVIGATION)
+        best_path = Latest("/bridge_nav_auto/best_path", Path)
+        views = Latest("/bridge_nav_auto/views", PoseArray)
+        eye = (0.9, 0.45, 0.35)
+        body = level_body(eye)
+        # The body's transform in the camera's message: there when the cloud's is.
+        self.send(cloud, eye, body=("base_link", body))
+        published = best_path.wait(lambda m: len(m.poses) > 0)
+        self.assertIsNotNone(published, "the plan after the cloud published no path")
+        self.assert_path_in_box(published, published.header.stamp)
+        self.assert_pose(published.poses[0].pose, body)
+        # The path ends at the best view's body, which the default mount puts at its sensor.
+        ranked = views.wait(lambda m: m.header.stamp == published.header.stamp)
+        self.assertIsNotNone(ranked)
+        goal, sensor = published.poses[-1].pose.position, ranked.poses[0].position
+        for a, b in ((goal.x, sensor.x), (goal.y, sensor.y), (goal.z, sensor.z)):
+            self.assertAlmostEqual(a, b, places=6)
         self.assertIsNone(process.poll())
 
     def test_a_server_that_is_down_fails_the_call_and_the_node_keeps_running(self):

@@ -1,12 +1,14 @@
 // vantage_ros_bridge: a ROS 1 node in front of a vantage-server session. Clouds in (their sensor
-// pose from tf2 at the cloud's stamp), ranked views and markers out, services for planning,
-// scoring, a new session and saving the model. It is a gRPC client like any other: a server
-// error becomes a failed service call carrying the status message, never a crash. The node is
-// the wiring; its parameters (ros_params), conversions (ros_conversions.h, cloud_conversion) and
-// markers (markers) are their own files.
+// pose from tf2 at the cloud's stamp), ranked views and markers out, with a navigation map the
+// path to the best view (~best_path), services for planning, scoring, a new session and saving
+// the model. It is a gRPC client like any other: a server error becomes a failed service call
+// carrying the status message, never a crash. The node is the wiring; its parameters
+// (ros_params), conversions (ros_conversions.h, cloud_conversion) and markers (markers) are their
+// own files.
 //
 // C++17: Debian's ROS headers do not compile as C++20.
 #include <geometry_msgs/PoseArray.h>
+#include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/Trigger.h>
@@ -20,6 +22,7 @@
 
 #include <atomic>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -50,6 +53,7 @@ class Bridge {
     voxel_markers_ =
         private_.advertise<visualization_msgs::MarkerArray>("voxel_markers", 1, /*latch=*/true);
     stats_ = private_.advertise<vantage_msgs::ModelStats>("model_stats", 10, /*latch=*/true);
+    best_path_ = private_.advertise<nav_msgs::Path>("best_path", 1, /*latch=*/true);
     plan_service_ = private_.advertiseService("plan_views", &Bridge::PlanService, this);
     evaluate_service_ = private_.advertiseService("evaluate_views", &Bridge::EvaluateService, this);
     reset_service_ = private_.advertiseService("reset", &Bridge::ResetService, this);
@@ -74,10 +78,16 @@ class Bridge {
     if (result.ok) {
       std::lock_guard<std::mutex> lock(mutex_);
       sensor_ = config.sensor();
+      navigation_ = config.navigation().enabled();
       last_markers_ = ros::WallTime();
       ROS_INFO("vantage_ros_bridge: session %s", client_->session_id().c_str());
     }
     return result;
+  }
+
+  bool Navigation() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return navigation_;
   }
 
   v1::SensorConfig CurrentSensor() const {
@@ -172,7 +182,7 @@ class Bridge {
     }
     stats_.publish(ToRos(response, params_.world_frame, cloud.header.stamp, dropped_));
     if (MarkersDue()) PublishVoxelMarkers(cloud.header.stamp);
-    if (params_.auto_plan) AutoPlan();
+    if (params_.auto_plan) AutoPlan(cloud.header.stamp);
   }
 
   bool MarkersDue() {
@@ -184,10 +194,11 @@ class Bridge {
     return due;
   }
 
-  void AutoPlan() {
+  // A plan after the cloud stamped `stamp`, from ~robot_frame's pose at that stamp.
+  void AutoPlan(const ros::Time& stamp) {
     vantage_msgs::PlanViews::Request plan_request;
     vantage_msgs::PlanViews::Response plan_response;
-    const CallResult planned = Plan(plan_request, &plan_response);
+    const CallResult planned = Plan(plan_request, stamp, &plan_response);
     if (!planned.ok) {
       ROS_WARN_THROTTLE(5.0, "vantage_ros_bridge: planning after a cloud failed: %s",
                         planned.message.c_str());
@@ -216,40 +227,100 @@ class Bridge {
     voxel_markers_.publish(markers);
   }
 
-  CallResult Plan(const vantage_msgs::PlanViews::Request& in,
+  // Where the robot's body is for a plan: the call's pose, else ~robot_frame's on tf at `stamp`
+  // (zero: the latest), else none.
+  CallResult CurrentRobotPose(const geometry_msgs::PoseStamped& given, const ros::Time& stamp,
+                              std::optional<v1::Pose>* pose) {
+    const geometry_msgs::Quaternion& q = given.pose.orientation;
+    if (q.w != 0 || q.x != 0 || q.y != 0 || q.z != 0) {
+      const std::string& frame = given.header.frame_id;
+      if (!frame.empty() && frame != params_.world_frame) {
+        return {false, "current_robot_pose is in '" + frame + "'; give it in '" +
+                           params_.world_frame + "'"};
+      }
+      *pose = FromRos(given.pose);
+      return {};
+    }
+    if (params_.robot_frame.empty()) return {};
+    try {
+      *pose = FromRos(buffer_
+                          .lookupTransform(params_.world_frame, params_.robot_frame, stamp,
+                                           ros::Duration(params_.tf_timeout_s))
+                          .transform);
+      return {};
+    } catch (const tf2::TransformException& exception) {
+      return {false, "no transform from ~robot_frame '" + params_.robot_frame + "' to '" +
+                         params_.world_frame + "' within " + std::to_string(params_.tf_timeout_s) +
+                         " s: " + exception.what()};
+    }
+  }
+
+  // The plan's request: the call's and the node's settings, and where the robot is. Paths only
+  // with a navigation map and a start, unless the call asks for them (the server says why not).
+  CallResult PlanRequest(const vantage_msgs::PlanViews::Request& in, const ros::Time& tf_stamp,
+                         v1::PlanViewsRequest* request) {
+    try {
+      *request = ReadPlanRequest(private_, in);
+    } catch (const std::invalid_argument& bad) {
+      return {false, bad.what()};
+    }
+    std::optional<v1::Pose> start;
+    if (const CallResult found = CurrentRobotPose(in.current_robot_pose, tf_stamp, &start);
+        !found.ok) {
+      return found;
+    }
+    if (start) *request->mutable_current_robot_pose() = *start;
+    if (in.paths == 0 && (!start || !Navigation())) request->set_paths(0);
+    return {};
+  }
+
+  CallResult Plan(const vantage_msgs::PlanViews::Request& in, const ros::Time& tf_stamp,
                   vantage_msgs::PlanViews::Response* out) {
     std::string error;
     if (!EnsureSession(&error)) return {false, error};
     v1::PlanViewsRequest request;
-    try {
-      request = ReadPlanRequest(private_, in);
-    } catch (const std::invalid_argument& bad) {
-      return {false, bad.what()};
-    }
+    if (const CallResult made = PlanRequest(in, tf_stamp, &request); !made.ok) return made;
     v1::PlanViewsResponse response;
     const CallResult result = client_->Plan(request, &response);
     if (!result.ok) return {false, Explain(result), result.session_lost};
     const ros::Time stamp = ros::Time::now();
-    geometry_msgs::PoseArray poses;
-    poses.header.frame_id = params_.world_frame;
-    poses.header.stamp = stamp;
     for (const v1::ScoredView& view : response.views()) {
       out->views.push_back(ToRos(view, params_.world_frame, stamp));
-      poses.poses.push_back(out->views.back().pose.pose);
     }
     out->visiting_order.assign(response.visiting_order().begin(), response.visiting_order().end());
     out->candidates = response.candidates();
     out->feasible = response.feasible();
+    out->unreachable = std::uint32_t(response.unreachable_size());
     out->stop_suggested = response.stop().stop();
     out->stop_reason = response.stop().detail();
+    PublishPlan(request, response, *out, stamp);
+    return {};
+  }
+
+  // The ranked views, their frustums and the best view's path (empty when it has none).
+  void PublishPlan(const v1::PlanViewsRequest& request, const v1::PlanViewsResponse& response,
+                   const vantage_msgs::PlanViews::Response& out, const ros::Time& stamp) {
+    geometry_msgs::PoseArray poses;
+    poses.header.frame_id = params_.world_frame;
+    poses.header.stamp = stamp;
+    for (const vantage_msgs::ScoredView& view : out.views) poses.poses.push_back(view.pose.pose);
     views_.publish(poses);
     view_markers_.publish(ViewMarkers(response, CurrentSensor(), params_.world_frame, stamp));
-    return {};
+    nav_msgs::Path best;
+    best.header.frame_id = params_.world_frame;
+    best.header.stamp = stamp;
+    if (!out.views.empty()) best = out.views.front().path;
+    if (request.paths() > 0 && !out.views.empty() && best.poses.empty()) {
+      ROS_WARN_THROTTLE(5.0, "vantage_ros_bridge: no path to the best view: %s",
+                        out.views.front().path_error.c_str());
+    }
+    best_path_.publish(best);
   }
 
   bool PlanService(vantage_msgs::PlanViews::Request& request,
                    vantage_msgs::PlanViews::Response& response) {
-    const CallResult result = Plan(request, &response);
+    // The latest robot_frame pose on tf: the robot is where it is now.
+    const CallResult result = Plan(request, ros::Time(0), &response);
     // roscpp sends an exception's text to the caller as the failed call's message.
     if (!result.ok) throw std::runtime_error(result.message);
     return true;
@@ -302,6 +373,9 @@ class Bridge {
       views_.publish(none);
       view_markers_.publish(ClearMarkers(params_.world_frame));
       voxel_markers_.publish(ClearMarkers(params_.world_frame));
+      nav_msgs::Path no_path;
+      no_path.header.frame_id = params_.world_frame;
+      best_path_.publish(no_path);
     }
     return true;
   }
@@ -330,11 +404,12 @@ class Bridge {
   const NodeParams params_;
   std::unique_ptr<VantageClient> client_;
   std::mutex session_mutex_;  // one session made at a time (a cloud, a call or a reset)
-  mutable std::mutex mutex_;  // guards sensor_ and last_markers_
+  mutable std::mutex mutex_;  // guards sensor_, navigation_ and last_markers_
   v1::SensorConfig sensor_;
+  bool navigation_ = false;  // the session has a navigation map
   ros::WallTime last_markers_;
   std::atomic<std::uint64_t> dropped_{0};
-  ros::Publisher views_, view_markers_, voxel_markers_, stats_;
+  ros::Publisher views_, view_markers_, voxel_markers_, stats_, best_path_;
   ros::ServiceServer plan_service_, evaluate_service_, reset_service_, save_service_;
   ros::Subscriber cloud_;
 };

@@ -4,6 +4,7 @@
 
 #include <geometry_msgs/Pose.h>
 #include <geometry_msgs/Transform.h>
+#include <nav_msgs/Path.h>
 #include <ros/time.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <vantage_msgs/ModelStats.h>
@@ -68,6 +69,24 @@ inline CloudBytes CloudBytesOf(const sensor_msgs::PointCloud2& cloud) {
   return out;
 }
 
+// A path's waypoints (body poses in the world frame), each stamped like the path.
+inline nav_msgs::Path ToRos(const v1::Path& path, const std::string& frame,
+                            const ros::Time& stamp) {
+  nav_msgs::Path out;
+  out.header.frame_id = frame;
+  out.header.stamp = stamp;
+  for (const v1::Pose& waypoint : path.waypoints()) {
+    geometry_msgs::PoseStamped pose;
+    pose.header = out.header;
+    pose.pose = ToRos(waypoint);
+    out.poses.push_back(pose);
+  }
+  return out;
+}
+
+// The reachability enum's numbers are ScoredView.msg's constants.
+static_assert(int(vantage_msgs::ScoredView::REACHABILITY_NO_PATH) == int(v1::REACHABILITY_NO_PATH));
+
 inline vantage_msgs::ScoredView ToRos(const v1::ScoredView& view, const std::string& frame,
                                       const ros::Time& stamp) {
   vantage_msgs::ScoredView out;
@@ -84,6 +103,12 @@ inline vantage_msgs::ScoredView ToRos(const v1::ScoredView& view, const std::str
   out.stats.unknown = view.stats().unknown();
   out.stats.rays = view.stats().rays();
   out.stats.rays_hit_occupied = view.stats().rays_hit_occupied();
+  out.robot_pose = ToRos(view.robot_pose());
+  out.reachability = std::uint8_t(view.reachability());
+  out.path = ToRos(view.path(), frame, stamp);
+  out.path_length = view.path().length();
+  out.path_clearance = view.path().min_clearance();
+  out.path_error = view.path_error();
   return out;
 }
 

@@ -74,6 +74,15 @@ int IntParam(const ros::NodeHandle& node, const std::string& name, int fallback)
   return int(value);
 }
 
+bool BoolParam(const ros::NodeHandle& node, const std::string& name, bool fallback) {
+  XmlRpc::XmlRpcValue value;
+  if (!node.getParam(name, value)) return fallback;
+  if (value.getType() != XmlRpc::XmlRpcValue::TypeBoolean) {
+    throw std::invalid_argument("parameter ~" + name + " must be true or false");
+  }
+  return bool(value);
+}
+
 std::vector<double> Vector3Param(const ros::NodeHandle& node, const std::string& name,
                                  const std::vector<double>& fallback) {
   XmlRpc::XmlRpcValue value;
@@ -130,8 +139,45 @@ NodeParams ReadNodeParams(const ros::NodeHandle& node, const std::vector<std::st
     }
   }
   node.param<std::string>("cloud_topic", params.cloud_topic, "cloud");
+  node.param<std::string>("robot_frame", params.robot_frame, "");
   return params;
 }
+
+namespace {
+
+// A number parameter that is set, or none (the server's default).
+template <typename Set>
+void OptionalNumber(const ros::NodeHandle& node, const std::string& name, Set set) {
+  if (node.hasParam(name)) set(NumberParam(node, name, 0.0));
+}
+
+void ReadNavigation(const ros::NodeHandle& node, v1::NavigationConfig* navigation) {
+  navigation->set_enabled(true);
+  OptionalNumber(node, "navigation_resolution", [&](double v) { navigation->set_resolution(v); });
+  const bool has_min = node.hasParam("navigation_box_min");
+  if (has_min != node.hasParam("navigation_box_max")) {
+    throw std::invalid_argument(
+        "~navigation_box_min and ~navigation_box_max: give both or neither");
+  }
+  if (has_min) {
+    SetVec3(Vector3Param(node, "navigation_box_min", {}), navigation->mutable_box()->mutable_min());
+    SetVec3(Vector3Param(node, "navigation_box_max", {}), navigation->mutable_box()->mutable_max());
+  }
+  OptionalNumber(node, "body_radius", [&](double v) { navigation->set_body_radius(v); });
+  OptionalNumber(node, "clearing_radius", [&](double v) { navigation->set_clearing_radius(v); });
+  OptionalNumber(node, "path_time_limit", [&](double v) { navigation->set_path_time_limit_s(v); });
+  const std::string unknown = node.param<std::string>("unknown_space", "");
+  if (unknown == "obstacle") {
+    navigation->set_unknown(v1::UNKNOWN_SPACE_OBSTACLE);
+  } else if (unknown == "free") {
+    navigation->set_unknown(v1::UNKNOWN_SPACE_FREE);
+  } else if (!unknown.empty()) {
+    throw std::invalid_argument("parameter ~unknown_space must be obstacle or free, got " +
+                                unknown);
+  }
+}
+
+}  // namespace
 
 v1::SessionConfig ReadSessionConfig(const ros::NodeHandle& node) {
   v1::SessionConfig config;
@@ -153,6 +199,7 @@ v1::SessionConfig ReadSessionConfig(const ros::NodeHandle& node) {
           robot->mutable_position_limits()->mutable_min());
   SetVec3(Vector3Param(node, "position_limits_max", {3, 3, 3}),
           robot->mutable_position_limits()->mutable_max());
+  if (BoolParam(node, "navigation", false)) ReadNavigation(node, config.mutable_navigation());
   return config;
 }
 
@@ -182,6 +229,23 @@ void ReadStrategies(const ros::NodeHandle& node, const vantage_msgs::PlanViews::
   AddParams(call.metric_params, "metric_params", request->mutable_metric());
 }
 
+// How many paths (the call's, else ~paths) and with which planner.
+void ReadPathSettings(const ros::NodeHandle& node, const vantage_msgs::PlanViews::Request& call,
+                      v1::PlanViewsRequest* request) {
+  const int paths = call.paths > 0 ? int(call.paths) : IntParam(node, "paths", 1);
+  if (paths < 0) throw std::invalid_argument("parameter ~paths must be >= 0");
+  request->set_paths(std::uint32_t(paths));
+  const std::string planner = node.param<std::string>("path_planner", "");
+  if (planner == "rrt_connect") {
+    request->set_path_planner(v1::PATH_PLANNER_RRT_CONNECT);
+  } else if (planner == "grid") {
+    request->set_path_planner(v1::PATH_PLANNER_GRID);
+  } else if (!planner.empty()) {
+    throw std::invalid_argument("parameter ~path_planner must be rrt_connect or grid, got " +
+                                planner);
+  }
+}
+
 }  // namespace
 
 v1::PlanViewsRequest ReadPlanRequest(const ros::NodeHandle& node,
@@ -204,6 +268,7 @@ v1::PlanViewsRequest ReadPlanRequest(const ros::NodeHandle& node,
     throw std::invalid_argument("parameter ~engine must be reference or fast, got " + engine);
   }
   if (call.greedy_set) request.set_selection(v1::SELECTION_GREEDY_SET);
+  ReadPathSettings(node, call, &request);
   return request;
 }
 

@@ -19,6 +19,7 @@ namespace v1 = ::vantage::v1;
 
 double NumberParam(const ros::NodeHandle& node, const std::string& name, double fallback);
 int IntParam(const ros::NodeHandle& node, const std::string& name, int fallback);
+bool BoolParam(const ros::NodeHandle& node, const std::string& name, bool fallback);
 std::vector<double> Vector3Param(const ros::NodeHandle& node, const std::string& name,
                                  const std::vector<double>& fallback);
 // A dict parameter of strategy parameters: strings, numbers and booleans, as the text the service
@@ -37,14 +38,19 @@ struct NodeParams {
   double marker_period_s = 1.0;
   std::vector<std::string> marker_classes;  // checked against `classes`
   std::string cloud_topic = "cloud";
+  std::string robot_frame;  // the robot's body frame on tf (the paths' start); empty: none
 };
 NodeParams ReadNodeParams(const ros::NodeHandle& node, const std::vector<std::string>& classes);
 
-// The session's configuration: model, sensor and robot.
+// The session's configuration: model, sensor, robot and, with ~navigation true, the navigation
+// map (~navigation_resolution, ~navigation_box_min and _max, ~body_radius, ~unknown_space
+// obstacle or free, ~clearing_radius, ~path_time_limit; unset ones take the server's defaults).
 v1::SessionConfig ReadSessionConfig(const ros::NodeHandle& node);
 
 // A plan: the call's fields, and where they are empty or zero the node's parameters (a call's
-// own synthesis or metric takes none of the node's parameters for it).
+// own synthesis or metric takes none of the node's parameters for it). paths is the call's or
+// ~paths (default 1), path_planner ~path_planner (rrt_connect or grid); the current robot pose
+// is the caller's to set.
 v1::PlanViewsRequest ReadPlanRequest(const ros::NodeHandle& node,
                                      const vantage_msgs::PlanViews::Request& call);
 
