@@ -309,3 +309,124 @@ TEST(PathsService, ADamagedNavigationSnapshotPutsTheSessionAside) {
 
 }  // namespace
 }  // namespace vantage::server
+
+namespace vantage::server {
+namespace {
+
+// A UR5 (standard DH) on a base 0.5 m from the sphere, with a navigation map where unknown space
+// counts as free: only the scanned sphere is in the arm's way.
+v1::SessionConfig ArmNavigationConfig() {
+  v1::SessionConfig config = SmallConfig();
+  constexpr double d[6] = {0.089159, 0, 0, 0.10915, 0.09465, 0.0823};
+  constexpr double a[6] = {0, -0.425, -0.39225, 0, 0, 0};
+  constexpr double alpha[6] = {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0};
+  v1::ArmRobot* arm = config.mutable_robot()->mutable_arm();
+  for (int i = 0; i < 6; ++i) {
+    v1::DhRow* row = arm->add_dh();
+    row->set_a(a[i]), row->set_alpha(alpha[i]), row->set_d(d[i]);
+    row->set_min(-2 * M_PI), row->set_max(2 * M_PI);
+  }
+  ToProto(MakePose(Vec3(0.5, 0, 0), Eigen::Quaterniond::Identity()), arm->mutable_base_pose());
+  v1::NavigationConfig* navigation = config.mutable_navigation();
+  navigation->set_enabled(true);
+  navigation->set_resolution(0.05);
+  navigation->set_unknown(v1::UNKNOWN_SPACE_FREE);
+  navigation->set_link_radius(0.04);
+  navigation->set_path_time_limit_s(5);
+  return config;
+}
+
+// The arm raised above its base, its camera over the sphere; the same turned away from it.
+const std::vector<double> kRaised{0, -M_PI / 2, M_PI / 2, -M_PI / 2, -M_PI / 2, 0};
+const std::vector<double> kTurnedAway{M_PI, -M_PI / 2, M_PI / 2, -M_PI / 2, -M_PI / 2, 0};
+
+v1::PlanPathRequest ArmPathRequest(const std::string& id, const std::vector<double>& goal) {
+  v1::PlanPathRequest request;
+  request.set_session_id(id);
+  for (double value : kRaised) request.add_start_robot_state(value);
+  for (double value : goal) request.mutable_goal_robot_state()->add_values(value);
+  return request;
+}
+
+TEST(PathsService, AnArmGetsJointPathsAndItsStatuses) {
+  PathsService service;
+  std::string id;
+  const grpc::Status created = service.Create(ArmNavigationConfig(), &id);
+  ASSERT_TRUE(created.ok()) << created.error_message();
+  service.Scan(id);
+  v1::PlanPathResponse response;
+  grpc::Status status = service.Path(ArmPathRequest(id, kTurnedAway), &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  const v1::Path& path = response.path();
+  ASSERT_GE(path.states_size(), 2);
+  EXPECT_EQ(path.waypoints_size(), path.states_size());
+  EXPECT_THAT(path.states(0).values(), ::testing::ElementsAreArray(kRaised));
+  EXPECT_THAT(path.states(path.states_size() - 1).values(),
+              ::testing::ElementsAreArray(kTurnedAway));
+  EXPECT_GE(path.length(), M_PI - 1e-9);  // the pan turns half a turn at least
+  EXPECT_GT(path.min_clearance(), 0.0);
+  // Stretched out level towards the sphere: the forearm passes through it.
+  status = service.Path(ArmPathRequest(id, {0, 0, 0, 0, 0, 0}), &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(status.error_message(), HasSubstr("the goal puts link"));
+  // A flying robot's fields, and states of the wrong size, are refused by name.
+  v1::PlanPathRequest flying = ArmPathRequest(id, kTurnedAway);
+  flying.clear_start_robot_state();
+  ToProto(MakePose(kStart, Eigen::Quaterniond::Identity()), flying.mutable_start_robot_pose());
+  status = service.Path(flying, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(), HasSubstr("start_robot_state is required for an arm"));
+  status = service.Path(ArmPathRequest(id, {0, 1}), &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(), HasSubstr("goal_robot_state must have 6 joint values"));
+  v1::PlanPathRequest both = ArmPathRequest(id, kTurnedAway);
+  ToProto(MakePose(kStart, Eigen::Quaterniond::Identity()), both.mutable_start_robot_pose());
+  status = service.Path(both, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(), HasSubstr("one of start_robot_pose"));
+  // The session's config keeps its link radius.
+  v1::SessionConfig bad = ArmNavigationConfig();
+  bad.mutable_navigation()->set_link_radius(0);
+  std::string other;
+  EXPECT_THAT(service.Create(bad, &other).error_message(), HasSubstr("navigation.link_radius"));
+}
+
+TEST(PathsService, AnArmsPlanCarriesJointPathsAlongTheVisitingOrder) {
+  PathsService service;
+  std::string id;
+  ASSERT_TRUE(service.Create(ArmNavigationConfig(), &id).ok());
+  service.Scan(id);
+  v1::PlanViewsRequest request;
+  request.set_session_id(id);
+  (*request.mutable_synthesis()->mutable_params())["count"] = "48";
+  (*request.mutable_synthesis()->mutable_params())["radius"] = "0.5";
+  request.set_top_k(3);
+  request.set_paths(1);
+  request.set_visiting_paths(true);
+  for (double value : kRaised) request.add_current_robot_state(value);
+  v1::PlanViewsResponse plan;
+  const grpc::Status status = service.Plan(request, &plan);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_GT(plan.views_size(), 0);
+  ASSERT_EQ(plan.visiting_order_size(), plan.views_size());
+  ASSERT_EQ(plan.visiting_paths_size(), plan.visiting_order_size()) << plan.visiting_paths_error();
+  ASSERT_GE(plan.views(0).path().states_size(), 2) << plan.views(0).path_error();
+  EXPECT_THAT(plan.views(0).path().states(0).values(), ::testing::ElementsAreArray(kRaised));
+  std::vector<double> at = kRaised;
+  for (int leg = 0; leg < plan.visiting_paths_size(); ++leg) {
+    const v1::Path& path = plan.visiting_paths(leg);
+    ASSERT_GE(path.states_size(), 2);
+    const auto& view = plan.views(int(plan.visiting_order(leg)));
+    EXPECT_THAT(path.states(0).values(), ::testing::ElementsAreArray(at)) << "leg " << leg;
+    EXPECT_THAT(path.states(path.states_size() - 1).values(),
+                ::testing::ElementsAreArray(view.robot_state()))
+        << "leg " << leg;
+    at.assign(view.robot_state().begin(), view.robot_state().end());
+  }
+  for (const v1::ScoredView& view : plan.unreachable()) {
+    EXPECT_EQ(view.reachability(), v1::REACHABILITY_IN_COLLISION);
+  }
+}
+
+}  // namespace
+}  // namespace vantage::server
