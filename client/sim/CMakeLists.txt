@@ -1,6 +1,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 add_library(vantage_sim_client
   compare.cc
+  flight.cc
   grpc_backend.cc
   in_process_backend.cc
   reconstruction.cc

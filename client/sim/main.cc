@@ -100,9 +100,13 @@ void AddCommonOptions(CLI::App& app, SimConfig& config, std::string& sensor, std
   app.add_option("--samples", config.coverage_samples, "ground-truth surface samples")
       ->capture_default_str();
   app.add_flag("--fly-paths", config.fly_paths,
-               "the free flyer flies the planner's collision-free paths (a navigation map in the "
-               "session), each checked against the true scene");
+               "the free flyer flies the planner's collision-free paths (an arm: its joint paths; "
+               "a navigation map in the session), each checked against the true scene");
   app.add_option("--body-radius", config.body_radius, "the flying body's radius (m)")
+      ->capture_default_str();
+  app.add_option("--link-radius", config.link_radius,
+                 "with --fly-paths and an arm: the radius of the capsules that stand for its links "
+                 "(m)")
       ->capture_default_str();
   app.add_option("--navigation-resolution", config.navigation_resolution,
                  "voxel edge of the navigation map (m)")
@@ -320,13 +324,15 @@ int main(int argc, char** argv) {
   }
   if (config.fly_paths) {
     const FlightFigures& flight = result->flight;
+    const bool arm = config.robot.kind == RobotKind::kArm;
     std::printf(
         "flew %.2f m along %d paths (straight lines: %.2f m), %d moves without a path; "
         "to 95 %% coverage %.2f m; collisions with the true surface %d (least clearance %.3f m, "
-        "body radius %.2f m); the straight lines would have come nearer than the body radius "
-        "%d times (least clearance %.3f m)\n",
+        "%s radius %.2f m); the straight lines would have come nearer than that %d times (least "
+        "clearance %.3f m)\n",
         flight.travelled_m, flight.paths, flight.straight_m, flight.straight_moves, flight.to_95_m,
-        flight.collisions, flight.least_clearance, config.body_radius, flight.straight_collisions,
+        flight.collisions, flight.least_clearance, arm ? "link" : "body",
+        arm ? config.link_radius : config.body_radius, flight.straight_collisions,
         flight.straight_least_clearance);
   }
   std::printf(

@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "flight.h"
 #include "vantage/registry.h"
 #include "vantage/sim/coverage.h"
 #include "vantage/sim/range_simulator.h"
@@ -107,13 +108,23 @@ SessionConfig MakeSessionConfig(const SimConfig& config, const sim::Mesh& mesh) 
   FreeFlyerConfig flyer;
   flyer.position_limits = Box{Vec3::Constant(-reach), Vec3::Constant(reach)};
   spec.robot = PlaceRobot(config.robot, bounds, bounds.min.z(), flyer);
-  const bool flies =
-      config.robot.kind == RobotKind::kFreeFlyer || config.robot.kind == RobotKind::kDrone;
-  if (flies && (config.fly_paths || config.robot.kind == RobotKind::kDrone)) {
+  const bool moves = config.robot.kind == RobotKind::kFreeFlyer ||
+                     config.robot.kind == RobotKind::kDrone || config.robot.kind == RobotKind::kArm;
+  if (moves && (config.fly_paths || config.robot.kind == RobotKind::kDrone)) {
     spec.navigation.enabled = true;
     spec.navigation.resolution = config.navigation_resolution;
     spec.navigation.body_radius = config.body_radius;
+    spec.navigation.link_radius = config.link_radius;
     spec.navigation.unknown = config.unknown_space;
+    if (config.robot.kind == RobotKind::kArm) {
+      // The arm's reach, floored by the table top it stands on: no link goes below it.
+      Box box = MovementLimits(spec.robot);
+      box.min.z() = std::max(box.min.z(), bounds.min.z());
+      spec.navigation.box = box;
+      // A joint-space search takes longer than a flight's (typically tens of ms, but the sampling
+      // planner's time is wall time): room enough that a busy machine does not lose a path.
+      spec.navigation.path_time_limit_s = 5;
+    }
   }
   return spec;
 }
@@ -230,33 +241,13 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
   };
 
   // The simulated robot is wherever it is asked to be, along the path when there is one: each
-  // path is checked against the true scene, with the body's radius.
+  // path is checked against the true scene, with the body's (or the links') radius.
   FlightFigures& flight = result.flight;
-  double last_clearance = 0, last_straight = 0;
-  Vec3 at = initial->sensor_pose.translation();
-  const auto move = [&](const View& view, const Path* path) -> Status {
-    last_straight = (view.sensor_pose.translation() - at).norm();
-    last_clearance = 0;
-    if (config.fly_paths && last_straight > 0) {
-      // What the straight line would have come to, for the comparison.
-      const double line = simulator.SegmentClearance(at, view.sensor_pose.translation(), 0.01, 1.0);
-      flight.straight_collisions += line < config.body_radius;
-      flight.straight_least_clearance = flight.straight_least_clearance < 0
-                                            ? line
-                                            : std::min(flight.straight_least_clearance, line);
-    }
-    at = view.sensor_pose.translation();
-    if (path == nullptr) return Status::Ok();
-    double least = 1.0;
-    for (std::size_t i = 1; i < path->waypoints.size(); ++i) {
-      least = simulator.SegmentClearance(path->waypoints[i - 1].translation(),
-                                         path->waypoints[i].translation(), 0.01, least);
-    }
-    last_clearance = least;
-    flight.collisions += least < config.body_radius;
-    flight.least_clearance =
-        flight.least_clearance < 0 ? least : std::min(flight.least_clearance, least);
-    flight.unknown_voxels += path->unknown_voxels;
+  const bool arm = config.robot.kind == RobotKind::kArm;
+  FlightCheck check(simulator, **robot, *initial, config.fly_paths,
+                    arm ? config.link_radius : config.body_radius, &flight);
+  const auto move = [&check](const View& view, const Path* path) -> Status {
+    check.Move(view, path);
     return Status::Ok();
   };
 
@@ -274,12 +265,13 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
     record.integrate_ms = step.integrate_ms;
     record.plan_ms = step.plan_ms;
     record.plan_wall_ms = step.plan_wall_ms;
-    record.travelled_m = step.travelled_m;
+    // The camera's way (an arm's path length is its joint-space cost, not metres).
+    record.travelled_m = step.iteration == 0 ? 0 : check.last_travelled_m();
     record.flew_path = step.flew_path;
-    record.straight_m = step.iteration == 0 ? 0 : last_straight;
-    record.true_clearance = last_clearance;
+    record.straight_m = step.iteration == 0 ? 0 : check.last_straight_m();
+    record.true_clearance = check.last_clearance();
     if (step.iteration > 0) {
-      flight.travelled_m += step.travelled_m;
+      flight.travelled_m += record.travelled_m;
       flight.straight_m += record.straight_m;
       flight.paths += step.flew_path;
       flight.straight_moves += !step.flew_path;

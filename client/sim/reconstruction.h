@@ -55,6 +55,8 @@ struct SimConfig {
   // body_radius), and every path is checked against the true scene with that radius.
   bool fly_paths = false;
   double body_radius = 0.15;
+  // An arm's: the capsules that stand for its links, checked against the truth along their cores.
+  double link_radius = 0.04;
   double navigation_resolution = 0.05;
   UnknownSpace unknown_space = UnknownSpace::kObstacle;
   // Boxes besides the object (a pole, a wall): sensed, mapped, and flown round (--obstacles).
@@ -71,7 +73,7 @@ struct StepRecord {
   double integrate_ms = 0;
   double plan_ms = 0;       // the planner's own time for the plan that followed (0 after the last)
   double plan_wall_ms = 0;  // that plan's wall time through the backend
-  double travelled_m = 0;   // the way to this view: the path flown, or the straight line
+  double travelled_m = 0;   // the sensor's way to this view: the path flown, or the straight line
   bool flew_path = false;
   double straight_m = 0;      // the straight line to it
   double true_clearance = 0;  // the least distance of the path from the true surface (capped)

@@ -45,8 +45,7 @@ StatusOr<std::optional<PlanNavigation>> PrepareArm(const Robot& robot, const Pla
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
   navigation.links = std::make_unique<LinkCollision>(*navigation.grid, request.link_body, now);
   if (const std::optional<std::string> link = navigation.links->CollidingLink(now)) {
-    return Status::FailedPrecondition("current_robot_state puts link " + *link +
-                                      " in an obstacle");
+    return Status::FailedPrecondition("current_robot_state puts link " + *link + " in an obstacle");
   }
   return std::optional<PlanNavigation>(std::move(navigation));
 }

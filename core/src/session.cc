@@ -208,9 +208,8 @@ StatusOr<Path> PlanningSession::PlanArmPath(const RobotState& start,
     VANTAGE_RETURN_IF_ERROR(memory->Reserve(
         bytes, "the path's navigation snapshot (" + std::to_string(bytes >> 20) + " MiB)"));
   }
-  const NavigationGrid grid(
-      *navigation_,
-      MakeNavigationQuery(config_.navigation, unknown, robot_->SensorPose(start).translation()));
+  const NavigationGrid grid(*navigation_,
+                            MakeNavigationQuery(config_.navigation, unknown, robot_->SensorPose(start).translation()));
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
   const LinkCollision links(grid, link_body_, start);
   std::optional<RobotState> goal = goal_state;

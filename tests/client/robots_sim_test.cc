@@ -109,6 +109,28 @@ TEST(RobotsSim, PathsGoRoundAPoleAndAWallBesideTheObject) {
               HasSubstr("obstacles[0].centre must be a list of 3 numbers"));
 }
 
+TEST(RobotsSim, AnArmMovesAlongJointPathsThatMissTheBoxAndTheTable) {
+  SimConfig config = BoxOnATable(RobotKind::kArm);
+  config.robot = LoadSimRobot("arm", kRobots + "/ur5_on_table.yaml").value();
+  config.synthesis_params = {{"count", "24"}, {"min_distance", "0.25"}, {"max_distance", "0.8"}};
+  config.fly_paths = true;
+  config.link_radius = 0.04;
+  config.max_views = 5;
+  const sim::Mesh mesh = Box(config);
+  std::unique_ptr<Backend> backend = MakeInProcessBackend(2);
+  const SimResult result = RunReconstruction(config, mesh, *backend).value();
+  ASSERT_EQ(result.steps.size(), 5u);
+  const FlightFigures& flight = result.flight;
+  EXPECT_EQ(flight.paths, 4);
+  EXPECT_EQ(flight.straight_moves, 0);
+  // Every state along every joint path was replayed against the box and the table: each link's
+  // core keeps a link radius from them.
+  EXPECT_EQ(flight.collisions, 0);
+  EXPECT_GE(flight.least_clearance, config.link_radius);
+  EXPECT_GT(flight.travelled_m, 0.0);
+  EXPECT_GT(result.steps.back().coverage, result.steps.front().coverage);
+}
+
 TEST(RobotsSim, AnArmStaysAboveTheTableAndAgreesOverGrpc) {
   SimConfig config = BoxOnATable(RobotKind::kArm);
   config.robot = LoadSimRobot("arm", kRobots + "/ur5_on_table.yaml").value();

@@ -56,8 +56,8 @@ class LinkCollision {
 
   const NavigationGrid& grid() const { return *grid_; }
   const LinkBody& body() const { return *body_; }
-  // The first link (its name) that touches an obstacle or leaves the box at `state`; empty when
-  // all are clear.
+  // The first link (its name) that touches an obstacle or the ring about the box at `state`;
+  // empty when all are clear.
   std::optional<std::string> CollidingLink(const RobotState& state) const;
   // The smallest distance from a link to an obstacle at `state` (0 in collision).
   double Clearance(const RobotState& state) const;

@@ -77,16 +77,12 @@ LinkCollision::LinkCollision(const NavigationGrid& grid, std::shared_ptr<const L
 LinkCollision::~LinkCollision() = default;
 
 std::optional<std::string> LinkCollision::CollidingLink(const RobotState& state) const {
+  if (!world_->object) return std::nullopt;
+  // The ring of cells about the box is among the obstacles: a link cannot leave the box without
+  // touching it, for no point moves more than half a cell between two checked states.
   const std::vector<Pose> frames = body_->robot().LinkFrames(state);
-  const Box& box = grid_->box();
   for (const Item& item : body_->shapes().items) {
     const fcl::CollisionObjectd object(item.geometry, LinkBody::Shapes::Place(item, frames));
-    const fcl::AABBd& bounds = object.getAABB();
-    if ((bounds.min_.array() < box.min.array()).any() ||
-        (bounds.max_.array() > box.max.array()).any()) {
-      return item.link + " (outside the navigation box)";
-    }
-    if (!world_->object) continue;
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
     fcl::collide(&object, world_->object.get(), request, result);
