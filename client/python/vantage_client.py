@@ -2,6 +2,13 @@
 
 Stubs come from planner.proto at build time (<build>/python); put that folder and this one on
 PYTHONPATH. Use Debian's /usr/bin/python3, which has grpcio and protobuf.
+
+Motion (a session with navigation.enabled): plan_path() plans a collision-free path from a body
+pose or a robot state to a body pose, a view or a robot state; waypoints(path) gives its poses and
+states(path) an arm's joint states (one per waypoint). plan_views(..., paths=N) gives the best
+views' paths and plan_views(..., visiting_paths=True) the legs along the visiting order. The
+session's robot and navigation map are planner_pb2.SessionConfig fields, e.g.
+config.navigation.link_radius (an arm's stand-in capsule radius, default 0.05 m).
 """
 
 import math
@@ -15,7 +22,8 @@ import grpc
 from vantage.v1 import planner_pb2 as pb
 from vantage.v1 import planner_pb2_grpc as pb_grpc
 
-__all__ = ["VantageClient", "pb", "pack_points", "unpack_points", "look_at", "pose"]
+__all__ = ["VantageClient", "pb", "pack_points", "unpack_points", "look_at", "pose",
+           "waypoints", "states"]
 
 
 def pack_points(points):
@@ -90,13 +98,30 @@ def waypoints(path):
             for p in path.waypoints]
 
 
+def states(path):
+    """A planner_pb2.Path's robot states as lists of joint values, start first: an arm's path has
+    one per waypoint (the waypoints are their sensor poses); a flying robot's path has none."""
+    return [list(state.values) for state in path.states]
+
+
+def _state(name, values):
+    """A robot state given to the client as a list of floats, or ValueError naming the argument."""
+    try:
+        values = [float(v) for v in values]
+    except (TypeError, ValueError):
+        raise ValueError("%s must be a sequence of joint values, got %r" % (name, values)) from None
+    if not values:
+        raise ValueError("%s must not be empty" % name)
+    return values
+
+
 class _RetryingStub:
     """The stub's unary calls, tried again on UNAVAILABLE with backoff for up to `window` seconds
     after the channel's own retries: a replica restarting behind nginx is answered meanwhile with
     an HTTP 502, which gRPC takes as UNAVAILABLE but does not retry. Streams are left alone."""
 
     UNARY = {"CreateSession", "GetSession", "ListSessions", "DeleteSession", "IntegrateScan",
-             "PlanViews", "EvaluateViews", "ListMethods"}
+             "PlanViews", "PlanPath", "EvaluateViews", "ListMethods"}
 
     def __init__(self, stub, window):
         self._stub = stub
@@ -172,8 +197,9 @@ class VantageClient:
         return ((("x-session-id", session_id),) if session_id else ()) + self._auth
 
     def create_session(self, config=None, session_id=None):
-        """Returns the new session (a planner_pb2.Session); config is a planner_pb2.SessionConfig.
-        The client draws the id (128 random bits) unless given one, so that a proxy routing by
+        """Returns the new session (a planner_pb2.Session); config is a planner_pb2.SessionConfig
+        (its navigation field turns on the navigation map: enabled, resolution, unknown,
+        body_radius, link_radius, path_time_limit_s, ...). The client draws the id (128 random bits) unless given one, so that a proxy routing by
         x-session-id sends this call to the replica that will hold the session."""
         session_id = session_id or secrets.token_hex(16)
         return self.stub.CreateSession(
@@ -221,9 +247,21 @@ class VantageClient:
                                        metadata=self._meta(session_id))
 
     def plan_views(self, session_id, synthesis="view_sphere", synthesis_params=None,
-                   metric="fig", metric_params=None, top_k=10, **fields):
+                   metric="fig", metric_params=None, top_k=10, current_robot_pose=None,
+                   current_robot_state=None, paths=None, visiting_paths=None, **fields):
         """Returns the planner_pb2.PlanViewsResponse; extra fields (min_overlap, stop_criteria,
-        ...) go into the request as they are."""
+        unknown_space, ...) go into the request as they are.
+
+        current_robot_pose: the free flyer's body pose, (position, (w, x, y, z)) or a
+        planner_pb2.Pose; current_robot_state: the robot's state in its kind's terms (an arm's
+        joint values; an arm's plan with a navigation map needs it). At most one of the two.
+        paths: with a navigation map, the best `paths` views get a path from there
+        (views[i].path, or views[i].path_error). visiting_paths: with a navigation map, the
+        response's visiting_paths are the paths from the robot to visiting_order's first view and
+        on from view to view (an arm's are joint paths: states(path)); when a leg cannot be
+        planned the legs stop there and visiting_paths_error says why."""
+        if current_robot_pose is not None and current_robot_state is not None:
+            raise ValueError("give at most one of current_robot_pose and current_robot_state")
         request = pb.PlanViewsRequest(
             session_id=session_id,
             synthesis=pb.Strategy(name=synthesis, params={k: str(v) for k, v in
@@ -231,23 +269,59 @@ class VantageClient:
             metric=pb.Strategy(name=metric, params={k: str(v) for k, v in
                                                     (metric_params or {}).items()}),
             top_k=top_k, **fields)
+        if current_robot_pose is not None:
+            request.current_robot_pose.CopyFrom(
+                current_robot_pose if isinstance(current_robot_pose, pb.Pose)
+                else pose(*current_robot_pose))
+        if current_robot_state is not None:
+            request.current_robot_state.extend(
+                _state("current_robot_state", current_robot_state))
+        if paths is not None:
+            request.paths = paths
+        if visiting_paths is not None:
+            request.visiting_paths = bool(visiting_paths)
         return self.stub.PlanViews(request, timeout=self.timeout, metadata=self._meta(session_id))
 
-    def plan_path(self, session_id, start_robot_pose, goal_robot_pose=None, goal_sensor_pose=None,
-                  unknown_space=None, path_planner=None):
-        """A collision-free path through the session's navigation map (navigation.enabled): from
-        the robot's body pose to a body pose or to a view (a sensor pose). Poses are
-        (position, (w, x, y, z)). Returns the planner_pb2.Path; waypoints(path) gives its poses.
-        Errors: FAILED_PRECONDITION when the start or the goal is not free for the body (the
-        details say which and why), NOT_FOUND when no path connects them."""
-        if (goal_robot_pose is None) == (goal_sensor_pose is None):
-            raise ValueError("give exactly one of goal_robot_pose and goal_sensor_pose")
-        request = pb.PlanPathRequest(session_id=session_id,
-                                     start_robot_pose=pose(*start_robot_pose))
+    def plan_path(self, session_id, start_robot_pose=None, goal_robot_pose=None,
+                  goal_sensor_pose=None, unknown_space=None, path_planner=None,
+                  start_robot_state=None, goal_robot_state=None):
+        """A collision-free path through the session's navigation map (navigation.enabled).
+
+        Start: exactly one of start_robot_pose (a flying robot's body pose) and start_robot_state
+        (the robot's state in its kind's terms: an arm's joint values). Goal: exactly one of
+        goal_robot_pose (a body pose), goal_sensor_pose (a view: the sensor pose; for an arm a
+        state whose links are clear) and goal_robot_state (a state). Poses are
+        (position, (w, x, y, z)), states sequences of floats. Returns the planner_pb2.Path:
+        waypoints(path) gives its poses; an arm's path is a joint-space path, states(path) its
+        joint states (one per waypoint, start first; waypoints are their sensor poses and
+        path.length the joint-space distance).
+        Errors: ValueError (before any call) for a missing or doubled start or goal, naming the
+        arguments; INVALID_ARGUMENT for fields the robot cannot take (a state of the wrong size,
+        a pose for an arm: the details name the field); FAILED_PRECONDITION when the start or the
+        goal is not free for the body (or an arm's state puts a link in an obstacle; the details
+        say which and why), NOT_FOUND when no path connects them."""
+        if (start_robot_pose is None) == (start_robot_state is None):
+            raise ValueError("give exactly one of start_robot_pose and start_robot_state"
+                             + (" (both given)" if start_robot_pose is not None else ""))
+        goals = [name for name, value in (("goal_robot_pose", goal_robot_pose),
+                                          ("goal_sensor_pose", goal_sensor_pose),
+                                          ("goal_robot_state", goal_robot_state))
+                 if value is not None]
+        if len(goals) != 1:
+            raise ValueError("give exactly one of goal_robot_pose, goal_sensor_pose and "
+                             "goal_robot_state" + (" (given: %s)" % ", ".join(goals) if goals
+                                                   else ""))
+        request = pb.PlanPathRequest(session_id=session_id)
+        if start_robot_pose is not None:
+            request.start_robot_pose.CopyFrom(pose(*start_robot_pose))
+        else:
+            request.start_robot_state.extend(_state("start_robot_state", start_robot_state))
         if goal_robot_pose is not None:
             request.goal_robot_pose.CopyFrom(pose(*goal_robot_pose))
-        else:
+        elif goal_sensor_pose is not None:
             request.goal_sensor_pose.CopyFrom(pose(*goal_sensor_pose))
+        else:
+            request.goal_robot_state.values.extend(_state("goal_robot_state", goal_robot_state))
         if unknown_space is not None:
             request.unknown_space = unknown_space
         if path_planner is not None:

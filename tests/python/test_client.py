@@ -1,8 +1,10 @@
 """The Python client against a real vantage-server on loopback: the example, health checking,
-reflection, and the errors a Python caller sees."""
+reflection, the errors a Python caller sees, and paths (a free flyer's round the sphere, an arm's
+in joint space)."""
 
 import contextlib
 import io
+import math
 import os
 import subprocess
 import unittest
@@ -10,7 +12,14 @@ import unittest
 import grpc
 
 import example
-from vantage_client import VantageClient, look_at, pb, waypoints
+from vantage_client import VantageClient, look_at, pb, states, waypoints
+
+# A UR5 (standard DH) with its camera over the sphere, and the same turned half a turn away.
+UR5_D = (0.089159, 0, 0, 0.10915, 0.09465, 0.0823)
+UR5_A = (0, -0.425, -0.39225, 0, 0, 0)
+UR5_ALPHA = (math.pi / 2, 0, 0, math.pi / 2, -math.pi / 2, 0)
+RAISED = [0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0]
+TURNED_AWAY = [math.pi, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0]
 
 
 class ServerTest(unittest.TestCase):
@@ -156,6 +165,78 @@ class ServerTest(unittest.TestCase):
                                          orientation=pb.Quaternion(w=1.0)))
             self.assertTrue(plan.views[0].HasField("path"))
             self.assertEqual(plan.views[0].reachability, pb.REACHABILITY_REACHABLE)
+            client.delete_session(sid)
+
+    def test_plan_path_checks_its_start_and_goal_locally(self):
+        with VantageClient(self.address) as client:
+            pose = ((1.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0))
+            cases = [
+                (dict(goal_robot_pose=pose), "start_robot_pose and start_robot_state"),
+                (dict(start_robot_pose=pose, start_robot_state=RAISED, goal_robot_pose=pose),
+                 "start_robot_pose and start_robot_state"),
+                (dict(start_robot_state=RAISED), "goal_robot_state"),
+                (dict(start_robot_state=RAISED, goal_robot_pose=pose,
+                      goal_robot_state=TURNED_AWAY), "given: goal_robot_pose, goal_robot_state"),
+                (dict(start_robot_state=[], goal_robot_state=TURNED_AWAY),
+                 "start_robot_state must not be empty"),
+                (dict(start_robot_state=RAISED, goal_robot_state="up"), "goal_robot_state"),
+            ]
+            for arguments, message in cases:
+                with self.assertRaises(ValueError, msg=str(arguments)) as raised:
+                    client.plan_path("f" * 32, **arguments)
+                self.assertIn(message, str(raised.exception))
+
+    def test_an_arm_gets_joint_paths(self):
+        with VantageClient(self.address) as client:
+            config = pb.SessionConfig()
+            config.model.resolution = 0.02
+            config.sensor.width, config.sensor.height = 32, 24
+            arm = config.robot.arm
+            for d, a, alpha in zip(UR5_D, UR5_A, UR5_ALPHA):
+                arm.dh.add(d=d, a=a, alpha=alpha, min=-2 * math.pi, max=2 * math.pi)
+            arm.base_pose.position.x = 0.5
+            arm.base_pose.orientation.w = 1.0
+            config.navigation.enabled = True
+            config.navigation.resolution = 0.05
+            config.navigation.unknown = pb.UNKNOWN_SPACE_FREE
+            config.navigation.link_radius = 0.04
+            config.navigation.path_time_limit_s = 5
+            session = client.create_session(config)
+            sid = session.session_id
+            self.assertAlmostEqual(session.config.navigation.link_radius, 0.04)
+            sensor_pose, points = example.sphere_scan((1.0, 0.0, 0.0), 32, 24, 58, 45)
+            client.integrate_scan(sid, points, sensor_pose=sensor_pose)
+            path = client.plan_path(sid, start_robot_state=RAISED, goal_robot_state=TURNED_AWAY)
+            joints = states(path)
+            self.assertGreaterEqual(len(joints), 2)
+            self.assertEqual(joints[0], RAISED)
+            self.assertEqual(joints[-1], TURNED_AWAY)
+            self.assertEqual(len(joints), len(waypoints(path)))
+            self.assertGreaterEqual(path.length, math.pi - 1e-9)  # the pan turns half a turn
+            # The server checks the state's size against the arm's joints, naming the field.
+            with self.assertRaises(grpc.RpcError) as raised:
+                client.plan_path(sid, start_robot_state=RAISED, goal_robot_state=[0.0, 1.0])
+            self.assertEqual(raised.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
+            self.assertIn("goal_robot_state", raised.exception.details())
+            # A plan from the current state: joint paths along the visiting order.
+            plan = client.plan_views(sid, synthesis_params={"count": 48, "radius": 0.5},
+                                     top_k=3, paths=1, current_robot_state=RAISED,
+                                     visiting_paths=True)
+            self.assertGreater(len(plan.views), 0)
+            self.assertEqual(len(plan.visiting_order), len(plan.views))
+            if plan.visiting_paths_error:
+                self.assertLess(len(plan.visiting_paths), len(plan.visiting_order))
+            else:
+                self.assertEqual(len(plan.visiting_paths), len(plan.visiting_order))
+            at = RAISED
+            for leg, index in zip(plan.visiting_paths, plan.visiting_order):
+                if not leg.states:
+                    break  # the leg that could not be planned
+                self.assertEqual(states(leg)[0], at)
+                at = list(plan.views[index].robot_state)
+                self.assertEqual(states(leg)[-1], at)
+            for view in plan.unreachable:
+                self.assertEqual(view.reachability, pb.REACHABILITY_IN_COLLISION)
             client.delete_session(sid)
 
 
