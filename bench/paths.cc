@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "arm_paths.h"
 #include "scenes.h"
 #include "vantage/path.h"
 #include "vantage/sim/objects.h"
@@ -149,6 +150,7 @@ int RunPaths(bool quick) {
   std::printf(
       "  (length/grid-optimal over the paths that are not straight: the shortest "
       "26-neighbour grid path's length)\n");
+  failures += RunArmPaths(quick, simulator);
   return failures == 0 ? 0 : 1;
 }
 

@@ -30,14 +30,23 @@ void ForEachCellIn(const NavigationGrid& grid, const Item& item, const Pose& pos
   fcl::CollisionObjectd object(item.geometry, pose);
   const fcl::AABBd& box = object.getAABB();
   const double step = grid.resolution();
-  const Vec3 low = box.min_ - Vec3::Constant(pad), high = box.max_ + Vec3::Constant(pad);
+  const Vec3 high = box.max_ + Vec3::Constant(pad);
+  // The walk goes over the cells' centres, so that a point is tested against the shape before
+  // its cell is looked up; it starts at the centre of the cell holding the box's low corner.
+  const Vec3 ring = Vec3::Constant(0.5 * step);
+  const Vec3 low = (box.min_ - Vec3::Constant(pad))
+                       .cwiseMax(grid.box().min - ring)
+                       .cwiseMin(grid.box().max + ring);
+  const std::optional<NavigationGrid::CellInfo> first = grid.CellAt(low);
+  if (!first) return;
   const Pose inverse = pose.inverse();
-  for (double z = low.z(); z <= high.z() + step; z += step) {
-    for (double y = low.y(); y <= high.y() + step; y += step) {
-      for (double x = low.x(); x <= high.x() + step; x += step) {
-        const std::optional<NavigationGrid::CellInfo> cell = grid.CellAt(Vec3(x, y, z));
-        if (!cell) continue;
-        if (LinkBody::Shapes::Holds(item, inverse * cell->centre, pad)) fn(*cell);
+  for (double z = first->centre.z(); z <= high.z(); z += step) {
+    for (double y = first->centre.y(); y <= high.y(); y += step) {
+      for (double x = first->centre.x(); x <= high.x(); x += step) {
+        const Vec3 centre(x, y, z);
+        if (!LinkBody::Shapes::Holds(item, inverse * centre, pad)) continue;
+        const std::optional<NavigationGrid::CellInfo> cell = grid.CellAt(centre);
+        if (cell) fn(*cell);
       }
     }
   }
