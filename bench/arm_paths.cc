@@ -16,12 +16,6 @@
 namespace vantage::bench {
 namespace {
 
-double Percentile(std::vector<double> values, double share) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  return values[std::min(values.size() - 1, std::size_t(share * double(values.size())))];
-}
-
 // The UR5 (Universal Robots' standard DH table), its base 0.6 m from the bunny's centre.
 SessionConfig ArmConfig() {
   SessionConfig config = MakeConfig(0.01, 0.6, 160, 120);

@@ -14,12 +14,6 @@
 namespace vantage::bench {
 namespace {
 
-double Percentile(std::vector<double> values, double share) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  return values[std::min(values.size() - 1, std::size_t(share * double(values.size())))];
-}
-
 // The session of the demo's loop: the bunny at 1 cm, a 5 m navigation box at 5 cm, a body of
 // 0.15 m, scanned from `views` views around it.
 PlanningSession ScannedSession(const sim::RangeSimulator& simulator, int views, int width,

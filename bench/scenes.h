@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <functional>
+#include <vector>
 
 #include "vantage/session.h"
 #include "vantage/sim/range_simulator.h"
@@ -12,6 +13,8 @@ namespace vantage::bench {
 using Clock = std::chrono::steady_clock;
 
 double MillisecondsSince(Clock::time_point start);
+// The value below which `share` of `values` lie (0 for none).
+double Percentile(std::vector<double> values, double share);
 // The median wall time (ms) of `runs` calls of `work`.
 double MedianMs(int runs, const std::function<void()>& work);
 

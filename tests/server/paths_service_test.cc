@@ -317,16 +317,7 @@ namespace {
 // counts as free: only the scanned sphere is in the arm's way.
 v1::SessionConfig ArmNavigationConfig() {
   v1::SessionConfig config = SmallConfig();
-  constexpr double d[6] = {0.089159, 0, 0, 0.10915, 0.09465, 0.0823};
-  constexpr double a[6] = {0, -0.425, -0.39225, 0, 0, 0};
-  constexpr double alpha[6] = {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0};
-  v1::ArmRobot* arm = config.mutable_robot()->mutable_arm();
-  for (int i = 0; i < 6; ++i) {
-    v1::DhRow* row = arm->add_dh();
-    row->set_a(a[i]), row->set_alpha(alpha[i]), row->set_d(d[i]);
-    row->set_min(-2 * M_PI), row->set_max(2 * M_PI);
-  }
-  ToProto(MakePose(Vec3(0.5, 0, 0), Eigen::Quaterniond::Identity()), arm->mutable_base_pose());
+  test::SetUr5Dh(Vec3(0.5, 0, 0), config.mutable_robot()->mutable_arm());
   v1::NavigationConfig* navigation = config.mutable_navigation();
   navigation->set_enabled(true);
   navigation->set_resolution(0.05);

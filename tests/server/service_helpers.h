@@ -44,6 +44,19 @@ inline std::string TokenSha256Hex(std::string_view token) {
 }
 
 // A small, quick session: 2 cm voxels, 32 x 24 rays.
+// The UR5's standard DH table (limits +-2 pi) on a base at `base` in the world.
+inline void SetUr5Dh(const Vec3& base, v1::ArmRobot* arm) {
+  constexpr double d[6] = {0.089159, 0, 0, 0.10915, 0.09465, 0.0823};
+  constexpr double a[6] = {0, -0.425, -0.39225, 0, 0, 0};
+  constexpr double alpha[6] = {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0};
+  for (int i = 0; i < 6; ++i) {
+    v1::DhRow* row = arm->add_dh();
+    row->set_a(a[i]), row->set_alpha(alpha[i]), row->set_d(d[i]);
+    row->set_min(-2 * M_PI), row->set_max(2 * M_PI);
+  }
+  ToProto(MakePose(base, Eigen::Quaterniond::Identity()), arm->mutable_base_pose());
+}
+
 inline v1::SessionConfig SmallConfig() {
   v1::SessionConfig config;
   config.mutable_model()->set_resolution(0.02);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <mutex>
 
+#include "navigation/shortcut.h"
 #include "vantage/arm_navigation.h"
 
 namespace vantage {
@@ -38,30 +39,16 @@ RobotState IntoBounds(const std::vector<StateVariable>& variables, RobotState st
 }
 
 bool AllSegmentsClear(const LinkCollision& collision, const std::vector<RobotState>& states) {
-  for (std::size_t i = 1; i < states.size(); ++i) {
-    if (!collision.SegmentIsClear(states[i - 1], states[i])) return false;
-  }
-  return !states.empty();
+  return internal::AllSegmentsClear(states, [&](const RobotState& a, const RobotState& b) {
+    return collision.SegmentIsClear(a, b);
+  });
 }
 
-// From each state, the farthest later one a clear joint line reaches.
 std::vector<RobotState> Shortcut(const LinkCollision& collision,
                                  const std::vector<RobotState>& states) {
-  if (states.size() < 3) return states;
-  std::vector<RobotState> shortened{states.front()};
-  std::size_t from = 0;
-  while (from + 1 < states.size()) {
-    std::size_t to = from + 1;
-    for (std::size_t next = states.size() - 1; next > from + 1; --next) {
-      if (collision.SegmentIsClear(states[from], states[next])) {
-        to = next;
-        break;
-      }
-    }
-    shortened.push_back(states[to]);
-    from = to;
-  }
-  return shortened;
+  return internal::Shortcut(states, [&](const RobotState& a, const RobotState& b) {
+    return collision.SegmentIsClear(a, b);
+  });
 }
 
 std::optional<std::vector<RobotState>> RrtConnect(const LinkCollision& collision,

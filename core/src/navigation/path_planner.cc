@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "navigation/shortcut.h"
 #include "vantage/path.h"
 
 namespace vantage {
@@ -31,29 +32,13 @@ std::string Position(const Vec3& p) {
 }
 
 bool AllSegmentsFree(const NavigationGrid& grid, const std::vector<Vec3>& points) {
-  for (std::size_t i = 1; i < points.size(); ++i) {
-    if (!grid.SegmentIsFree(points[i - 1], points[i])) return false;
-  }
-  return !points.empty();
+  return internal::AllSegmentsClear(
+      points, [&](const Vec3& a, const Vec3& b) { return grid.SegmentIsFree(a, b); });
 }
 
-// From each point, the farthest later one a free straight segment reaches.
 std::vector<Vec3> Shortcut(const NavigationGrid& grid, const std::vector<Vec3>& points) {
-  if (points.size() < 3) return points;
-  std::vector<Vec3> shortened{points.front()};
-  std::size_t from = 0;
-  while (from + 1 < points.size()) {
-    std::size_t to = from + 1;
-    for (std::size_t next = points.size() - 1; next > from + 1; --next) {
-      if (grid.SegmentIsFree(points[from], points[next])) {
-        to = next;
-        break;
-      }
-    }
-    shortened.push_back(points[to]);
-    from = to;
-  }
-  return shortened;
+  return internal::Shortcut(points,
+                            [&](const Vec3& a, const Vec3& b) { return grid.SegmentIsFree(a, b); });
 }
 
 double Length(const std::vector<Vec3>& points) {
