@@ -23,8 +23,9 @@ using test::MakeModel;
 
 constexpr double kResolution = 0.04;
 constexpr double kLinkRadius = 0.05;
-// A post beside the arm, in the way of its swing from -x to -y, taller than the arm is high.
-const Box kPost{Vec3(-0.55, -0.55, 0.0), Vec3(-0.35, -0.35, 0.6)};
+// A post beside the arm, in the way of its swing from -x to -y, taller than the arm is high. Its
+// faces lie on voxel faces, so the map's voxels are the post itself.
+const Box kPost{Vec3(-0.56, -0.56, 0.0), Vec3(-0.36, -0.36, 0.6)};
 
 double DistanceToBox(const Vec3& p, const Box& box) {
   return (p - p.cwiseMax(box.min).cwiseMin(box.max)).norm();
