@@ -31,6 +31,7 @@ add_library(vantage_core
   src/robots/mobile_base.cc
   src/robots/robot_kinds.cc
   src/robots/turntable.cc
+  src/scan_diagnostics.cc
   src/scan_integration.cc
   src/sensor.cc
   src/session.cc

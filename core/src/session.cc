@@ -1,5 +1,7 @@
 #include "vantage/session.h"
 
+#include "scan_diagnostics.h"
+
 namespace vantage {
 
 namespace {
@@ -108,6 +110,8 @@ StatusOr<PreparedScan> PlanningSession::Prepare(const Scan& scan) const {
   prepared.max_range = scan.max_range.value_or(config_.sensor.max_depth);
   prepared.region = scan.region;
   prepared.origin = scan.sensor_pose.translation();
+  prepared.sensor_pose = scan.sensor_pose;
+  prepared.frame = scan.frame;
   if (scan.frame == ScanFrame::kWorld) {
     prepared.points = scan.points;
     prepared.misses = scan.misses;
@@ -136,7 +140,10 @@ StatusOr<IntegrationStats> PlanningSession::Integrate(const PreparedScan& scan,
   if (scan.region) scan_options.region = scan.region;
   StatusOr<IntegrationStats> stats =
       model_.Integrate(scan.points, scan.misses, scan.origin, scan.max_range, scan_options);
-  if (!stats.ok() || !navigation_) return stats;
+  if (!stats.ok()) return stats;
+  internal::AddScanWarnings(scan, config_.sensor, model_.WorkspaceBounds(),
+                            /*first_scan=*/model_.scans_integrated() == 1, &*stats);
+  if (!navigation_) return stats;
   // The same rays into the navigation map, clipped to its box (it checked the same scan).
   IntegrationOptions navigation_options = options;
   navigation_options.region = IntegrationRegion::kWorkspace;
@@ -208,8 +215,9 @@ StatusOr<Path> PlanningSession::PlanArmPath(const RobotState& start,
     VANTAGE_RETURN_IF_ERROR(memory->Reserve(
         bytes, "the path's navigation snapshot (" + std::to_string(bytes >> 20) + " MiB)"));
   }
-  const NavigationGrid grid(*navigation_,
-                            MakeNavigationQuery(config_.navigation, unknown, robot_->SensorPose(start).translation()));
+  const NavigationGrid grid(
+      *navigation_,
+      MakeNavigationQuery(config_.navigation, unknown, robot_->SensorPose(start).translation()));
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
   const LinkCollision links(grid, link_body_, start);
   std::optional<RobotState> goal = goal_state;

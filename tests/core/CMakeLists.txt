@@ -13,6 +13,7 @@ add_executable(vantage_core_tests
   reconstructor_test.cc
   registration_test.cc
   robots_test.cc
+  scan_diagnostics_test.cc
   sensor_robot_test.cc
   strategy_contract_test.cc
   synthesis_test.cc

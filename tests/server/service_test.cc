@@ -474,10 +474,14 @@ TEST_F(ServiceTest, AScanThatReachesNoWorkspaceVoxelIsSaidSoAndSoIsThePlan) {
   ASSERT_TRUE(Integrate(scan, &answer).ok());
   EXPECT_EQ(answer.rays_in_workspace(), 0u);
   EXPECT_EQ(answer.points_in_workspace(), 0u);
-  ASSERT_EQ(answer.warnings_size(), 1);
+  // The workspace is not reached, and the points lie beyond the range (the sensor's first scan
+  // also has no misses).
+  ASSERT_GE(answer.warnings_size(), 2);
   EXPECT_EQ(answer.warnings(0).code(), v1::SCAN_WARNING_CODE_NO_WORKSPACE_VOXEL);
   EXPECT_THAT(answer.warnings(0).message(),
               HasSubstr("no point or ray of the scan reached the workspace box"));
+  EXPECT_EQ(answer.warnings(1).code(), v1::SCAN_WARNING_CODE_EVERY_POINT_BEYOND_RANGE);
+  EXPECT_THAT(answer.warnings(1).message(), HasSubstr("Vantage takes metres"));
   v1::PlanViewsResponse response;
   ExpectStatus(Plan(PlanRequest(id), &response), grpc::StatusCode::FAILED_PRECONDITION,
                "1 scan was integrated, but no point or ray of them reached the workspace box");

@@ -2,6 +2,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 #include "vantage/wire/conversions.h"
 
@@ -87,6 +88,35 @@ void ToProto(const Scan& scan, v1::IntegrateScanRequest* proto) {
   if (scan.max_range) proto->set_max_range(*scan.max_range);
 }
 
+namespace {
+
+// The warning codes both ways.
+constexpr std::pair<ScanWarningCode, v1::ScanWarningCode> kWarningCodes[] = {
+    {ScanWarningCode::kNoWorkspaceVoxel, v1::SCAN_WARNING_CODE_NO_WORKSPACE_VOXEL},
+    {ScanWarningCode::kEveryPointBeyondRange, v1::SCAN_WARNING_CODE_EVERY_POINT_BEYOND_RANGE},
+    {ScanWarningCode::kBodyFrame, v1::SCAN_WARNING_CODE_BODY_FRAME},
+    {ScanWarningCode::kWorldFrameLooksLikeSensorFrame,
+     v1::SCAN_WARNING_CODE_WORLD_FRAME_LOOKS_LIKE_SENSOR_FRAME},
+    {ScanWarningCode::kQuaternionOrder, v1::SCAN_WARNING_CODE_QUATERNION_ORDER},
+    {ScanWarningCode::kNoMisses, v1::SCAN_WARNING_CODE_NO_MISSES},
+};
+
+}  // namespace
+
+v1::ScanWarningCode ToProto(ScanWarningCode code) {
+  for (const auto& [core, wire] : kWarningCodes) {
+    if (core == code) return wire;
+  }
+  return v1::SCAN_WARNING_CODE_UNSPECIFIED;
+}
+
+std::optional<ScanWarningCode> FromProto(v1::ScanWarningCode code) {
+  for (const auto& [core, wire] : kWarningCodes) {
+    if (wire == code) return core;
+  }
+  return std::nullopt;
+}
+
 void ToProto(const IntegrationStats& stats, v1::IntegrateScanResponse* proto) {
   proto->set_points(stats.points);
   proto->set_points_beyond_range(stats.points_beyond_range);
@@ -96,11 +126,7 @@ void ToProto(const IntegrationStats& stats, v1::IntegrateScanResponse* proto) {
   proto->set_rays_in_workspace(stats.rays_in_workspace);
   for (const ScanWarning& warning : stats.warnings) {
     v1::ScanWarning* added = proto->add_warnings();
-    switch (warning.code) {
-      case ScanWarningCode::kNoWorkspaceVoxel:
-        added->set_code(v1::SCAN_WARNING_CODE_NO_WORKSPACE_VOXEL);
-        break;
-    }
+    added->set_code(ToProto(warning.code));
     added->set_message(warning.message);
   }
 }
@@ -115,8 +141,8 @@ void FromProto(const v1::IntegrateScanResponse& proto, IntegrationStats* stats) 
   stats->rays_in_workspace = proto.rays_in_workspace();
   for (const v1::ScanWarning& warning : proto.warnings()) {
     // Only the codes this build knows (a newer server may send more).
-    if (warning.code() == v1::SCAN_WARNING_CODE_NO_WORKSPACE_VOXEL) {
-      stats->warnings.push_back({ScanWarningCode::kNoWorkspaceVoxel, warning.message()});
+    if (const std::optional<ScanWarningCode> code = FromProto(warning.code())) {
+      stats->warnings.push_back({*code, warning.message()});
     }
   }
 }

@@ -100,6 +100,12 @@ struct KeyBox {
 // What looks like a caller's mistake in a scan that was integrated all the same.
 enum class ScanWarningCode {
   kNoWorkspaceVoxel,  // no point and no ray of the scan reached the workspace box
+  // The session's checks of a scan against its sensor (scan_diagnostics.cc):
+  kEveryPointBeyondRange,  // another unit (centimetres, millimetres)?
+  kBodyFrame,              // the points lie along x, as in a body frame, not the optical frame
+  kWorldFrameLooksLikeSensorFrame,  // FRAME_WORLD, but the points are the sensor's
+  kQuaternionOrder,                 // the orientation looks like x, y, z, w
+  kNoMisses,  // a first scan without misses from a sensor that has pixels without a return
 };
 
 struct ScanWarning {

@@ -68,8 +68,10 @@ class ReconstructionBackend {
 
 // A scan in the world frame, checked against the session's model: what Integrate applies.
 struct PreparedScan {
-  std::vector<Vec3> points;
+  std::vector<Vec3> points;  // world frame
   std::vector<Vec3> misses;
+  Pose sensor_pose = Pose::Identity();
+  ScanFrame frame = ScanFrame::kSensor;  // the frame the caller gave them in
   Vec3 origin = Vec3::Zero();
   double max_range = 0;
   std::optional<IntegrationRegion> region;

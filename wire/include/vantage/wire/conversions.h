@@ -68,6 +68,9 @@ Status FromProto(const v1::IntegrateScanRequest& proto, const Pose& sensor_mount
                  std::size_t max_points, Scan* scan);
 // The request for a scan (the session id is the caller's to set).
 void ToProto(const Scan& scan, v1::IntegrateScanRequest* proto);
+// Scan warning codes; a code this build does not know is empty.
+v1::ScanWarningCode ToProto(ScanWarningCode code);
+std::optional<ScanWarningCode> FromProto(v1::ScanWarningCode code);
 void ToProto(const IntegrationStats& stats, v1::IntegrateScanResponse* proto);
 // UNSPECIFIED is empty (the session's or the server's choice); unknown values name `field`.
 StatusOr<std::optional<IntegrationRegion>> FromProto(v1::IntegrationRegion region,
