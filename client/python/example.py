@@ -12,9 +12,11 @@ import sys
 from vantage_client import VantageClient, look_at, pb, rotate
 
 
-def sphere_scan(eye, width, height, hfov_deg, vfov_deg, centre=(0.0, 0.0, 0.0), radius=0.15):
+def sphere_scan(eye, width, height, hfov_deg, vfov_deg, centre=(0.0, 0.0, 0.0), radius=0.15,
+                misses=None):
     """Ray casts a pinhole sensor at eye (looking at the centre) against a sphere. Returns the
-    sensor pose and the hit points in the sensor frame (a miss gives no point)."""
+    sensor pose and the hit points in the sensor frame (a miss gives no point; with a list as
+    `misses`, its ray's direction is appended to it, to send as a miss that clears free space)."""
     position, orientation = look_at(eye, centre)
     fx = 0.5 * width / math.tan(math.radians(hfov_deg) / 2)
     fy = 0.5 * height / math.tan(math.radians(vfov_deg) / 2)
@@ -28,11 +30,11 @@ def sphere_scan(eye, width, height, hfov_deg, vfov_deg, centre=(0.0, 0.0, 0.0), 
             oc = tuple(p - c for p, c in zip(position, centre))
             b = sum(a * c for a, c in zip(oc, d))
             disc = b * b - (sum(c * c for c in oc) - radius * radius)
-            if disc < 0:
-                continue
-            t = -b - math.sqrt(disc)
+            t = -b - math.sqrt(disc) if disc >= 0 else -1.0
             if t > 0:
                 points.append(tuple(t * c for c in ray))  # sensor frame
+            elif misses is not None:
+                misses.append(ray)
     return (position, orientation), points
 
 
@@ -56,10 +58,14 @@ def main(argv=None):
         sid = session.session_id
         print("session %s" % sid)
         try:
+            misses = []  # the rays without a return: they clear the free space they cross
             sensor_pose, points = sphere_scan((1.0, 0.0, 0.2), width, height,
                                               config.sensor.horizontal_fov_deg or 58,
-                                              config.sensor.vertical_fov_deg or 45)
-            scan = client.integrate_scan(sid, points, sensor_pose=sensor_pose)
+                                              config.sensor.vertical_fov_deg or 45, misses=misses)
+            scan = client.integrate_scan(sid, points, sensor_pose=sensor_pose,
+                                         miss_directions=misses)
+            for warning in scan.warnings:
+                print("warning: %s" % warning.message)
             print("integrated %d points: %d occupied, %d unknown voxels"
                   % (scan.points, scan.stats.occupied, scan.stats.unknown))
             plan = client.plan_views(sid, synthesis="view_sphere",

@@ -16,14 +16,21 @@ import json
 import secrets
 import struct
 import time
+import warnings
 
 import grpc
 
 from vantage.v1 import planner_pb2 as pb
 from vantage.v1 import planner_pb2_grpc as pb_grpc
 
+
+class ScanWarning(UserWarning):
+    """A scan the service integrated, but which looks like a mistake (IntegrateScanResponse
+    warnings): points in another frame or unit, a quaternion in x, y, z, w order, no misses."""
+
+
 __all__ = ["VantageClient", "pb", "pack_points", "unpack_points", "look_at", "pose",
-           "waypoints", "states"]
+           "waypoints", "states", "ScanWarning"]
 
 
 def pack_points(points):
@@ -243,8 +250,14 @@ class VantageClient:
             request.robot_pose.CopyFrom(pose(*robot_pose))
         if max_range is not None:
             request.max_range = max_range
-        return self.stub.IntegrateScan(request, timeout=self.timeout,
-                                       metadata=self._meta(session_id))
+        response = self.stub.IntegrateScan(request, timeout=self.timeout,
+                                           metadata=self._meta(session_id))
+        # What looks like a mistake (a frame, a unit, a quaternion's order) is said, never refused.
+        for warning in response.warnings:
+            warnings.warn("vantage: scan of session %s: %s (%s)" % (
+                session_id, warning.message, pb.ScanWarningCode.Name(warning.code)),
+                ScanWarning, stacklevel=2)
+        return response
 
     def plan_views(self, session_id, synthesis="view_sphere", synthesis_params=None,
                    metric="fig", metric_params=None, top_k=10, current_robot_pose=None,

@@ -175,6 +175,7 @@ std::string ProgressLine(const StepRecord& step, const SimConfig& config) {
                   step.straight_m, step.flew_path ? "" : " without a path");
     text += line;
   }
+  for (const std::string& warning : step.warnings) text += "\n  warning: " + warning;
   return text;
 }
 
@@ -270,6 +271,9 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
     record.flew_path = step.flew_path;
     record.straight_m = step.iteration == 0 ? 0 : check.last_straight_m();
     record.true_clearance = check.last_clearance();
+    for (const ScanWarning& warning : step.integration.warnings) {
+      record.warnings.push_back(warning.message);
+    }
     if (step.iteration > 0) {
       flight.travelled_m += record.travelled_m;
       flight.straight_m += record.straight_m;

@@ -77,6 +77,7 @@ struct StepRecord {
   bool flew_path = false;
   double straight_m = 0;      // the straight line to it
   double true_clearance = 0;  // the least distance of the path from the true surface (capped)
+  std::vector<std::string> warnings;  // what the service warned of in this view's scan
 };
 
 // What the flown paths came to (fly_paths).

@@ -81,6 +81,12 @@ class Session {
   std::uint64_t model_bytes() const { return memory_bytes_.load() - fixed_bytes_; }
   // After its model changed (under the write lock).
   void UpdateMemory(std::size_t model_bytes) { memory_bytes_ = fixed_bytes_ + model_bytes; }
+  // The scan warnings of its IntegrateScan calls, by code: counted under the write lock, read
+  // under the read lock.
+  void CountWarnings(const std::vector<ScanWarning>& warnings) {
+    for (const ScanWarning& warning : warnings) ++warning_counts_[warning.code];
+  }
+  const std::map<ScanWarningCode, std::uint64_t>& warning_counts() const { return warning_counts_; }
 
  private:
   const std::string id_;
@@ -94,6 +100,7 @@ class Session {
   std::uint64_t last_sequence_;
   const std::uint64_t fixed_bytes_;
   std::atomic<std::uint64_t> memory_bytes_;
+  std::map<ScanWarningCode, std::uint64_t> warning_counts_;
 };
 
 // Memory budgets, in bytes; 0: none.

@@ -8,11 +8,12 @@ import math
 import os
 import subprocess
 import unittest
+import warnings
 
 import grpc
 
 import example
-from vantage_client import VantageClient, look_at, pb, states, waypoints
+from vantage_client import ScanWarning, VantageClient, look_at, pb, states, waypoints
 
 # A UR5 (standard DH) with its camera over the sphere, and the same turned half a turn away.
 UR5_D = (0.089159, 0, 0, 0.10915, 0.09465, 0.0823)
@@ -53,6 +54,30 @@ class ServerTest(unittest.TestCase):
         best_x = float(views[0].split("at (")[1].split(",")[0])
         self.assertLess(best_x, 0)
         self.assertIn("server offers 4 synthesis methods and 10 metrics", lines[0])
+
+    def test_a_scan_in_centimetres_is_warned_of_and_counted(self):
+        with VantageClient(self.address) as client:
+            config = pb.SessionConfig()
+            config.model.resolution = 0.02
+            config.sensor.width, config.sensor.height = 32, 24
+            sid = client.create_session(config).session_id
+            misses = []
+            sensor_pose, points = example.sphere_scan((1.0, 0.0, 0.0), 32, 24, 58, 45,
+                                                      misses=misses)
+            # The right scan: no warning.
+            with warnings.catch_warnings():
+                warnings.simplefilter("error", ScanWarning)
+                self.assertEqual(len(client.integrate_scan(
+                    sid, points, sensor_pose=sensor_pose, miss_directions=misses).warnings), 0)
+            centimetres = [tuple(100 * c for c in p) for p in points]
+            with self.assertWarnsRegex(ScanWarning, "Vantage takes metres"):
+                response = client.integrate_scan(sid, centimetres, sensor_pose=sensor_pose,
+                                                 miss_directions=misses)
+            self.assertEqual([w.code for w in response.warnings],
+                             [pb.SCAN_WARNING_CODE_EVERY_POINT_BEYOND_RANGE])
+            self.assertIn("(centimetres?)", response.warnings[0].message)
+            counts = {c.code: c.count for c in client.get_session(sid).scan_warnings}
+            self.assertEqual(counts, {pb.SCAN_WARNING_CODE_EVERY_POINT_BEYOND_RANGE: 1})
 
     def test_health_is_serving(self):
         # grpc.health.v1.Health/Check with an empty request; SERVING is field 1 = 1.

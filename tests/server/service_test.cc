@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <sstream>
 #include <thread>
 
@@ -491,6 +493,14 @@ TEST_F(ServiceTest, AScanThatReachesNoWorkspaceVoxelIsSaidSoAndSoIsThePlan) {
   EXPECT_GE(answer.rays_in_workspace(), answer.points());
   EXPECT_EQ(answer.warnings_size(), 0);
   EXPECT_TRUE(Plan(PlanRequest(id), &response).ok());
+  // The session counts what it was warned of, by code.
+  std::map<int, std::uint64_t> counts;
+  const v1::Session described = Get(id);
+  for (const v1::ScanWarningCount& counted : described.scan_warnings()) {
+    counts[counted.code()] = counted.count();
+  }
+  EXPECT_EQ(counts[v1::SCAN_WARNING_CODE_NO_WORKSPACE_VOXEL], 1u);
+  EXPECT_EQ(counts[v1::SCAN_WARNING_CODE_EVERY_POINT_BEYOND_RANGE], 1u);
 }
 
 TEST_F(ServiceTest, BadPlanRequestsNameTheField) {

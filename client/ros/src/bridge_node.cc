@@ -180,6 +180,11 @@ class Bridge {
                         Explain(result).c_str());
       return;
     }
+    for (const v1::ScanWarning& warning : response.warnings()) {
+      // What looks like a mistake (a frame, a unit, a quaternion's order): said, not refused.
+      ROS_WARN_THROTTLE(10.0, "vantage_ros_bridge: the server warns of a cloud: %s",
+                        warning.message().c_str());
+    }
     stats_.publish(ToRos(response, params_.world_frame, cloud.header.stamp, dropped_));
     if (MarkersDue()) PublishVoxelMarkers(cloud.header.stamp);
     if (params_.auto_plan) AutoPlan(cloud.header.stamp);

@@ -9,6 +9,11 @@ void Describe(const Session& session, v1::Session* proto) {
                 session.last_used_ms(), proto);
   proto->set_last_sequence(session.last_sequence());
   proto->set_tenant(session.tenant());
+  for (const auto& [code, count] : session.warning_counts()) {
+    v1::ScanWarningCount* counted = proto->add_scan_warnings();
+    counted->set_code(wire::ToProto(code));
+    counted->set_count(count);
+  }
 }
 
 Status GetSession(Call& call, const v1::GetSessionRequest& request, v1::Session* response) {

@@ -72,6 +72,7 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
     if (!stats.ok()) return stats.status();
     if (request.sequence() > 0) session.set_last_sequence(request.sequence());
     wire::ToProto(*stats, response);
+    session.CountWarnings(stats->warnings);
     for (const ScanWarning& warning : stats->warnings) {
       spdlog::warn("session={} scan {}: {}", session.id(), planning->model().scans_integrated(),
                    warning.message);
