@@ -6,6 +6,28 @@
 #include <string>
 #include <vector>
 
+namespace vantage {
+
+const char* ScanWarningName(ScanWarningCode code) {
+  switch (code) {
+    case ScanWarningCode::kNoWorkspaceVoxel:
+      return "no point or ray in the workspace";
+    case ScanWarningCode::kEveryPointBeyondRange:
+      return "every point beyond range";
+    case ScanWarningCode::kBodyFrame:
+      return "points in a body frame";
+    case ScanWarningCode::kWorldFrameLooksLikeSensorFrame:
+      return "FRAME_WORLD for the sensor's points";
+    case ScanWarningCode::kQuaternionOrder:
+      return "a quaternion in x, y, z, w order";
+    case ScanWarningCode::kNoMisses:
+      return "no misses";
+  }
+  return "unknown";
+}
+
+}  // namespace vantage
+
 namespace vantage::internal {
 namespace {
 

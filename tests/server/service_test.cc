@@ -487,6 +487,9 @@ TEST_F(ServiceTest, AScanThatReachesNoWorkspaceVoxelIsSaidSoAndSoIsThePlan) {
   v1::PlanViewsResponse response;
   ExpectStatus(Plan(PlanRequest(id), &response), grpc::StatusCode::FAILED_PRECONDITION,
                "1 scan was integrated, but no point or ray of them reached the workspace box");
+  ExpectStatus(Plan(PlanRequest(id), &response), grpc::StatusCode::FAILED_PRECONDITION,
+               "the session's scans were warned of: no point or ray in the workspace (1 scan), "
+               "every point beyond range (1 scan), no misses (1 scan)");
   // A scan that sees the sphere: every point in the box, no warning, and the plan goes ahead.
   ASSERT_TRUE(Integrate(SphereScan(id, Vec3(1, 0, 0)), &answer).ok());
   EXPECT_EQ(answer.points_in_workspace(), answer.points());

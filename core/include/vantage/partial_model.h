@@ -108,6 +108,9 @@ enum class ScanWarningCode {
   kNoMisses,  // a first scan without misses from a sensor that has pixels without a return
 };
 
+// What the code says in a few words ("every point beyond range").
+const char* ScanWarningName(ScanWarningCode code);
+
 struct ScanWarning {
   ScanWarningCode code;
   std::string message;  // a sentence saying what was seen and what to check

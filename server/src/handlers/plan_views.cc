@@ -6,6 +6,22 @@
 #include "vantage/wire/conversions.h"
 
 namespace vantage::server::handlers {
+namespace {
+
+// What the session's scans were warned of, for a plan that cannot go ahead: "every point beyond
+// range (2 scans), no misses (1 scan)"; empty when nothing.
+std::string WarnedOf(const Session& session) {
+  const Session::ReadAccess locked = session.Read();
+  std::string text;
+  for (const auto& [code, count] : session.warning_counts()) {
+    if (!text.empty()) text += ", ";
+    text += std::string(ScanWarningName(code)) + " (" + std::to_string(count) +
+            (count == 1 ? " scan)" : " scans)");
+  }
+  return text;
+}
+
+}  // namespace
 
 Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsResponse* response) {
   const double queue_ms = call.MillisecondsSinceReceived();
@@ -35,7 +51,14 @@ Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsR
   plan_request.memory = &memory;
   StatusOr<PlannedViews> planned =
       (*session)->Read()->Plan(call.services().planner, plan_request, criteria, call.stop());
-  if (!planned.ok()) return planned.status();
+  if (!planned.ok()) {
+    if (planned.status().code() != StatusCode::kFailedPrecondition) return planned.status();
+    // A plan that cannot go ahead after scans that looked wrong says which they were.
+    const std::string warned = WarnedOf(**session);
+    if (warned.empty()) return planned.status();
+    return Status::FailedPrecondition(planned.status().message() +
+                                      "; the session's scans were warned of: " + warned);
+  }
   wire::ToProto(*planned, robot, response);
   response->mutable_timings()->set_queue_ms(queue_ms);
   return Status::Ok();
