@@ -349,12 +349,13 @@ class BridgeTest(unittest.TestCase):
         process, cloud = self.bridge("bridge_tf", tf_timeout=0.2)
         stats = Latest("/bridge_tf/model_stats", ModelStats)
         self.send(cloud, (1.0, 0.0, 0.3), frame="nowhere")
-        time.sleep(1.0)
-        self.assertEqual(stats.count, 0, "a cloud without a transform was integrated")
+        # The bridge takes clouds in order: when the second one's stats come, the first was
+        # handled, and a session of one scan says it was dropped (no sleep to wait it out).
         stamp = self.send(cloud, (1.0, 0.0, 0.3))
         integrated = stats.wait(lambda m: m.header.stamp == stamp)
         self.assertIsNotNone(integrated)
-        self.assertEqual(integrated.scans, 1)  # the first cloud counted for nothing
+        self.assertEqual(integrated.scans, 1, "a cloud without a transform was integrated")
+        self.assertEqual(stats.count, 1)
         self.assertIsNone(process.poll())
 
     def test_nan_points_clear_free_space(self):
