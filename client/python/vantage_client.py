@@ -200,6 +200,29 @@ class VantageClient:
     def __exit__(self, *exc):
         self.close()
 
+    # grpc.health.v1.HealthCheckResponse.ServingStatus, by number.
+    HEALTH_STATUS = ("UNKNOWN", "SERVING", "NOT_SERVING", "SERVICE_UNKNOWN")
+
+    def health(self, service="", timeout=None):
+        """The server's grpc.health.v1 status: "SERVING", "NOT_SERVING", "UNKNOWN" or
+        "SERVICE_UNKNOWN" (service: "" for the server as a whole). The two
+        messages are encoded by hand (a string field 1, an enum field 1): Debian ships no
+        grpc_health module."""
+        name = service.encode()
+        if len(name) > 127:
+            raise ValueError("health: service names up to 127 bytes")
+        request = (b"\x0a" + bytes([len(name)]) + name) if name else b""
+        check = self.channel.unary_unary("/grpc.health.v1.Health/Check")
+        try:
+            answer = check(request, timeout=timeout or self.timeout, metadata=self._auth)
+        except grpc.RpcError as error:
+            # The health protocol answers a service it does not know with NOT_FOUND.
+            if error.code() == grpc.StatusCode.NOT_FOUND:
+                return "SERVICE_UNKNOWN"
+            raise
+        status = answer[1] if len(answer) >= 2 and answer[0] == 0x08 else 0
+        return self.HEALTH_STATUS[status] if status < len(self.HEALTH_STATUS) else str(status)
+
     def _meta(self, session_id=None):
         return ((("x-session-id", session_id),) if session_id else ()) + self._auth
 

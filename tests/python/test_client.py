@@ -83,6 +83,9 @@ class ServerTest(unittest.TestCase):
         # grpc.health.v1.Health/Check with an empty request; SERVING is field 1 = 1.
         check = self.channel.unary_unary("/grpc.health.v1.Health/Check")
         self.assertEqual(check(b"", timeout=10), b"\x08\x01")
+        with VantageClient(self.address) as client:
+            self.assertEqual(client.health(), "SERVING")
+            self.assertEqual(client.health("no.such.Service"), "SERVICE_UNKNOWN")
 
     def test_reflection_lists_the_service(self):
         # ServerReflectionRequest{list_services: ""} is field 7, an empty string.
