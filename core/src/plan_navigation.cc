@@ -43,10 +43,8 @@ StatusOr<std::optional<PlanNavigation>> PrepareArm(const Robot& robot, const Pla
       *request.navigation_map, MakeNavigationQuery(request.navigation, request.unknown_space,
                                                    robot.SensorPose(now).translation()));
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
+  // The cells the links hold now are cleared, so the current state itself is never in collision.
   navigation.links = std::make_unique<LinkCollision>(*navigation.grid, request.link_body, now);
-  if (const std::optional<std::string> link = navigation.links->CollidingLink(now)) {
-    return Status::FailedPrecondition("current_robot_state puts link " + *link + " in an obstacle");
-  }
   return std::optional<PlanNavigation>(std::move(navigation));
 }
 
@@ -92,8 +90,6 @@ Vec3 BodyPosition(const Robot& robot, const ScoredView& view) {
   return body ? body->translation() : view.view.sensor_pose.translation();
 }
 
-}  // namespace
-
 // An arm's candidates: clear links, or another solution for the view whose links are clear.
 Status CheckArmViews(const LinkCollision& links, const Robot& robot, const StopCheck& stop,
                      std::vector<ScoredView>* views) {
@@ -124,15 +120,15 @@ void SetAside(const PlanRequest& request, std::vector<ScoredView>* views,
   views->erase(reachable, views->end());
 }
 
+}  // namespace
+
 Status CostByPaths(PlanNavigation& navigation, const Robot& robot, const PlanRequest& request,
                    const StopCheck& stop, std::vector<ScoredView>* views,
                    std::vector<ScoredView>* unreachable) {
   if (navigation.links) {
     VANTAGE_RETURN_IF_ERROR(CheckArmViews(*navigation.links, robot, stop, views));
-    if (request.current_state) {
-      for (ScoredView& view : *views) {
-        view.motion_cost = robot.MotionCost(*request.current_state, view.view.state);
-      }
+    for (ScoredView& view : *views) {  // an arm's plan has a current state (PrepareArm)
+      view.motion_cost = robot.MotionCost(*request.current_state, view.view.state);
     }
     SetAside(request, views, unreachable);
     return Status::Ok();

@@ -25,8 +25,8 @@ struct PlanNavigation {
 
 // The request's navigation fields on their own: invalid_argument naming the field.
 Status ValidateNavigationRequest(const PlanRequest& request);
-// Empty when the request has no navigation map. failed_precondition when the robot's current
-// position (an arm: state) is one its body may not take.
+// Empty when the request has no navigation map. failed_precondition when a flying robot's current
+// position is one its body may not take; invalid_argument for an arm's plan without its state.
 StatusOr<std::optional<PlanNavigation>> PrepareNavigation(const Robot& robot,
                                                           const PlanRequest& request,
                                                           const StopCheck& stop);

@@ -6,14 +6,17 @@ namespace vantage {
 
 namespace {
 
-Status ValidateNavigation(const SessionConfig& config) {
+// The navigation settings against the robot; an arm's link body (its meshes read, so that a
+// session does not start with links it cannot check) when navigation is on, else null.
+StatusOr<std::shared_ptr<const LinkBody>> CheckNavigation(
+    const SessionConfig& config, const std::shared_ptr<const Robot>& robot) {
   if (!config.navigation.enabled) {
     if (config.robot.kind == RobotKind::kDrone) {
       return Status::InvalidArgument(
           "a drone needs navigation.enabled: its stand-off from occupied and unknown space "
           "(navigation.body_radius) and its paths are the navigation map's");
     }
-    return Status::Ok();
+    return std::shared_ptr<const LinkBody>();
   }
   if (config.robot.kind != RobotKind::kFreeFlyer && config.robot.kind != RobotKind::kDrone &&
       config.robot.kind != RobotKind::kArm) {
@@ -25,19 +28,14 @@ Status ValidateNavigation(const SessionConfig& config) {
   const Box limits = MovementLimits(config.robot);
   VANTAGE_RETURN_IF_ERROR(
       ValidateNavigationConfig(config.navigation, config.model.resolution, limits));
-  if (config.robot.kind == RobotKind::kArm) {
-    // Its meshes are read now, so that a session does not start with links it cannot check.
-    StatusOr<std::shared_ptr<const Robot>> robot = MakeRobot(config.robot);
-    if (!robot.ok()) return robot.status();
-    StatusOr<std::shared_ptr<const LinkBody>> body =
-        LinkBody::Make(*robot, config.navigation.link_radius);
-    if (!body.ok())
-      return Status(body.status().code(), "robot.arm.urdf: " + body.status().message());
-  }
   const Status map =
       ValidateModelConfig(NavigationModelConfig(config.navigation, config.model, limits));
   if (!map.ok()) return Status(map.code(), "navigation: " + map.message());
-  return Status::Ok();
+  if (robot->Links() == nullptr) return std::shared_ptr<const LinkBody>();
+  StatusOr<std::shared_ptr<const LinkBody>> body =
+      LinkBody::Make(robot, config.navigation.link_radius);
+  if (!body.ok()) return Status(body.status().code(), "robot.arm.urdf: " + body.status().message());
+  return body;
 }
 
 }  // namespace
@@ -45,8 +43,9 @@ Status ValidateNavigation(const SessionConfig& config) {
 Status ValidateSessionConfig(const SessionConfig& config) {
   VANTAGE_RETURN_IF_ERROR(ValidateModelConfig(config.model));
   VANTAGE_RETURN_IF_ERROR(ValidateSensorConfig(config.sensor));
-  VANTAGE_RETURN_IF_ERROR(MakeRobot(config.robot).status());
-  return ValidateNavigation(config);
+  StatusOr<std::shared_ptr<const Robot>> robot = MakeRobot(config.robot);
+  if (!robot.ok()) return robot.status();
+  return CheckNavigation(config, *robot).status();
 }
 
 StatusOr<PlanningSession> PlanningSession::Create(const SessionConfig& config) {
@@ -72,7 +71,8 @@ StatusOr<PlanningSession> PlanningSession::Restore(SessionConfig config, Partial
   VANTAGE_RETURN_IF_ERROR(ValidateSensorConfig(config.sensor));
   StatusOr<std::shared_ptr<const Robot>> robot = MakeRobot(config.robot);
   if (!robot.ok()) return robot.status();
-  VANTAGE_RETURN_IF_ERROR(ValidateNavigation(config));
+  StatusOr<std::shared_ptr<const LinkBody>> link_body = CheckNavigation(config, *robot);
+  if (!link_body.ok()) return link_body.status();
   if (model.resolution() != config.model.resolution) {
     return Status::InvalidArgument("the model's resolution differs from model.resolution");
   }
@@ -84,16 +84,9 @@ StatusOr<PlanningSession> PlanningSession::Restore(SessionConfig config, Partial
     if (!created.ok()) return created.status();
     navigation = std::move(*created);
   }
-  std::shared_ptr<const LinkBody> link_body;
-  if (config.navigation.enabled && (*robot)->Links() != nullptr) {
-    StatusOr<std::shared_ptr<const LinkBody>> body =
-        LinkBody::Make(*robot, config.navigation.link_radius);
-    if (!body.ok()) return body.status();
-    link_body = std::move(*body);
-  }
   PlanningSession session(std::move(config), std::move(model), std::move(navigation),
                           std::move(*robot));
-  session.link_body_ = std::move(link_body);
+  session.link_body_ = std::move(*link_body);
   session.stop_tracker_ = StopTracker(std::move(first_best_scores));
   return session;
 }

@@ -6,6 +6,7 @@ add_executable(vantage_server_tests
   raw_requests_test.cc
   robots_service_test.cc
   security_test.cc
+  service_limits_test.cc
   service_test.cc
   session_store_test.cc
   server_process_test.cc
