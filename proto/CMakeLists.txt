@@ -2,6 +2,14 @@
 set(VANTAGE_PROTO_FILE ${CMAKE_CURRENT_SOURCE_DIR}/vantage/v1/planner.proto CACHE INTERNAL "")
 set(state_proto ${CMAKE_CURRENT_SOURCE_DIR}/vantage/state/v1/state.proto)
 set(VANTAGE_PROTO_ROOT ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "")
+# google.rpc's Status and error details (AIP-193), for the errors a program can read: the plain
+# protos Debian ships with golang-github-gogo-googleapis-dev.
+find_path(VANTAGE_GOOGLEAPIS_ROOT google/rpc/error_details.proto
+  PATHS /usr/share/gocode/src/github.com/gogo/googleapis NO_DEFAULT_PATH REQUIRED)
+set(VANTAGE_GOOGLEAPIS_ROOT ${VANTAGE_GOOGLEAPIS_ROOT} CACHE INTERNAL "")
+set(rpc_protos
+  ${VANTAGE_GOOGLEAPIS_ROOT}/google/rpc/status.proto
+  ${VANTAGE_GOOGLEAPIS_ROOT}/google/rpc/error_details.proto)
 set(generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(generated
   ${generated_dir}/vantage/v1/planner.pb.cc
@@ -9,7 +17,11 @@ set(generated
   ${generated_dir}/vantage/v1/planner.grpc.pb.cc
   ${generated_dir}/vantage/v1/planner.grpc.pb.h
   ${generated_dir}/vantage/state/v1/state.pb.cc
-  ${generated_dir}/vantage/state/v1/state.pb.h)
+  ${generated_dir}/vantage/state/v1/state.pb.h
+  ${generated_dir}/google/rpc/status.pb.cc
+  ${generated_dir}/google/rpc/status.pb.h
+  ${generated_dir}/google/rpc/error_details.pb.cc
+  ${generated_dir}/google/rpc/error_details.pb.h)
 add_custom_command(
   OUTPUT ${generated}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${generated_dir}
@@ -23,8 +35,12 @@ add_custom_command(
     --proto_path=${VANTAGE_PROTO_ROOT}
     --cpp_out=${generated_dir}
     ${state_proto}
-  DEPENDS ${VANTAGE_PROTO_FILE} ${state_proto}
-  COMMENT "Generating C++ code from planner.proto and state.proto")
+  COMMAND protobuf::protoc
+    --proto_path=${VANTAGE_GOOGLEAPIS_ROOT}
+    --cpp_out=${generated_dir}
+    ${rpc_protos}
+  DEPENDS ${VANTAGE_PROTO_FILE} ${state_proto} ${rpc_protos}
+  COMMENT "Generating C++ code from planner.proto, state.proto and google.rpc's protos")
 
 add_library(vantage_proto ${generated})
 add_library(vantage::proto ALIAS vantage_proto)

@@ -3,6 +3,7 @@
 add_library(vantage_wire
   src/conversions.cc
   src/credentials.cc
+  src/error_details.cc
   src/navigation_conversions.cc
   src/robot_conversions.cc
   src/scan_conversions.cc

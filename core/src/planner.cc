@@ -132,13 +132,16 @@ StatusOr<std::size_t> ReserveTraces(PlanMemory& memory, const WorkspaceGrid& gri
   const std::uint64_t share = memory.Available() / 2 / threads / sizeof(TracedVoxel);
   const std::uint64_t grant = std::min(most, share);
   if (grant < least) {
-    return Status::ResourceExhausted(
-        "the plan's traces: each of " + std::to_string(threads) + " threads needs at least " +
-        Mib(least * sizeof(TracedVoxel)) + " for " + std::to_string(rays) +
-        " rays and half of what the memory budgets have left (a server's --max-memory-mb and "
-        "quotas) allows " +
-        Mib(share * sizeof(TracedVoxel)) +
-        "; use a smaller sensor (sensor.width, sensor.height) or try again after sessions end");
+    return Status::ResourceExhausted("the plan's traces: each of " + std::to_string(threads) +
+                                     " threads needs at least " + Mib(least * sizeof(TracedVoxel)) +
+                                     " for " + std::to_string(rays) +
+                                     " rays and half of what the memory budgets have left (a "
+                                     "server's --max-memory-mb and "
+                                     "quotas) allows " +
+                                     Mib(share * sizeof(TracedVoxel)) +
+                                     "; use a smaller sensor (sensor.width, sensor.height) or try "
+                                     "again after sessions end")
+        .WithSubject("plan:trace_memory");
   }
   VANTAGE_RETURN_IF_ERROR(
       memory.Reserve(grant * threads * sizeof(TracedVoxel),
@@ -266,10 +269,11 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   const std::uint64_t rays = std::uint64_t(scored.size()) * sensor.rays().size();
   if (request.max_traced_rays > 0 && rays > request.max_traced_rays) {
     return Status::ResourceExhausted(
-        std::to_string(scored.size()) + " feasible candidates x " +
-        std::to_string(sensor.rays().size()) + " rays = " + std::to_string(rays) +
-        " rays to trace, more than the cap of " + std::to_string(request.max_traced_rays) +
-        " a plan; ask for fewer candidates (synthesis params) or use a smaller sensor");
+               std::to_string(scored.size()) + " feasible candidates x " +
+               std::to_string(sensor.rays().size()) + " rays = " + std::to_string(rays) +
+               " rays to trace, more than the cap of " + std::to_string(request.max_traced_rays) +
+               " a plan; ask for fewer candidates (synthesis params) or use a smaller sensor")
+        .WithSubject("server:max_plan_rays");
   }
 
   std::size_t max_voxels = 0;  // a thread's trace; 0: no limit

@@ -22,6 +22,16 @@ Status ValidateFreeFlyerConfig(const FreeFlyerConfig& config) {
   return Status::Ok();
 }
 
+std::vector<std::string> Robot::StateNames() const {
+  std::vector<std::string> names;
+  for (const StateVariable& variable : StateSpace()) names.push_back(variable.name);
+  return names;
+}
+
+std::vector<std::string> FreeFlyer::StateNames() const {
+  return {"x", "y", "z", "qw", "qx", "qy", "qz"};
+}
+
 FreeFlyer::FreeFlyer(FreeFlyerConfig config) : config_(std::move(config)) {}
 
 Pose FreeFlyer::BodyPose(const RobotState& state) {

@@ -61,10 +61,11 @@ class FirstStop {
 Status TraceStopStatus(const ViewTrace& trace, const StopCheck& stop) {
   if (trace.over_allowance) {
     return Status::ResourceExhausted(
-        "a view's trace needs more than the plan's memory allowance of " +
-        std::to_string((trace.max_voxels * sizeof(TracedVoxel) + 1023) >> 10) +
-        " KiB per thread (the server's memory budget): use a smaller sensor (sensor.width, "
-        "sensor.height), a coarser model or a smaller workspace");
+               "a view's trace needs more than the plan's memory allowance of " +
+               std::to_string((trace.max_voxels * sizeof(TracedVoxel) + 1023) >> 10) +
+               " KiB per thread (the server's memory budget): use a smaller sensor (sensor.width, "
+               "sensor.height), a coarser model or a smaller workspace")
+        .WithSubject("plan:trace_memory");
   }
   return PollStop(stop);
 }

@@ -141,7 +141,7 @@ grpc::ServerUnaryReactor* RunUnary(Services& services, WorkQueue& work,
       return SerializeAnswer(state->response, response_bytes);
     });
     LogCall(method, call, status);
-    reactor->Finish(wire::ToGrpcStatus(status));
+    reactor->Finish(wire::ToGrpcStatus(status, Request::descriptor()));
   });
   return reactor;
 }
@@ -192,7 +192,7 @@ class StreamCall final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
   void OnWriteDone(bool ok) override {
     if (!ok) {
       status_ = Status::Cancelled("the client went away during the stream");
-      this->Finish(wire::ToGrpcStatus(status_));
+      this->Finish(wire::ToGrpcStatus(status_, Request::descriptor()));
       return;
     }
     work_.Submit([this] { WriteNext(); });
@@ -223,7 +223,7 @@ class StreamCall final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
     }
     if (!status_.ok()) {
       source_.reset();
-      this->Finish(wire::ToGrpcStatus(status_));
+      this->Finish(wire::ToGrpcStatus(status_, Request::descriptor()));
     } else if (more) {
       this->StartWrite(&wire_);
     } else {
@@ -268,7 +268,7 @@ class ClientStreamCall final : public grpc::ServerReadReactor<grpc::ByteBuffer> 
     auto* call = new ClientStreamCall(services, work, context, method, response);
     if (!call->call_.authenticated().ok()) {  // nothing of the stream is read
       call->status_ = call->call_.authenticated();
-      call->Finish(wire::ToGrpcStatus(call->status_));
+      call->Finish(wire::ToGrpcStatus(call->status_, Request::descriptor()));
       return call;
     }
     call->sink_ = factory(call->call_);
@@ -284,7 +284,7 @@ class ClientStreamCall final : public grpc::ServerReadReactor<grpc::ByteBuffer> 
         return sink_->Add(message_);
       });
       if (!status_.ok()) {
-        this->Finish(wire::ToGrpcStatus(status_));
+        this->Finish(wire::ToGrpcStatus(status_, Request::descriptor()));
         return;
       }
       message_.Clear();
@@ -300,7 +300,7 @@ class ClientStreamCall final : public grpc::ServerReadReactor<grpc::ByteBuffer> 
         return SerializeAnswer(answer_, response_);
       });
       sink_.reset();
-      this->Finish(wire::ToGrpcStatus(status_));
+      this->Finish(wire::ToGrpcStatus(status_, Request::descriptor()));
     });
   }
 

@@ -37,9 +37,10 @@ Status SessionStore::CheckMemory(const Session* session, const Tenant& tenant,
   if (session != nullptr && budget_.session > 0 &&
       session->memory_bytes() + bytes > budget_.session) {
     return Status::ResourceExhausted(
-        "the session holds " + Mib(session->memory_bytes()) + " and this could add up to " +
-        Mib(bytes) + ", over the session limit of " + Mib(budget_.session) +
-        " (--max-session-mb); narrow the workspace or send smaller scans");
+               "the session holds " + Mib(session->memory_bytes()) + " and this could add up to " +
+               Mib(bytes) + ", over the session limit of " + Mib(budget_.session) +
+               " (--max-session-mb); narrow the workspace or send smaller scans")
+        .WithSubject("session:max_session_mb");
   }
   std::uint64_t total = reserved_, own = 0;
   for (const auto& [id, other] : sessions_) {
@@ -50,13 +51,15 @@ Status SessionStore::CheckMemory(const Session* session, const Tenant& tenant,
     return Status::ResourceExhausted("the server's sessions hold " + Mib(total) +
                                      " and this could add up to " + Mib(bytes) +
                                      ", over its memory budget of " + Mib(budget_.server) +
-                                     " (--max-memory-mb); try again after sessions end");
+                                     " (--max-memory-mb); try again after sessions end")
+        .WithSubject("server:max_memory_mb");
   }
   const std::uint64_t quota = std::uint64_t(tenant.max_memory_mb) << 20;
   if (quota > 0 && own + bytes > quota) {
     return Status::ResourceExhausted("tenant " + tenant.name + "'s sessions hold " + Mib(own) +
                                      " and this could add up to " + Mib(bytes) +
-                                     ", over its quota of " + Mib(quota) + "; end a session first");
+                                     ", over its quota of " + Mib(quota) + "; end a session first")
+        .WithSubject("tenant:" + tenant.name + ":max_memory_mb");
   }
   return Status::Ok();
 }
@@ -102,7 +105,8 @@ Status SessionStore::CheckRoom(const Tenant& tenant, std::uint64_t bytes) const 
   if (sessions_.size() >= max_sessions_) {
     return Status::ResourceExhausted("the server holds its maximum of " +
                                      std::to_string(max_sessions_) +
-                                     " sessions; delete one or wait for idle ones to expire");
+                                     " sessions; delete one or wait for idle ones to expire")
+        .WithSubject("server:max_sessions");
   }
   if (tenant.max_sessions > 0) {
     std::size_t own = 0;
@@ -110,7 +114,8 @@ Status SessionStore::CheckRoom(const Tenant& tenant, std::uint64_t bytes) const 
     if (own >= tenant.max_sessions) {
       return Status::ResourceExhausted("tenant " + tenant.name + " holds its quota of " +
                                        std::to_string(tenant.max_sessions) +
-                                       " sessions; delete one first");
+                                       " sessions; delete one first")
+          .WithSubject("tenant:" + tenant.name + ":max_sessions");
     }
   }
   return CheckMemory(nullptr, tenant, bytes);

@@ -152,6 +152,22 @@ TEST(Arm, BadDescriptionsAreRefusedNamingTheField) {
   EXPECT_THAT(MakeArm(config).status().message(), HasSubstr("one weight per joint (6)"));
 }
 
+// Answers label robot states with these names: a URDF's joints, DH rows' joint1..., the free
+// flyer's body pose, a turntable's angle and rail.
+TEST(Robots, StatesAreNamedByTheirVariables) {
+  using ::testing::ElementsAre;
+  EXPECT_THAT(MakeArm(Ur5FromUrdf()).value()->StateNames(),
+              ElementsAre("j1", "j2", "j3", "j4", "j5", "j6"));
+  EXPECT_THAT(MakeArm(Ur5Dh()).value()->StateNames(),
+              ElementsAre("joint1", "joint2", "joint3", "joint4", "joint5", "joint6"));
+  EXPECT_THAT(FreeFlyer().StateNames(), ElementsAre("x", "y", "z", "qw", "qx", "qy", "qz"));
+  TurntableConfig turntable;
+  turntable.rail_max = 0.3;
+  const auto table = MakeTurntable(turntable).value();
+  EXPECT_EQ(table->StateNames().size(), 2u);
+  EXPECT_EQ(table->StateNames().size(), table->StateSpace().size());
+}
+
 TEST(Turntable, TurningTheTableMovesTheSensorTheOtherWay) {
   TurntableConfig config;
   config.sensor_pose = LookAt({1, 0, 0.2}, {0, 0, 0});

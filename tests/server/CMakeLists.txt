@@ -1,6 +1,7 @@
 add_executable(vantage_server_tests
   call_guard_test.cc
   durability_test.cc
+  error_details_test.cc
   governance_test.cc
   paths_service_test.cc
   raw_requests_test.cc

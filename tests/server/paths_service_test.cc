@@ -356,6 +356,7 @@ TEST(PathsService, AnArmGetsJointPathsAndItsStatuses) {
               ::testing::ElementsAreArray(kTurnedAway));
   EXPECT_GE(path.length(), M_PI - 1e-9);  // the pan turns half a turn at least
   EXPECT_GT(path.min_clearance(), 0.0);
+  EXPECT_EQ(response.robot_state_names_size(), 6);  // the states' joints
   // Stretched out level towards the sphere: the forearm passes through it.
   status = service.Path(ArmPathRequest(id, {0, 0, 0, 0, 0, 0}), &response);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);

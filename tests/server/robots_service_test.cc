@@ -81,6 +81,9 @@ TEST_F(RobotsServiceTest, AnArmPlansViewsItCanReachWithItsJoints) {
   EXPECT_GT(planned.feasible(), 4u);
   EXPECT_LT(planned.feasible(), 48u);
   ASSERT_GT(planned.views_size(), 0);
+  // The states' variables are the arm's joints, named as its DH rows are.
+  EXPECT_THAT(planned.robot_state_names(),
+              ::testing::ElementsAre("joint1", "joint2", "joint3", "joint4", "joint5", "joint6"));
   for (const v1::ScoredView& view : planned.views()) {
     EXPECT_EQ(view.robot_state_size(), 6);
     EXPECT_FALSE(view.has_robot_pose());  // a body pose is a free flyer's
@@ -94,6 +97,7 @@ TEST_F(RobotsServiceTest, AnArmPlansViewsItCanReachWithItsJoints) {
   ASSERT_EQ(evaluated.views_size(), 1);
   EXPECT_TRUE(evaluated.views(0).feasible());
   EXPECT_DOUBLE_EQ(evaluated.views(0).score(), planned.views(0).score());
+  EXPECT_EQ(evaluated.robot_state_names_size(), 6);
   Pose planned_pose, evaluated_pose;
   ASSERT_TRUE(FromProto(planned.views(0).sensor_pose(), "a", &planned_pose).ok());
   ASSERT_TRUE(FromProto(evaluated.views(0).sensor_pose(), "b", &evaluated_pose).ok());

@@ -18,7 +18,8 @@ Status PointsFromBytes(const std::string& bytes, const std::string& field, std::
   const std::size_t count = bytes.size() / 12;
   if (count > max_points) {
     return Status::ResourceExhausted(field + " holds " + std::to_string(count) +
-                                     " points; the limit is " + std::to_string(max_points));
+                                     " points; the limit is " + std::to_string(max_points))
+        .WithSubject("server:max_points");
   }
   points->resize(count);
   for (std::size_t i = 0; i < count; ++i) {

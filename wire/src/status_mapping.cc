@@ -1,8 +1,10 @@
 #include "vantage/wire/status_mapping.h"
 
+#include "vantage/wire/error_details.h"
+
 namespace vantage::wire {
 
-grpc::Status ToGrpcStatus(const Status& status) {
+grpc::Status ToGrpcStatus(const Status& status, const google::protobuf::Descriptor* request) {
   grpc::StatusCode code = grpc::StatusCode::UNKNOWN;
   switch (status.code()) {
     case StatusCode::kOk:
@@ -35,9 +37,15 @@ grpc::Status ToGrpcStatus(const Status& status) {
       code = grpc::StatusCode::UNAUTHENTICATED;
       break;
   }
-  return grpc::Status(code, status.message().size() <= kMaxStatusMessage
-                                ? status.message()
-                                : Bounded(status.message(), kMaxStatusMessage - 32));
+  std::string message = status.message().size() <= kMaxStatusMessage
+                            ? status.message()
+                            : Bounded(status.message(), kMaxStatusMessage - 32);
+  if (code != grpc::StatusCode::INVALID_ARGUMENT && code != grpc::StatusCode::RESOURCE_EXHAUSTED) {
+    return grpc::Status(code, std::move(message));
+  }
+  google::rpc::Status details = DetailsOf(status, message, request);
+  details.set_code(int(code));
+  return grpc::Status(code, std::move(message), details.SerializeAsString());
 }
 
 Status FromGrpcStatus(const grpc::Status& status, const std::string& what) {

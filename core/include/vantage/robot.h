@@ -53,6 +53,9 @@ class Robot {
   // The state's variables with their limits; empty for a robot whose states are not sampled
   // (the free flyer: any pose).
   virtual std::vector<StateVariable> StateSpace() const { return {}; }
+  // The state's variable names, in order, as answers label robot states (StateSpace's names by
+  // default).
+  virtual std::vector<std::string> StateNames() const;
   // H(x): the sensor-to-world transform at state x. The state must be well-formed.
   virtual Pose SensorPose(const RobotState& state) const = 0;
   // A state that puts the sensor at `sensor_pose`, if the robot can reach one.
@@ -117,6 +120,7 @@ class FreeFlyer final : public Robot {
 
   const FreeFlyerConfig& config() const { return config_; }
   std::string name() const override { return "free_flyer"; }
+  std::vector<std::string> StateNames() const override;
   Pose SensorPose(const RobotState& state) const override;
   std::optional<RobotState> StateForSensorPose(const Pose& sensor_pose) const override;
   Status ValidateState(const RobotState& state, const std::string& field) const override;

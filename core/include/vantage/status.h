@@ -67,9 +67,18 @@ class [[nodiscard]] Status {
   // "invalid_argument: resolution must be > 0".
   std::string ToString() const;
 
+  // What a resource_exhausted status ran out of, as a program may tell one limit from another
+  // ("tenant:alice/sessions", "request/points"): the subject of the service's QuotaFailure.
+  const std::string& subject() const { return subject_; }
+  Status WithSubject(std::string subject) && {
+    subject_ = std::move(subject);
+    return std::move(*this);
+  }
+
  private:
   StatusCode code_ = StatusCode::kOk;
   std::string message_;
+  std::string subject_;
 };
 
 // Either a value or a non-OK status.

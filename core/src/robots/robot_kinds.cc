@@ -33,6 +33,7 @@ class SensorBounded final : public Robot {
 
   std::string name() const override { return robot_->name(); }
   std::vector<StateVariable> StateSpace() const override { return robot_->StateSpace(); }
+  std::vector<std::string> StateNames() const override { return robot_->StateNames(); }
   Pose SensorPose(const RobotState& state) const override { return robot_->SensorPose(state); }
   std::optional<RobotState> StateForSensorPose(const Pose& sensor_pose) const override {
     if (!limits_.Contains(sensor_pose.translation())) return std::nullopt;

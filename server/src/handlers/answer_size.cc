@@ -67,9 +67,10 @@ Status CheckAnswerFits(const std::string& field, std::size_t count, std::size_t 
   const std::size_t fits =
       max_message_bytes > fixed ? (max_message_bytes - fixed) / element_bytes : 0;
   return Status::ResourceExhausted(
-      field + " asks for an answer of up to " + std::to_string(count) + " elements of " +
-      std::to_string(element_bytes) + " bytes, more than the server's message limit of " +
-      std::to_string(max_message_bytes) + " bytes; at most " + std::to_string(fits) + " fit");
+             field + " asks for an answer of up to " + std::to_string(count) + " elements of " +
+             std::to_string(element_bytes) + " bytes, more than the server's message limit of " +
+             std::to_string(max_message_bytes) + " bytes; at most " + std::to_string(fits) + " fit")
+      .WithSubject("server:max_message_bytes");
 }
 
 }  // namespace vantage::server::handlers

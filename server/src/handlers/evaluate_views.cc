@@ -15,7 +15,8 @@ Status EvaluateViews(Call& call, const v1::EvaluateViewsRequest& request,
   if (count > call.limits().max_evaluated_views) {
     return Status::ResourceExhausted("sensor_poses and robot_states hold " + std::to_string(count) +
                                      " views; the limit is " +
-                                     std::to_string(call.limits().max_evaluated_views));
+                                     std::to_string(call.limits().max_evaluated_views))
+        .WithSubject("server:max_evaluated_views");
   }
   // The widest view: one with a robot state as long as the longest given.
   v1::ScoredView widest;
@@ -34,7 +35,8 @@ Status EvaluateViews(Call& call, const v1::EvaluateViewsRequest& request,
     return Status::ResourceExhausted("sensor_poses and robot_states: " + std::to_string(count) +
                                      " views x the sensor's rays = " + std::to_string(rays) +
                                      " rays to trace, more than the cap of " +
-                                     std::to_string(call.limits().max_plan_rays));
+                                     std::to_string(call.limits().max_plan_rays))
+        .WithSubject("server:max_plan_rays");
   }
   std::vector<View> views(count);
   for (int i = 0; i < request.sensor_poses_size(); ++i) {
@@ -64,6 +66,9 @@ Status EvaluateViews(Call& call, const v1::EvaluateViewsRequest& request,
                   response->add_views());
   }
   response->set_voxel_visits(evaluation->voxel_visits);
+  for (std::string& name : planning->robot().StateNames()) {
+    response->add_robot_state_names(std::move(name));
+  }
   return Status::Ok();
 }
 

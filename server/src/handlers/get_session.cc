@@ -14,6 +14,9 @@ void Describe(const Session& session, v1::Session* proto) {
     counted->set_code(wire::ToProto(code));
     counted->set_count(count);
   }
+  for (std::string& name : planning->robot().StateNames()) {
+    proto->add_robot_state_names(std::move(name));
+  }
 }
 
 Status GetSession(Call& call, const v1::GetSessionRequest& request, v1::Session* response) {

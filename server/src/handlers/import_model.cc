@@ -19,7 +19,8 @@ class ModelImport final : public MessageSink<v1::ImportModelChunk, v1::Session> 
     }
     if (data_.size() + chunk.data().size() > limit_) {
       return Status::ResourceExhausted("the model file is larger than the server's limit of " +
-                                       std::to_string(limit_ >> 20) + " MiB");
+                                       std::to_string(limit_ >> 20) + " MiB")
+          .WithSubject("server:max_import_bytes");
     }
     data_ += chunk.data();
     return Status::Ok();

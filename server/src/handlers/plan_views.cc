@@ -60,6 +60,9 @@ Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsR
                                       "; the session's scans were warned of: " + warned);
   }
   wire::ToProto(*planned, robot, response);
+  for (std::string& name : (*session)->Read()->robot().StateNames()) {
+    response->add_robot_state_names(std::move(name));
+  }
   response->mutable_timings()->set_queue_ms(queue_ms);
   return Status::Ok();
 }

@@ -13,7 +13,7 @@ namespace vantage::server {
 Status IoError(const std::string& what, int error) {
   const std::string message = "state directory: " + what + ": " + std::strerror(error);
   if (error == ENOSPC || error == EDQUOT || error == EFBIG)
-    return Status::ResourceExhausted(message);
+    return Status::ResourceExhausted(message).WithSubject("server:disk");
   if (error == EROFS || error == EACCES || error == EPERM) {
     return Status::FailedPrecondition(message);
   }
