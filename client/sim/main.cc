@@ -202,7 +202,8 @@ int main(int argc, char** argv) {
                  "a table, a drone on the ground")
       ->capture_default_str();
   app.add_option("--robot-config", robot_config,
-                 "the arm's or turntable's YAML file (client/sim/robots/ has examples)");
+                 "the arm's or turntable's RobotConfig, protobuf text or JSON (client/sim/robots/ "
+                 "has examples)");
   app.add_option("--up", up, "the mesh's up axis, turned to z (the Stanford meshes are y up)")
       ->capture_default_str();
   std::size_t reachable = 0;

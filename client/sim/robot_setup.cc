@@ -1,104 +1,20 @@
 #include "robot_setup.h"
 
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+#include <google/protobuf/util/json_util.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <set>
 #include <sstream>
+
+#include "vantage/wire/conversions.h"
 
 namespace vantage::sim_client {
 namespace {
-
-constexpr double kDegree = M_PI / 180.0;
-
-// One configuration file's keys, read with messages that name the file and the key.
-class ConfigFile {
- public:
-  ConfigFile(YAML::Node root, std::string path) : root_(std::move(root)), path_(std::move(path)) {}
-
-  Status CheckKeys(const std::set<std::string>& allowed) const {
-    if (!root_.IsMap()) return Error("", "must be a mapping of keys to values");
-    for (const auto& entry : root_) {
-      const std::string key = entry.first.Scalar();
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const std::string& name : allowed) list += (list.empty() ? "" : ", ") + name;
-        return Error(key, "is not a key of this robot; the keys are " + list);
-      }
-    }
-    return Status::Ok();
-  }
-  bool Has(const std::string& key) const { return bool(root_[key]); }
-  Status Double(const std::string& key, double* value) const {
-    if (!Has(key)) return Status::Ok();
-    try {
-      *value = root_[key].as<double>();
-    } catch (const YAML::Exception&) {
-      return Error(key, "must be a number");
-    }
-    if (!std::isfinite(*value)) return Error(key, "must be finite");
-    return Status::Ok();
-  }
-  Status Int(const std::string& key, int* value) const {
-    if (!Has(key)) return Status::Ok();
-    try {
-      *value = root_[key].as<int>();
-    } catch (const YAML::Exception&) {
-      return Error(key, "must be an integer");
-    }
-    return Status::Ok();
-  }
-  Status Bool(const std::string& key, bool* value) const {
-    if (!Has(key)) return Status::Ok();
-    try {
-      *value = root_[key].as<bool>();
-    } catch (const YAML::Exception&) {
-      return Error(key, "must be true or false");
-    }
-    return Status::Ok();
-  }
-  Status String(const std::string& key, std::string* value) const {
-    if (!Has(key)) return Status::Ok();
-    if (!root_[key].IsScalar()) return Error(key, "must be a string");
-    *value = root_[key].Scalar();
-    return Status::Ok();
-  }
-  // A list of numbers, of `size` entries unless size is 0.
-  Status Numbers(const std::string& key, std::size_t size, std::vector<double>* values) const {
-    if (!Has(key)) return Status::Ok();
-    const YAML::Node node = root_[key];
-    const std::string shape = size ? "a list of " + std::to_string(size) + " numbers" : "a list";
-    if (!node.IsSequence() || (size && node.size() != size)) return Error(key, "must be " + shape);
-    values->clear();
-    for (const YAML::Node& item : node) {
-      try {
-        values->push_back(item.as<double>());
-      } catch (const YAML::Exception&) {
-        return Error(key, "must be " + shape + " of numbers");
-      }
-      if (!std::isfinite(values->back())) return Error(key, "must hold finite numbers");
-    }
-    return Status::Ok();
-  }
-  const YAML::Node& root() const { return root_; }
-  // A file named relative to this one.
-  std::string Relative(const std::string& name) const {
-    const std::filesystem::path file(name);
-    if (file.is_absolute()) return name;
-    return (std::filesystem::path(path_).parent_path() / file).string();
-  }
-  Status Error(const std::string& key, const std::string& what) const {
-    return Status::InvalidArgument("--robot-config " + path_ + (key.empty() ? "" : ": " + key) +
-                                   " " + what);
-  }
-
- private:
-  YAML::Node root_;
-  std::string path_;
-};
 
 StatusOr<std::string> ReadFile(const std::string& path, const std::string& what) {
   std::ifstream file(path, std::ios::binary);
@@ -108,104 +24,75 @@ StatusOr<std::string> ReadFile(const std::string& path, const std::string& what)
   return text.str();
 }
 
-Pose PoseOf(const std::vector<double>& xyz, const std::vector<double>& rpy_deg) {
-  Pose pose = Pose::Identity();
-  pose.translation() = Vec3(xyz[0], xyz[1], xyz[2]);
-  pose.linear() = (Eigen::AngleAxisd(rpy_deg[2] * kDegree, Vec3::UnitZ()) *
-                   Eigen::AngleAxisd(rpy_deg[1] * kDegree, Vec3::UnitY()) *
-                   Eigen::AngleAxisd(rpy_deg[0] * kDegree, Vec3::UnitX()))
-                      .toRotationMatrix();
-  return pose;
-}
-
-Status LoadArm(const ConfigFile& file, SimRobot* robot) {
-  VANTAGE_RETURN_IF_ERROR(
-      file.CheckKeys({"urdf", "base_link", "tip_link", "dh", "modified_dh", "base_position",
-                      "base_yaw_deg", "sensor_mount_xyz", "sensor_mount_rpy_deg", "joint_weights",
-                      "ik_attempts", "min_sensor_height"}));
-  ArmConfig& arm = robot->arm;
-  std::string urdf_file;
-  VANTAGE_RETURN_IF_ERROR(file.String("urdf", &urdf_file));
-  if (!urdf_file.empty()) {
-    StatusOr<std::string> urdf = ReadFile(file.Relative(urdf_file), "--robot-config urdf");
-    if (!urdf.ok()) return urdf.status();
-    arm.urdf = std::move(*urdf);
-  }
-  VANTAGE_RETURN_IF_ERROR(file.String("base_link", &arm.base_link));
-  VANTAGE_RETURN_IF_ERROR(file.String("tip_link", &arm.tip_link));
-  if (file.Has("dh")) {
-    const YAML::Node rows = file.root()["dh"];
-    if (!rows.IsSequence()) return file.Error("dh", "must be a list of joints");
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const ConfigFile row(rows[i], "");
-      const std::string name = "dh[" + std::to_string(i) + "]";
-      if (!rows[i].IsMap()) return file.Error(name, "must be a mapping of keys to values");
-      if (Status keys =
-              row.CheckKeys({"a", "alpha_deg", "d", "theta_deg", "prismatic", "min", "max"});
-          !keys.ok()) {
-        return file.Error(name, keys.message().substr(keys.message().find(':') + 2));
-      }
-      DhJoint joint;
-      double alpha_deg = 0, theta_deg = 0;
-      for (const auto& [key, value] : {std::pair<const char*, double*>{"a", &joint.a},
-                                       {"alpha_deg", &alpha_deg},
-                                       {"d", &joint.d},
-                                       {"theta_deg", &theta_deg},
-                                       {"min", &joint.min},
-                                       {"max", &joint.max}}) {
-        if (!row.Double(key, value).ok()) return file.Error(name + "." + key, "must be a number");
-      }
-      if (!row.Bool("prismatic", &joint.prismatic).ok()) {
-        return file.Error(name + ".prismatic", "must be true or false");
-      }
-      joint.alpha = alpha_deg * kDegree;
-      joint.theta = theta_deg * kDegree;
-      arm.dh.push_back(joint);
+// A protobuf text parser's first error, with its line and column.
+class FirstError final : public google::protobuf::io::ErrorCollector {
+ public:
+  void AddError(int line, int column, const std::string& message) override {
+    if (error_.empty()) {
+      error_ = "line " + std::to_string(line + 1) + ", column " + std::to_string(column + 1) +
+               ": " + message;
     }
   }
-  VANTAGE_RETURN_IF_ERROR(file.Bool("modified_dh", &arm.modified_dh));
-  if (arm.urdf.empty() == arm.dh.empty()) {
-    return file.Error("", "an arm needs exactly one of urdf (with base_link and tip_link) or dh");
+  const std::string& error() const { return error_; }
+
+ private:
+  std::string error_;
+};
+
+bool EndsWith(const std::string& text, const std::string& end) {
+  return text.size() >= end.size() && text.compare(text.size() - end.size(), end.size(), end) == 0;
+}
+
+Status ParseRobotFile(const std::string& path, const std::string& text, v1::RobotConfig* proto) {
+  if (EndsWith(path, ".json")) {
+    const google::protobuf::util::Status parsed =
+        google::protobuf::util::JsonStringToMessage(text, proto);
+    if (!parsed.ok()) {
+      return Status::InvalidArgument("--robot-config " + path + " is not a RobotConfig in JSON: " +
+                                     std::string(parsed.message().data(), parsed.message().size()));
+    }
+    return Status::Ok();
   }
-  std::vector<double> base = {0, 0, 0}, mount_xyz = {0, 0, 0}, mount_rpy = {0, 0, 0};
-  double yaw_deg = 0;
-  VANTAGE_RETURN_IF_ERROR(file.Numbers("base_position", 3, &base));
-  VANTAGE_RETURN_IF_ERROR(file.Double("base_yaw_deg", &yaw_deg));
-  VANTAGE_RETURN_IF_ERROR(file.Numbers("sensor_mount_xyz", 3, &mount_xyz));
-  VANTAGE_RETURN_IF_ERROR(file.Numbers("sensor_mount_rpy_deg", 3, &mount_rpy));
-  VANTAGE_RETURN_IF_ERROR(file.Numbers("joint_weights", 0, &arm.joint_weights));
-  VANTAGE_RETURN_IF_ERROR(file.Int("ik_attempts", &arm.ik_attempts));
-  VANTAGE_RETURN_IF_ERROR(file.Double("min_sensor_height", &robot->min_sensor_height));
-  arm.base_pose = PoseOf(base, {0, 0, yaw_deg});
-  arm.sensor_mount = PoseOf(mount_xyz, mount_rpy);
-  // The chain itself is checked where it is made, with the core's messages.
-  if (StatusOr<std::unique_ptr<Robot>> made = MakeArm(arm); !made.ok()) {
-    return file.Error("", made.status().message());
+  google::protobuf::TextFormat::Parser parser;
+  FirstError errors;
+  parser.RecordErrorsTo(&errors);
+  if (!parser.ParseFromString(text, proto)) {
+    return Status::InvalidArgument(
+        "--robot-config " + path +
+        " is not a RobotConfig in protobuf text form: " + errors.error());
   }
   return Status::Ok();
 }
 
-Status LoadTurntable(const ConfigFile& file, SimRobot* robot) {
-  VANTAGE_RETURN_IF_ERROR(file.CheckKeys(
-      {"sensor_distance", "sensor_height", "rail", "continuous", "angle_limits_deg"}));
-  VANTAGE_RETURN_IF_ERROR(file.Double("sensor_distance", &robot->sensor_distance));
-  VANTAGE_RETURN_IF_ERROR(file.Double("sensor_height", &robot->sensor_height));
-  std::vector<double> rail = {robot->rail_min, robot->rail_max};
-  VANTAGE_RETURN_IF_ERROR(file.Numbers("rail", 2, &rail));
-  robot->rail_min = rail[0], robot->rail_max = rail[1];
-  VANTAGE_RETURN_IF_ERROR(file.Bool("continuous", &robot->continuous));
-  std::vector<double> limits = {-180, 180};
-  if (file.Has("angle_limits_deg") && robot->continuous) {
-    return file.Error("angle_limits_deg", "needs continuous: false (a continuous table has none)");
-  }
-  VANTAGE_RETURN_IF_ERROR(file.Numbers("angle_limits_deg", 2, &limits));
-  robot->min_angle = limits[0] * kDegree, robot->max_angle = limits[1] * kDegree;
-  if (robot->sensor_distance <= 0) return file.Error("sensor_distance", "must be > 0");
-  if (robot->rail_min > robot->rail_max) return file.Error("rail", "must be [min, max]");
-  if (robot->min_angle > robot->max_angle) {
-    return file.Error("angle_limits_deg", "must be [min, max]");
-  }
+// An arm's urdf that is not the URDF's text (XML begins with '<') names a file beside `path`.
+Status ReadUrdfFile(const std::string& path, v1::ArmRobot* arm) {
+  const std::string& urdf = arm->urdf();
+  const std::size_t first = urdf.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos || urdf[first] == '<') return Status::Ok();
+  std::filesystem::path file(urdf);
+  if (!file.is_absolute()) file = std::filesystem::path(path).parent_path() / file;
+  StatusOr<std::string> text = ReadFile(file.string(), "--robot-config " + path + ": arm.urdf");
+  if (!text.ok()) return text.status();
+  arm->set_urdf(std::move(*text));
   return Status::Ok();
+}
+
+const char* KindOf(const v1::RobotConfig& proto) {
+  switch (proto.kind_case()) {
+    case v1::RobotConfig::kArm:
+      return "arm";
+    case v1::RobotConfig::kTurntable:
+      return "turntable";
+    case v1::RobotConfig::kMobileBase:
+      return "mobile_base";
+    case v1::RobotConfig::kComposed:
+      return "composed";
+    case v1::RobotConfig::kDrone:
+      return "drone";
+    case v1::RobotConfig::KIND_NOT_SET:
+      break;
+  }
+  return "free_flyer";
 }
 
 void Append(const sim::Mesh& part, sim::Mesh* mesh) {
@@ -217,6 +104,13 @@ void Append(const sim::Mesh& part, sim::Mesh* mesh) {
 }
 
 }  // namespace
+
+RobotConfig SimRobot::DefaultConfig() {
+  RobotConfig config;
+  config.turntable.rail_min = -0.25;
+  config.turntable.rail_max = 0.35;
+  return config;
+}
 
 StatusOr<SimRobot> LoadSimRobot(const std::string& kind, const std::string& config_file) {
   SimRobot robot;
@@ -235,22 +129,36 @@ StatusOr<SimRobot> LoadSimRobot(const std::string& kind, const std::string& conf
                                    kind);
   }
   robot.kind = kind == "arm" ? RobotKind::kArm : RobotKind::kTurntable;
+  robot.config.kind = robot.kind;
   if (config_file.empty()) {
     if (robot.kind == RobotKind::kTurntable) return robot;
     return Status::InvalidArgument(
-        "--robot arm needs --robot-config FILE (for example client/sim/robots/ur5_on_table.yaml)");
+        "--robot arm needs --robot-config FILE (for example "
+        "client/sim/robots/ur5_on_table.textproto)");
   }
   StatusOr<std::string> text = ReadFile(config_file, "--robot-config");
   if (!text.ok()) return text.status();
-  YAML::Node root;
-  try {
-    root = YAML::Load(*text);
-  } catch (const YAML::Exception& error) {
-    return Status::InvalidArgument("--robot-config " + config_file + " is not YAML: " + error.msg);
+  v1::RobotConfig proto;
+  VANTAGE_RETURN_IF_ERROR(ParseRobotFile(config_file, *text, &proto));
+  if (KindOf(proto) != kind) {
+    return Status::InvalidArgument("--robot-config " + config_file + " holds a " + KindOf(proto) +
+                                   " (its kind field), not the " + kind + " --robot names");
   }
-  const ConfigFile file(root, config_file);
-  VANTAGE_RETURN_IF_ERROR(robot.kind == RobotKind::kArm ? LoadArm(file, &robot)
-                                                        : LoadTurntable(file, &robot));
+  if (proto.has_arm()) VANTAGE_RETURN_IF_ERROR(ReadUrdfFile(config_file, proto.mutable_arm()));
+  // A turntable's camera is placed beside the object unless the file says where it is.
+  robot.place_turntable_sensor = proto.has_turntable() && !proto.turntable().has_sensor_pose();
+  if (robot.place_turntable_sensor) {
+    proto.mutable_turntable()->mutable_sensor_pose()->mutable_orientation()->set_w(1);
+  }
+  // Checked as the server checks a session's robot, with its messages.
+  const auto checked = [&](const Status& status) {
+    return status.ok()
+               ? status
+               : Status::InvalidArgument("--robot-config " + config_file + ": " + status.message());
+  };
+  VANTAGE_RETURN_IF_ERROR(checked(wire::FromProto(proto, &robot.config)));
+  StatusOr<std::shared_ptr<const Robot>> made = MakeRobot(robot.config);
+  if (!made.ok()) return checked(made.status());
   return robot;
 }
 
@@ -323,7 +231,8 @@ SimScene MakeScene(const sim::Mesh& object, const SimRobot& robot,
   double half = 0.6 * std::max(bounds.Size().x(), bounds.Size().y());
   if (robot.kind == RobotKind::kDrone) half = 3.0;  // the ground the object stands on
   if (robot.kind == RobotKind::kArm) {
-    half = std::max(half, robot.arm.base_pose.translation().head<2>().cwiseAbs().maxCoeff() + 0.3);
+    half = std::max(half,
+                    robot.config.arm.base_pose.translation().head<2>().cwiseAbs().maxCoeff() + 0.3);
   }
   sim::Mesh table = sim::MakeBox(Vec3(2 * half, 2 * half, kThickness));
   const Eigen::Vector3f shift(float(centre.x()), float(centre.y()),
@@ -336,31 +245,34 @@ SimScene MakeScene(const sim::Mesh& object, const SimRobot& robot,
 
 RobotConfig PlaceRobot(const SimRobot& robot, const Box& object_bounds, double table_top,
                        const FreeFlyerConfig& flyer) {
-  RobotConfig config;
+  RobotConfig config = robot.config;
   static_cast<FreeFlyerConfig&>(config) = flyer;
   config.kind = robot.kind;
   const Vec3 centre = object_bounds.Center();
   Pose table = Pose::Identity();  // origin on the table top below the object's centre
   table.translation() = Vec3(centre.x(), centre.y(), table_top);
+  if (robot.config.sensor_limits) {
+    config.sensor_limits = Box{robot.config.sensor_limits->min + table.translation(),
+                               robot.config.sensor_limits->max + table.translation()};
+  }
   if (robot.kind == RobotKind::kArm) {
-    config.arm = robot.arm;
-    config.arm.base_pose = table * robot.arm.base_pose;
-    // The camera stays above the table: the service has no collision model of the links.
-    const double reach = 3.0;
-    config.sensor_limits =
-        Box{Vec3(centre.x() - reach, centre.y() - reach, table_top + robot.min_sensor_height),
-            Vec3(centre.x() + reach, centre.y() + reach, table_top + reach)};
+    config.arm.base_pose = table * robot.config.arm.base_pose;
+    if (!robot.config.sensor_limits) {  // the camera stays above the table
+      const double reach = 3.0;
+      config.sensor_limits =
+          Box{Vec3(centre.x() - reach, centre.y() - reach, table_top + robot.min_sensor_height),
+              Vec3(centre.x() + reach, centre.y() + reach, table_top + reach)};
+    }
   } else if (robot.kind == RobotKind::kDrone) {
     // The ground the object stands on is the floor; the position limits are the geofence.
     config.drone.floor_z = table_top;
   } else if (robot.kind == RobotKind::kTurntable) {
     TurntableConfig& turntable = config.turntable;
-    turntable.table_pose = table;
+    turntable.table_pose = table * robot.config.turntable.table_pose;
     turntable.sensor_pose =
-        LookAt(centre + Vec3(robot.sensor_distance, 0, robot.sensor_height), centre);
-    turntable.rail_min = robot.rail_min, turntable.rail_max = robot.rail_max;
-    turntable.continuous = robot.continuous;
-    turntable.min_angle = robot.min_angle, turntable.max_angle = robot.max_angle;
+        robot.place_turntable_sensor
+            ? LookAt(centre + Vec3(robot.sensor_distance, 0, robot.sensor_height), centre)
+            : table * robot.config.turntable.sensor_pose;
   }
   return config;
 }

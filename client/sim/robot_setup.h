@@ -4,6 +4,7 @@
 
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "vantage/robots.h"
 #include "vantage/sim/mesh.h"
@@ -12,22 +13,27 @@ namespace vantage::sim_client {
 
 struct SimRobot {
   RobotKind kind = RobotKind::kFreeFlyer;
-  // An arm: its chain, base_pose in the table frame (origin on the table top below the object's
-  // centre, z up).
-  ArmConfig arm;
-  double min_sensor_height = 0.03;  // above the table top
-  // A turntable: the camera beside the table, on an optional vertical rail.
-  double sensor_distance = 0.9;  // from the table axis
-  double sensor_height = 0.3;    // above the object's centre, at rail height 0
-  double rail_min = -0.25;
-  double rail_max = 0.35;
-  bool continuous = true;
-  double min_angle = -M_PI;
-  double max_angle = M_PI;
+  // An arm's or a turntable's RobotConfig as its file gives it (the server's, checked as the
+  // server checks it), its poses and sensor_limits in the table frame: origin on the table top
+  // below the object's centre, z up.
+  RobotConfig config = DefaultConfig();
+  // A turntable whose file gives no sensor_pose: the camera sensor_distance from the table's axis
+  // and sensor_height above the object's centre, looking at the centre.
+  bool place_turntable_sensor = true;
+  double sensor_distance = 0.9;
+  double sensor_height = 0.3;
+  // Without sensor_limits in the file: the camera stays this far above the table top.
+  double min_sensor_height = 0.03;
+
+  // A turntable's camera on a rail from 0.25 m below to 0.35 m above sensor_height.
+  static RobotConfig DefaultConfig();
 };
 
-// --robot KIND with --robot-config FILE (YAML; see client/sim/robots/). free_flyer takes no file;
-// an arm needs one; a turntable's is optional. invalid_argument naming the file and the key.
+// --robot KIND with --robot-config FILE: the server's RobotConfig (proto/vantage/v1/planner.proto)
+// in protobuf text form (.textproto, .pbtxt, .txtpb) or JSON (.json), of the kind --robot names;
+// see client/sim/robots/. An arm's `urdf` may name a file (relative to FILE) instead of holding
+// the URDF. free_flyer takes no file; an arm needs one; a turntable's is optional.
+// invalid_argument naming the file, and the field or the line.
 StatusOr<SimRobot> LoadSimRobot(const std::string& kind, const std::string& config_file);
 
 // Turns a mesh whose up axis is `up` (x, y or z) so that it is z.

@@ -111,7 +111,7 @@ TEST(RobotsSim, PathsGoRoundAPoleAndAWallBesideTheObject) {
 
 TEST(RobotsSim, AnArmMovesAlongJointPathsThatMissTheBoxAndTheTable) {
   SimConfig config = BoxOnATable(RobotKind::kArm);
-  config.robot = LoadSimRobot("arm", kRobots + "/ur5_on_table.yaml").value();
+  config.robot = LoadSimRobot("arm", kRobots + "/ur5_on_table.textproto").value();
   config.synthesis_params = {{"count", "24"}, {"min_distance", "0.25"}, {"max_distance", "0.8"}};
   config.fly_paths = true;
   config.link_radius = 0.04;
@@ -133,7 +133,7 @@ TEST(RobotsSim, AnArmMovesAlongJointPathsThatMissTheBoxAndTheTable) {
 
 TEST(RobotsSim, AnArmStaysAboveTheTableAndAgreesOverGrpc) {
   SimConfig config = BoxOnATable(RobotKind::kArm);
-  config.robot = LoadSimRobot("arm", kRobots + "/ur5_on_table.yaml").value();
+  config.robot = LoadSimRobot("arm", kRobots + "/ur5_on_table.textproto").value();
   config.synthesis_params = {{"count", "24"}, {"min_distance", "0.25"}, {"max_distance", "0.8"}};
   const sim::Mesh mesh = Box(config);
   const double table_top = mesh.Bounds().min.z();
@@ -165,7 +165,7 @@ TEST(RobotsSim, AnArmStaysAboveTheTableAndAgreesOverGrpc) {
 TEST(RobotsSim, WhatATurntableCanSeeDependsOnItsCameraHeight) {
   // A fixed camera level with the box's centre never sees its top; one 0.3 m above does.
   SimConfig config = BoxOnATable(RobotKind::kTurntable);
-  config.robot.rail_min = config.robot.rail_max = 0;
+  config.robot.config.turntable.rail_min = config.robot.config.turntable.rail_max = 0;
   config.robot.sensor_height = 0;
   const sim::Mesh mesh = Box(config);
   const ReachableFigures figures = ReachableCoverage(config, mesh, 64).value();
@@ -179,7 +179,7 @@ TEST(RobotsSim, WhatATurntableCanSeeDependsOnItsCameraHeight) {
   EXPECT_GT(ReachableCoverage(config, mesh, 64)->coverage, 0.97);
 }
 
-TEST(RobotsSim, RobotFilesAreCheckedKeyByKey) {
+TEST(RobotsSim, RobotFilesAreTheServersRobotConfigCheckedAsTheServerChecksIt) {
   const std::string dir = ::testing::TempDir() + "/vantage_robot_files_" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
   const auto write = [&](const std::string& name, const std::string& text) {
@@ -189,45 +189,61 @@ TEST(RobotsSim, RobotFilesAreCheckedKeyByKey) {
   const auto message = [](const StatusOr<SimRobot>& robot) {
     return robot.ok() ? std::string("ok") : robot.status().message();
   };
-  // The shipped files load, and the URDF is the published DH table's arm.
-  const SimRobot ur5 = LoadSimRobot("arm", kRobots + "/ur5_on_table.yaml").value();
-  EXPECT_EQ(ur5.arm.base_link, "base");
-  EXPECT_TRUE(LoadSimRobot("turntable", kRobots + "/turntable.yaml").ok());
+  // The shipped files load: the URDF named beside the file is read in.
+  const SimRobot ur5 = LoadSimRobot("arm", kRobots + "/ur5_on_table.textproto").value();
+  EXPECT_EQ(ur5.config.arm.base_link, "base");
+  EXPECT_THAT(ur5.config.arm.urdf, HasSubstr("<robot"));
+  EXPECT_NEAR(ur5.config.arm.base_pose.translation().x(), -0.55, 1e-12);
+  EXPECT_EQ(ur5.config.arm.joint_weights, (std::vector<double>{1, 1, 1, 0.5, 0.5, 0.5}));
+  // The turntable's text and JSON forms are one robot.
+  const SimRobot text = LoadSimRobot("turntable", kRobots + "/turntable.textproto").value();
+  const SimRobot json = LoadSimRobot("turntable", kRobots + "/turntable.json").value();
+  for (const SimRobot* turntable : {&text, &json}) {
+    EXPECT_DOUBLE_EQ(turntable->config.turntable.rail_min, -0.25);
+    EXPECT_DOUBLE_EQ(turntable->config.turntable.rail_max, 0.35);
+    EXPECT_TRUE(turntable->config.turntable.continuous);
+    EXPECT_TRUE(turntable->place_turntable_sensor);
+  }
   EXPECT_TRUE(LoadSimRobot("turntable", "").ok());  // the defaults
   EXPECT_THAT(message(LoadSimRobot("arm", "")), HasSubstr("--robot arm needs --robot-config"));
   EXPECT_THAT(message(LoadSimRobot("submarine", "")),
               HasSubstr("free_flyer, drone, arm or turntable"));
-  EXPECT_THAT(message(LoadSimRobot("free_flyer", "x.yaml")), HasSubstr("--robot-config is for"));
-  EXPECT_THAT(message(LoadSimRobot("arm", dir + "/missing.yaml")), HasSubstr("cannot be read"));
-  EXPECT_THAT(message(LoadSimRobot("arm", write("a.yaml", "urdf: [1"))), HasSubstr("not YAML"));
-  EXPECT_THAT(message(LoadSimRobot("arm", write("b.yaml", "urdf: ur5.urdf\nreach: 2\n"))),
-              HasSubstr("reach is not a key of this robot; the keys are base_link"));
-  EXPECT_THAT(message(LoadSimRobot("arm", write("c.yaml", "urdf: none.urdf\n"))),
-              HasSubstr("urdf " + dir + "/none.urdf cannot be read"));
-  EXPECT_THAT(message(LoadSimRobot("arm", write("d.yaml", "base_yaw_deg: 0\n"))),
-              HasSubstr("exactly one of urdf"));
-  EXPECT_THAT(message(LoadSimRobot("arm", write("e.yaml", "dh:\n  - {a: 0.1, d: x}\n"))),
-              HasSubstr("dh[0].d must be a number"));
-  EXPECT_THAT(message(LoadSimRobot("arm", write("f.yaml", "dh:\n  - {a: 0.1, zeta: 1}\n"))),
-              HasSubstr("dh[0] zeta is not a key"));
-  EXPECT_THAT(message(LoadSimRobot("arm", write("g.yaml", "dh:\n  - {a: 0.1, min: 1, max: 0}\n"))),
-              HasSubstr("dh[0].min must be <= max"));
-  EXPECT_THAT(message(LoadSimRobot("turntable", write("h.yaml", "rail: [0.5, 0.1]\n"))),
-              HasSubstr("rail must be [min, max]"));
-  EXPECT_THAT(message(LoadSimRobot("turntable", write("i.yaml", "base_position: [0, 0, 0]\n"))),
-              HasSubstr("base_position is not a key"));
-  EXPECT_THAT(message(LoadSimRobot("turntable", write("j.yaml", "rail: [0.1]\n"))),
-              HasSubstr("rail must be a list of 2 numbers"));
-  EXPECT_THAT(message(LoadSimRobot("turntable", write("l.yaml", "angle_limits_deg: [0, 90]\n"))),
-              HasSubstr("angle_limits_deg needs continuous: false"));
+  EXPECT_THAT(message(LoadSimRobot("free_flyer", "x.textproto")),
+              HasSubstr("--robot-config is for"));
+  EXPECT_THAT(message(LoadSimRobot("arm", dir + "/missing.textproto")),
+              HasSubstr("cannot be read"));
+  // Text the parser refuses says where; a field the message lacks is named.
+  EXPECT_THAT(message(LoadSimRobot("arm", write("a.textproto", "arm { urdf: [1 }"))),
+              HasSubstr("is not a RobotConfig in protobuf text form: line 1"));
+  EXPECT_THAT(message(LoadSimRobot("arm", write("b.textproto", "arm { reach: 2 }"))),
+              HasSubstr("reach"));
+  EXPECT_THAT(message(LoadSimRobot("arm", write("b.json", "{\"arm\": {\"reach\": 2}}"))),
+              HasSubstr("is not a RobotConfig in JSON"));
+  EXPECT_THAT(message(LoadSimRobot("arm", write("c.textproto", "arm { urdf: \"none.urdf\" }"))),
+              HasSubstr("arm.urdf " + dir + "/none.urdf cannot be read"));
+  EXPECT_THAT(message(LoadSimRobot("arm", write("d.textproto", "turntable { }"))),
+              HasSubstr("holds a turntable (its kind field), not the arm --robot names"));
+  // The server's own checks, with its field names.
+  EXPECT_THAT(message(LoadSimRobot("arm", write("e.textproto", "arm { base_link: \"b\" }"))),
+              HasSubstr("robot.arm"));
+  EXPECT_THAT(
+      message(LoadSimRobot("arm", write("g.textproto", "arm { dh { a: 0.1 min: 1 max: 0 } }"))),
+      HasSubstr("robot.arm.dh[0]"));
+  EXPECT_THAT(message(LoadSimRobot(
+                  "turntable", write("h.textproto", "turntable { rail_min: 0.5 rail_max: 0.1 }"))),
+              HasSubstr("robot.turntable.rail"));
+  // A DH arm loads as well as a URDF one; a turntable with its sensor's pose keeps it.
   EXPECT_TRUE(
-      LoadSimRobot("turntable", write("m.yaml", "continuous: false\nangle_limits_deg: [10, 90]\n"))
-          .ok());
-  EXPECT_THAT(message(LoadSimRobot("arm", write("n.yaml", "dh:\n  - 3\n"))),
-              HasSubstr("dh[0] must be a mapping of keys to values"));
-  // A DH arm loads as well as a URDF one.
-  EXPECT_TRUE(
-      LoadSimRobot("arm", write("k.yaml", "dh:\n  - {a: 0.3, d: 0.1}\n  - {a: 0.2}\n")).ok());
+      LoadSimRobot("arm", write("k.textproto", "arm { dh { a: 0.3 d: 0.1 } dh { a: 0.2 } }")).ok());
+  const SimRobot placed =
+      LoadSimRobot("turntable",
+                   write("m.textproto",
+                         "turntable { sensor_pose { position { x: 1 z: 0.2 } orientation { w: 1 "
+                         "} } continuous: false min_angle: 0.1 max_angle: 1.5 }"))
+          .value();
+  EXPECT_FALSE(placed.place_turntable_sensor);
+  EXPECT_DOUBLE_EQ(placed.config.turntable.sensor_pose.translation().x(), 1.0);
+  EXPECT_DOUBLE_EQ(placed.config.turntable.max_angle, 1.5);
   std::filesystem::remove_all(dir);
 }
 
