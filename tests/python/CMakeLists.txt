@@ -1,10 +1,23 @@
 # The Python client and example against a real vantage-server, with Debian's Python (the one
-# that has grpcio and protobuf).
+# that has grpcio and protobuf), two ways: the staged package tree <build>/python alone on
+# PYTHONPATH (python_client), and the package pip-installed into a fresh venv, run from a folder
+# where no source tree is importable (python_client_venv).
 find_program(VANTAGE_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+set(python_client_env
+  "VANTAGE_SERVER=$<TARGET_FILE:vantage-server>"
+  "VANTAGE_SIM=$<TARGET_FILE:vantage-sim>"
+  "PYTHONDONTWRITEBYTECODE=1")
 add_test(NAME python_client
   COMMAND ${VANTAGE_DEBIAN_PYTHON} -m unittest -v test_client test_secure
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(python_client PROPERTIES
   TIMEOUT 120
   ENVIRONMENT
-    "PYTHONPATH=${VANTAGE_PYTHON_DIR}:${PROJECT_SOURCE_DIR}/client/python;VANTAGE_SERVER=$<TARGET_FILE:vantage-server>;VANTAGE_SIM=$<TARGET_FILE:vantage-sim>;PYTHONDONTWRITEBYTECODE=1")
+    "PYTHONPATH=${VANTAGE_PYTHON_DIR};VANTAGE_CLIENT_EXPECTED_ROOT=${VANTAGE_PYTHON_DIR};${python_client_env}")
+add_test(NAME python_client_venv
+  COMMAND ${VANTAGE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_in_venv.py test_client test_secure
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(python_client_venv PROPERTIES
+  TIMEOUT 180
+  ENVIRONMENT
+    "VANTAGE_PYTHON_DIR=${VANTAGE_PYTHON_DIR};VANTAGE_PYTHON_WHEEL=${VANTAGE_PYTHON_WHEEL};${python_client_env}")

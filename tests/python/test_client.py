@@ -1,19 +1,114 @@
-"""The Python client against a real vantage-server on loopback: the example, health checking,
-reflection, the errors a Python caller sees, and paths (a free flyer's round the sphere, an arm's
-in joint space)."""
+"""The Python client against a real vantage-server on loopback: the package itself (where it was
+imported from, its example as a module), health checking, reflection, the errors a Python caller
+sees (with the server's google.rpc details), robot state names, and paths (a free flyer's round
+the sphere, an arm's in joint space).
+
+Run with the package importable (PYTHONPATH=<build>/python, or installed in a venv: see
+run_in_venv.py) and nothing else: VANTAGE_CLIENT_EXPECTED_ROOT, when set, is where it must come
+from."""
 
 import contextlib
 import io
 import math
 import os
 import subprocess
+import sys
+import tempfile
+import textwrap
 import unittest
 import warnings
 
 import grpc
 
-import example
-from vantage_client import ScanWarning, VantageClient, look_at, pb, states, waypoints
+import vantage_client
+from vantage_client import (ErrorDetails, FieldViolation, QuotaViolation, ScanWarning,
+                            VantageClient, VantageError, error_details, example, look_at,
+                            named_states, pack_points, pb, pb_grpc, states, waypoints)
+
+FREE_FLYER_STATE = ["x", "y", "z", "qw", "qx", "qy", "qz"]
+
+
+def start_server(*flags):
+    """A vantage-server on a free loopback port, and its address once it says it listens."""
+    server = subprocess.Popen(
+        [os.environ["VANTAGE_SERVER"], "--listen", "127.0.0.1:0", "--threads", "2", *flags],
+        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    line = server.stdout.readline()
+    assert "listening on" in line, line
+    return server, line.strip().rsplit(" ", 1)[-1]
+
+
+def inside(path, folder):
+    return os.path.realpath(path).startswith(os.path.realpath(folder) + os.sep)
+
+
+class PackageTest(unittest.TestCase):
+    """The package without a server: where it comes from, what it exports, its google.rpc."""
+
+    def test_the_package_is_the_one_expected(self):
+        root = os.environ.get("VANTAGE_CLIENT_EXPECTED_ROOT")
+        if not root:
+            self.skipTest("VANTAGE_CLIENT_EXPECTED_ROOT is not set")
+        # The client, its stubs and its google.rpc modules all from the one tree.
+        for module in (vantage_client, pb, pb_grpc, vantage_client.errors.status_pb2,
+                       vantage_client.errors.error_details_pb2):
+            self.assertTrue(inside(module.__file__, root), "%s is not in %s" % (module, root))
+        self.assertTrue(os.path.isfile(os.path.join(os.path.dirname(vantage_client.__file__),
+                                                    "py.typed")))
+
+    def test_every_name_of_the_old_module_is_exported(self):
+        for name in ("VantageClient", "pb", "pack_points", "unpack_points", "look_at", "rotate",
+                     "pose", "waypoints", "states", "ScanWarning", "pb_grpc", "_RetryingStub",
+                     "VantageError", "error_details", "named_states"):
+            self.assertTrue(hasattr(vantage_client, name), name)
+        self.assertEqual(vantage_client.__version__, "0.1.0")
+
+    def test_google_rpc_is_preferred_when_installed(self):
+        # Without googleapis-common-protos the bundled modules serve; with it (here a google.rpc
+        # generated from the same protos), google.rpc's, and nothing is registered twice.
+        try:
+            import google.rpc.status_pb2  # noqa: F401
+            expected = "google.rpc"
+        except ImportError:
+            expected = "vantage_client._rpc"
+        self.assertEqual(vantage_client.errors.status_pb2.__name__, expected + ".status_pb2")
+        bundled = os.path.dirname(vantage_client.errors.status_pb2.__file__)
+        with tempfile.TemporaryDirectory() as folder:
+            os.makedirs(os.path.join(folder, "google", "rpc"))
+            for module in ("status_pb2.py", "error_details_pb2.py"):
+                with open(os.path.join(bundled, module)) as source, \
+                        open(os.path.join(folder, "google", "rpc", module), "w") as copy:
+                    copy.write(source.read())
+            script = textwrap.dedent("""
+                from google.rpc import error_details_pb2, status_pb2
+                import vantage_client.errors as errors
+                assert errors.status_pb2 is status_pb2, errors.status_pb2
+                assert errors.error_details_pb2 is error_details_pb2
+                print("ok")
+                """)
+            path = os.pathsep.join(p for p in (folder, os.environ.get("PYTHONPATH")) if p)
+            run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                                 env={**os.environ, "PYTHONPATH": path}, cwd=folder)
+            self.assertEqual(run.stdout.strip(), "ok", run.stderr)
+
+    def test_named_states_needs_names(self):
+        response = pb.PlanViewsResponse(robot_state_names=["a", "b"])
+        response.views.add(robot_state=[1.0, 2.0])
+        response.views.add()
+        self.assertEqual(named_states(response), [{"a": 1.0, "b": 2.0}, {}])
+        path = pb.Path()
+        path.states.add(values=[3.0, 4.0])
+        self.assertEqual(named_states(path, names=["a", "b"]), [{"a": 3.0, "b": 4.0}])
+        self.assertEqual(named_states(pb.PlanPathResponse(path=path, robot_state_names="ab")),
+                         [{"a": 3.0, "b": 4.0}])
+        with self.assertRaisesRegex(ValueError, "robot_state_names"):
+            named_states(path)
+        with self.assertRaisesRegex(ValueError, "3 names"):
+            named_states(path, names=["a", "b", "c"])
+
+    def test_error_details_of_an_error_without_details(self):
+        details = error_details(grpc.RpcError("raised by hand"))
+        self.assertEqual(details, ErrorDetails(grpc.StatusCode.UNKNOWN, ""))
 
 # A UR5 (standard DH) with its camera over the sphere, and the same turned half a turn away.
 UR5_D = (0.089159, 0, 0, 0.10915, 0.09465, 0.0823)
@@ -26,12 +121,7 @@ TURNED_AWAY = [math.pi, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0
 class ServerTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.server = subprocess.Popen(
-            [os.environ["VANTAGE_SERVER"], "--listen", "127.0.0.1:0", "--threads", "2"],
-            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-        line = cls.server.stdout.readline()
-        assert "listening on" in line, line
-        cls.address = line.strip().rsplit(" ", 1)[-1]
+        cls.server, cls.address = start_server()
         cls.channel = grpc.insecure_channel(cls.address)
 
     @classmethod
@@ -39,6 +129,7 @@ class ServerTest(unittest.TestCase):
         cls.channel.close()
         cls.server.terminate()
         assert cls.server.wait(timeout=30) == 0
+        cls.server.stdout.close()
 
     def test_example_prints_ranked_views(self):
         out = io.StringIO()
@@ -54,6 +145,97 @@ class ServerTest(unittest.TestCase):
         best_x = float(views[0].split("at (")[1].split(",")[0])
         self.assertLess(best_x, 0)
         self.assertIn("server offers 4 synthesis methods and 10 metrics", lines[0])
+
+    def test_the_example_runs_as_a_module_of_the_package(self):
+        # From an empty folder: only the package (installed, or on PYTHONPATH) can be found.
+        with tempfile.TemporaryDirectory() as folder:
+            run = subprocess.run(
+                [sys.executable, "-m", "vantage_client.example", "--server", self.address,
+                 "--top-k", "2"], capture_output=True, text=True, cwd=folder, timeout=60)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        self.assertEqual(len([line for line in run.stdout.splitlines()
+                              if line.startswith("view ")]), 2, run.stdout)
+
+    def test_bad_values_raise_vantage_errors_naming_the_field(self):
+        with VantageClient(self.address) as client:
+            session = client.create_session()
+            sid = session.session_id
+            # A quaternion of norm 2: INVALID_ARGUMENT, with a google.rpc.BadRequest.
+            with self.assertRaises(VantageError) as raised:
+                client.integrate_scan(sid, [(0.0, 0.0, 1.0)],
+                                      sensor_pose=((1.0, 0.0, 0.0), (2.0, 0.0, 0.0, 0.0)))
+            error = raised.exception
+            self.assertIsInstance(error, grpc.RpcError)
+            self.assertEqual(error.code(), grpc.StatusCode.INVALID_ARGUMENT)
+            self.assertEqual(error.field_violations[0].field, "sensor_pose.orientation")
+            self.assertIn("unit quaternion", error.field_violations[0].description)
+            self.assertIn("unit quaternion", error.details())
+            self.assertEqual(error.message, error.details())
+            self.assertEqual(error.quota_violations, [])
+            self.assertEqual(error.error_details.code, grpc.StatusCode.INVALID_ARGUMENT)
+            self.assertIn("[sensor_pose.orientation]", str(error))
+            # A field of the config: its path from the request.
+            config = pb.SessionConfig()
+            config.sensor.width = 100000
+            with self.assertRaises(VantageError) as raised:
+                client.create_session(config)
+            self.assertEqual([v.field for v in raised.exception.field_violations],
+                             ["config.sensor.width"])
+            # The streams too: a client stream's config, a server stream's unknown session.
+            with self.assertRaises(VantageError) as raised:
+                client.import_model(b"# Octomap OcTree binary file\n", config=config)
+            self.assertEqual(raised.exception.field_violations[0].field, "config.sensor.width")
+            for call in (client.export_model, client.get_voxels):
+                with self.assertRaises(VantageError, msg=call.__name__) as raised:
+                    call("f" * 32)
+                self.assertEqual(raised.exception.code(), grpc.StatusCode.NOT_FOUND)
+                self.assertEqual(raised.exception.field_violations, [])
+            client.delete_session(sid)
+
+    def test_error_details_read_any_rpc_error(self):
+        # The generated stub's own grpc.RpcError, read with error_details().
+        stub = pb_grpc.ViewPlannerStub(self.channel)
+        sid = stub.CreateSession(pb.CreateSessionRequest(session_id="e" * 32),
+                                 timeout=10).session_id
+        request = pb.IntegrateScanRequest(session_id=sid, points=pack_points([(0.0, 0.0, 1.0)]),
+                                          frame=pb.FRAME_SENSOR,
+                                          sensor_pose=vantage_client.pose((1.0, 0.0, 0.0),
+                                                                          (2.0, 0.0, 0.0, 0.0)))
+        with self.assertRaises(grpc.RpcError) as raised:
+            stub.IntegrateScan(request, timeout=10)
+        stub.DeleteSession(pb.DeleteSessionRequest(session_id=sid), timeout=10)
+        self.assertNotIsInstance(raised.exception, VantageError)
+        details = error_details(raised.exception)
+        self.assertEqual(details.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertEqual(details.field_violations[0].field, "sensor_pose.orientation")
+        self.assertIsInstance(details.field_violations[0], FieldViolation)
+        self.assertIsNotNone(details.status)
+        self.assertEqual(details.status.code, grpc.StatusCode.INVALID_ARGUMENT.value[0])
+
+    def test_robot_states_come_with_their_names(self):
+        with VantageClient(self.address) as client:
+            config = pb.SessionConfig()
+            config.model.resolution = 0.02
+            config.sensor.width, config.sensor.height = 32, 24
+            session = client.create_session(config)
+            sid = session.session_id
+            self.assertEqual(list(session.robot_state_names), FREE_FLYER_STATE)
+            self.assertEqual(list(client.get_session(sid).robot_state_names), FREE_FLYER_STATE)
+            sensor_pose, points = example.sphere_scan((1.0, 0.0, 0.0), 32, 24, 58, 45)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", ScanWarning)  # no misses: not the point here
+                client.integrate_scan(sid, points, sensor_pose=sensor_pose)
+            plan = client.plan_views(sid, top_k=3)
+            self.assertEqual(list(plan.robot_state_names), FREE_FLYER_STATE)
+            named = named_states(plan)
+            self.assertEqual(len(named), len(plan.views))
+            for state, view in zip(named, plan.views):
+                self.assertEqual(list(state), FREE_FLYER_STATE)
+                self.assertEqual(list(state.values()), list(view.robot_state))
+            views = client.evaluate_views(sid, [sensor_pose])
+            self.assertEqual(list(named_states(views, names=session.robot_state_names)[0]),
+                             FREE_FLYER_STATE)
+            client.delete_session(sid)
 
     def test_a_scan_in_centimetres_is_warned_of_and_counted(self):
         with VantageClient(self.address) as client:
@@ -266,6 +448,37 @@ class ServerTest(unittest.TestCase):
             for view in plan.unreachable:
                 self.assertEqual(view.reachability, pb.REACHABILITY_IN_COLLISION)
             client.delete_session(sid)
+
+
+class LimitsTest(unittest.TestCase):
+    """A server that holds one session: the second is refused with a google.rpc.QuotaFailure."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.server, cls.address = start_server("--max-sessions", "1")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.terminate()
+        assert cls.server.wait(timeout=30) == 0
+        cls.server.stdout.close()
+
+    def test_the_second_session_is_refused_naming_the_limit(self):
+        with VantageClient(self.address, unavailable_retry_s=0) as client:
+            first = client.create_session().session_id
+            with self.assertRaises(VantageError) as raised:
+                client.create_session()
+            error = raised.exception
+            self.assertEqual(error.code(), grpc.StatusCode.RESOURCE_EXHAUSTED)
+            self.assertEqual(error.quota_violations[0].subject, "server:max_sessions")
+            self.assertIsInstance(error.quota_violations[0], QuotaViolation)
+            self.assertIn("1 sessions", error.quota_violations[0].description)
+            self.assertEqual(error.field_violations, [])
+            # `except grpc.RpcError` as before.
+            with self.assertRaises(grpc.RpcError):
+                client.create_session()
+            client.delete_session(first)
+            client.delete_session(client.create_session().session_id)
 
 
 if __name__ == "__main__":

@@ -10,7 +10,7 @@ import unittest
 
 import grpc
 
-from vantage_client import VantageClient, pb
+from vantage_client import VantageClient, VantageError, pb
 
 
 def make_certificates(folder):
@@ -56,6 +56,7 @@ class SecureServerTest(unittest.TestCase):
     def tearDownClass(cls):
         cls.server.terminate()
         assert cls.server.wait(timeout=30) == 0
+        cls.server.stdout.close()
         cls.folder.cleanup()
 
     def client(self, token, with_certificate=True):
@@ -81,7 +82,7 @@ class SecureServerTest(unittest.TestCase):
 
     def test_a_missing_token_or_certificate_is_refused(self):
         with self.client(None) as anonymous:
-            with self.assertRaises(grpc.RpcError) as error:
+            with self.assertRaises(VantageError) as error:
                 anonymous.list_methods()
             self.assertEqual(error.exception.code(), grpc.StatusCode.UNAUTHENTICATED)
         with self.client("alice-token", with_certificate=False) as no_certificate:

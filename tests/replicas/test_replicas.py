@@ -14,7 +14,7 @@ import math
 
 import grpc
 
-import example
+from vantage_client import example
 from test_secure import make_certificates
 from vantage_client import VantageClient, pb
 

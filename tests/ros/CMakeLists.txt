@@ -7,7 +7,7 @@ add_test(NAME ros_bridge
 set_tests_properties(ros_bridge PROPERTIES
   TIMEOUT 400
   ENVIRONMENT
-    "PYTHONPATH=${VANTAGE_ROS_PYTHON_DIR}:${VANTAGE_PYTHON_DIR}:${PROJECT_SOURCE_DIR}/client/python:${PROJECT_SOURCE_DIR}/tests/python;VANTAGE_BUILD_DIR=${CMAKE_BINARY_DIR};VANTAGE_SERVER=$<TARGET_FILE:vantage-server>;VANTAGE_SIM=$<TARGET_FILE:vantage-sim>;ROS_PACKAGE_PATH=${CMAKE_BINARY_DIR}/ros:/usr/share;PYTHONDONTWRITEBYTECODE=1")
+    "PYTHONPATH=${VANTAGE_ROS_PYTHON_DIR}:${VANTAGE_PYTHON_DIR}:${PROJECT_SOURCE_DIR}/tests/python;VANTAGE_BUILD_DIR=${CMAKE_BINARY_DIR};VANTAGE_SERVER=$<TARGET_FILE:vantage-server>;VANTAGE_SIM=$<TARGET_FILE:vantage-sim>;ROS_PACKAGE_PATH=${CMAKE_BINARY_DIR}/ros:/usr/share;PYTHONDONTWRITEBYTECODE=1")
 
 # RViz headless (Xvfb): a screenshot of the loop's markers, kept as build/ros/rviz.png.
 find_program(VANTAGE_XVFB_RUN xvfb-run)

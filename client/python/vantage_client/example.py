@@ -1,8 +1,8 @@
-#!/usr/bin/python3
 """Example: create a session, integrate one synthetic scan of a sphere, print the ranked views.
 
-    PYTHONPATH=build/python:client/python /usr/bin/python3 client/python/example.py \
-        --server 127.0.0.1:50051
+    python3 -m vantage_client.example --server 127.0.0.1:50051
+
+(with the package installed, or PYTHONPATH=build/python /usr/bin/python3 -m vantage_client.example)
 """
 
 import argparse

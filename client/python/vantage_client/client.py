@@ -1,7 +1,4 @@
-"""A small Python client for the Vantage next-best-view planner.
-
-Stubs come from planner.proto at build time (<build>/python); put that folder and this one on
-PYTHONPATH. Use Debian's /usr/bin/python3, which has grpcio and protobuf.
+"""VantageClient: one connection to a vantage-server, and the stub that retries its unary calls.
 
 Motion (a session with navigation.enabled): plan_path() plans a collision-free path from a body
 pose or a robot state to a body pose, a view or a robot state; waypoints(path) gives its poses and
@@ -9,106 +6,41 @@ states(path) an arm's joint states (one per waypoint). plan_views(..., paths=N) 
 views' paths and plan_views(..., visiting_paths=True) the legs along the visiting order. The
 session's robot and navigation map are planner_pb2.SessionConfig fields, e.g.
 config.navigation.link_radius (an arm's stand-in capsule radius, default 0.05 m).
+
+Errors: every call raises VantageError (a grpc.RpcError) with the server's error details
+(vantage_client.errors).
 """
 
-import math
+from __future__ import annotations
+
+import contextlib
 import json
 import secrets
-import struct
 import time
 import warnings
+from typing import Any, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import grpc
 
 from vantage.v1 import planner_pb2 as pb
 from vantage.v1 import planner_pb2_grpc as pb_grpc
 
+from .errors import ScanWarning, _raise_vantage_error
+from .geometry import PoseTuple, Vec3, pack_points, pose, unpack_points
 
-class ScanWarning(UserWarning):
-    """A scan the service integrated, but which looks like a mistake (IntegrateScanResponse
-    warnings): points in another frame or unit, a quaternion in x, y, z, w order, no misses."""
+Points = Union[bytes, bytearray, Iterable[Sequence[float]]]
+Params = Optional[Mapping[str, Any]]
 
-
-__all__ = ["VantageClient", "pb", "pack_points", "unpack_points", "look_at", "pose",
-           "waypoints", "states", "ScanWarning"]
-
-
-def pack_points(points):
-    """(x, y, z) triples -> packed little-endian float32 bytes, as IntegrateScan takes them."""
-    flat = [c for p in points for c in p]
-    return struct.pack("<%df" % len(flat), *flat)
+__all__ = ["VantageClient", "pb", "pb_grpc"]
 
 
-def unpack_points(data):
-    values = struct.unpack("<%df" % (len(data) // 4), data)
-    return [values[i:i + 3] for i in range(0, len(values), 3)]
-
-
-def _normalize(v):
-    n = math.sqrt(sum(c * c for c in v))
-    return tuple(c / n for c in v)
-
-
-def _cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def _quaternion_from_columns(x, y, z):
-    """Unit quaternion (w, x, y, z) of the rotation whose columns are x, y, z."""
-    m = ((x[0], y[0], z[0]), (x[1], y[1], z[1]), (x[2], y[2], z[2]))
-    trace = m[0][0] + m[1][1] + m[2][2]
-    if trace > 0:
-        s = 2.0 * math.sqrt(trace + 1.0)
-        q = (0.25 * s, (m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s)
-    elif m[0][0] > m[1][1] and m[0][0] > m[2][2]:
-        s = 2.0 * math.sqrt(1.0 + m[0][0] - m[1][1] - m[2][2])
-        q = ((m[2][1] - m[1][2]) / s, 0.25 * s, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s)
-    elif m[1][1] > m[2][2]:
-        s = 2.0 * math.sqrt(1.0 + m[1][1] - m[0][0] - m[2][2])
-        q = ((m[0][2] - m[2][0]) / s, (m[0][1] + m[1][0]) / s, 0.25 * s, (m[1][2] + m[2][1]) / s)
-    else:
-        s = 2.0 * math.sqrt(1.0 + m[2][2] - m[0][0] - m[1][1])
-        q = ((m[1][0] - m[0][1]) / s, (m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, 0.25 * s)
-    return _normalize(q)
-
-
-def look_at(eye, target):
-    """A sensor pose (position, (w, x, y, z)) at eye whose optical axis (z) points at target,
-    image right (x) horizontal and image down (y) toward world -z."""
-    z = _normalize(tuple(t - e for t, e in zip(target, eye)))
-    up = (0.0, 0.0, 1.0) if abs(z[2]) < 1 - 1e-9 else (0.0, 1.0, 0.0)
-    x = _normalize(_cross(z, up))
-    y = _cross(z, x)
-    return tuple(eye), _quaternion_from_columns(x, y, z)
-
-
-def rotate(q, v):
-    """Rotates v by the unit quaternion q = (w, x, y, z)."""
-    w, qx, qy, qz = q
-    u = (qx, qy, qz)
-    t = tuple(2.0 * c for c in _cross(u, v))
-    c = _cross(u, t)
-    return tuple(v[i] + w * t[i] + c[i] for i in range(3))
-
-
-def pose(position, orientation):
-    """A planner_pb2.Pose from a position and a (w, x, y, z) quaternion."""
-    return pb.Pose(position=pb.Vec3(x=position[0], y=position[1], z=position[2]),
-                   orientation=pb.Quaternion(w=orientation[0], x=orientation[1],
-                                             y=orientation[2], z=orientation[3]))
-
-
-def waypoints(path):
-    """A planner_pb2.Path's waypoints as (position, (w, x, y, z)) tuples, start first."""
-    return [((p.position.x, p.position.y, p.position.z),
-             (p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z))
-            for p in path.waypoints]
-
-
-def states(path):
-    """A planner_pb2.Path's robot states as lists of joint values, start first: an arm's path has
-    one per waypoint (the waypoints are their sensor poses); a flying robot's path has none."""
-    return [list(state.values) for state in path.states]
+@contextlib.contextmanager
+def _vantage_errors():
+    """Failed calls within raise VantageError."""
+    try:
+        yield
+    except grpc.RpcError as error:
+        _raise_vantage_error(error)
 
 
 def _state(name, values):
@@ -125,7 +57,8 @@ def _state(name, values):
 class _RetryingStub:
     """The stub's unary calls, tried again on UNAVAILABLE with backoff for up to `window` seconds
     after the channel's own retries: a replica restarting behind nginx is answered meanwhile with
-    an HTTP 502, which gRPC takes as UNAVAILABLE but does not retry. Streams are left alone."""
+    an HTTP 502, which gRPC takes as UNAVAILABLE but does not retry. Their errors are raised as
+    VantageError. Streams are left alone (VantageClient's stream methods raise VantageError)."""
 
     UNARY = {"CreateSession", "GetSession", "ListSessions", "DeleteSession", "IntegrateScan",
              "PlanViews", "PlanPath", "EvaluateViews", "ListMethods"}
@@ -136,7 +69,7 @@ class _RetryingStub:
 
     def __getattr__(self, name):
         method = getattr(self._stub, name)
-        if name not in self.UNARY or self._window <= 0:
+        if name not in self.UNARY:
             return method
 
         def call(*args, **kwargs):
@@ -147,7 +80,7 @@ class _RetryingStub:
                 except grpc.RpcError as error:
                     if (error.code() != grpc.StatusCode.UNAVAILABLE
                             or time.monotonic() + delay > give_up):
-                        raise
+                        _raise_vantage_error(error)
                 time.sleep(delay)
                 delay = min(2 * delay, 2.0)
         return call
@@ -165,8 +98,10 @@ class VantageClient:
                         "backoffMultiplier": 2, "retryableStatusCodes": ["UNAVAILABLE"]},
     }]})
 
-    def __init__(self, target="127.0.0.1:50051", timeout=60.0, token=None, tls_ca=None,
-                 tls_cert=None, tls_key=None, unavailable_retry_s=30.0):
+    def __init__(self, target: str = "127.0.0.1:50051", timeout: float = 60.0,
+                 token: Optional[str] = None, tls_ca: Optional[str] = None,
+                 tls_cert: Optional[str] = None, tls_key: Optional[str] = None,
+                 unavailable_retry_s: float = 30.0):
         """token: the bearer token of a server with an auth file. tls_ca: a PEM file of the CA
         that signed the server's certificate (TLS); tls_cert and tls_key: the client's certificate
         and key, for a server that requires them (mTLS). Without them: plaintext.
@@ -191,10 +126,10 @@ class VantageClient:
         self.timeout = timeout
         self._auth = (("authorization", "Bearer " + token),) if token else ()
 
-    def close(self):
+    def close(self) -> None:
         self.channel.close()
 
-    def __enter__(self):
+    def __enter__(self) -> "VantageClient":
         return self
 
     def __exit__(self, *exc):
@@ -203,7 +138,7 @@ class VantageClient:
     # grpc.health.v1.HealthCheckResponse.ServingStatus, by number.
     HEALTH_STATUS = ("UNKNOWN", "SERVING", "NOT_SERVING", "SERVICE_UNKNOWN")
 
-    def health(self, service="", timeout=None):
+    def health(self, service: str = "", timeout: Optional[float] = None) -> str:
         """The server's grpc.health.v1 status: "SERVING", "NOT_SERVING", "UNKNOWN" or
         "SERVICE_UNKNOWN" (service: "" for the server as a whole). The two
         messages are encoded by hand (a string field 1, an enum field 1): Debian ships no
@@ -219,38 +154,44 @@ class VantageClient:
             # The health protocol answers a service it does not know with NOT_FOUND.
             if error.code() == grpc.StatusCode.NOT_FOUND:
                 return "SERVICE_UNKNOWN"
-            raise
+            _raise_vantage_error(error)
         status = answer[1] if len(answer) >= 2 and answer[0] == 0x08 else 0
         return self.HEALTH_STATUS[status] if status < len(self.HEALTH_STATUS) else str(status)
 
     def _meta(self, session_id=None):
         return ((("x-session-id", session_id),) if session_id else ()) + self._auth
 
-    def create_session(self, config=None, session_id=None):
+    def create_session(self, config: Optional[pb.SessionConfig] = None,
+                       session_id: Optional[str] = None) -> pb.Session:
         """Returns the new session (a planner_pb2.Session); config is a planner_pb2.SessionConfig
         (its navigation field turns on the navigation map: enabled, resolution, unknown,
-        body_radius, link_radius, path_time_limit_s, ...). The client draws the id (128 random bits) unless given one, so that a proxy routing by
-        x-session-id sends this call to the replica that will hold the session."""
+        body_radius, link_radius, path_time_limit_s, ...). The client draws the id (128 random
+        bits) unless given one, so that a proxy routing by x-session-id sends this call to the
+        replica that will hold the session. Its robot_state_names name the variables of every
+        robot state the session's answers hold (named_states)."""
         session_id = session_id or secrets.token_hex(16)
         return self.stub.CreateSession(
             pb.CreateSessionRequest(config=config or pb.SessionConfig(), session_id=session_id),
             timeout=self.timeout, metadata=self._meta(session_id))
 
-    def get_session(self, session_id):
+    def get_session(self, session_id: str) -> pb.Session:
         return self.stub.GetSession(pb.GetSessionRequest(session_id=session_id),
                                     timeout=self.timeout, metadata=self._meta(session_id))
 
-    def list_sessions(self):
+    def list_sessions(self) -> Sequence[pb.Session]:
         return self.stub.ListSessions(pb.ListSessionsRequest(), timeout=self.timeout,
                                       metadata=self._meta()).sessions
 
-    def delete_session(self, session_id):
+    def delete_session(self, session_id: str) -> None:
         self.stub.DeleteSession(pb.DeleteSessionRequest(session_id=session_id),
                                 timeout=self.timeout, metadata=self._meta(session_id))
 
-    def integrate_scan(self, session_id, points, sensor_pose=None, robot_pose=None,
-                       frame=pb.FRAME_SENSOR, max_range=None, miss_directions=None,
-                       integration_region=None, sequence=None):
+    def integrate_scan(self, session_id: str, points: Optional[Points],
+                       sensor_pose: Optional[PoseTuple] = None,
+                       robot_pose: Optional[PoseTuple] = None, frame: int = pb.FRAME_SENSOR,
+                       max_range: Optional[float] = None, miss_directions: Optional[Points] = None,
+                       integration_region: Optional[int] = None,
+                       sequence: Optional[int] = None) -> pb.IntegrateScanResponse:
         """points: (x, y, z) triples (or packed bytes); poses as (position, (w, x, y, z)).
         miss_directions: unit directions (in `frame`) of rays without a return, which clear free
         space out to max_range (default the sensor's max depth). integration_region: a
@@ -282,9 +223,13 @@ class VantageClient:
                 ScanWarning, stacklevel=2)
         return response
 
-    def plan_views(self, session_id, synthesis="view_sphere", synthesis_params=None,
-                   metric="fig", metric_params=None, top_k=10, current_robot_pose=None,
-                   current_robot_state=None, paths=None, visiting_paths=None, **fields):
+    def plan_views(self, session_id: str, synthesis: str = "view_sphere",
+                   synthesis_params: Params = None, metric: str = "fig",
+                   metric_params: Params = None, top_k: int = 10,
+                   current_robot_pose: Union[PoseTuple, pb.Pose, None] = None,
+                   current_robot_state: Optional[Sequence[float]] = None,
+                   paths: Optional[int] = None, visiting_paths: Optional[bool] = None,
+                   **fields: Any) -> pb.PlanViewsResponse:
         """Returns the planner_pb2.PlanViewsResponse; extra fields (min_overlap, stop_criteria,
         unknown_space, ...) go into the request as they are.
 
@@ -318,9 +263,12 @@ class VantageClient:
             request.visiting_paths = bool(visiting_paths)
         return self.stub.PlanViews(request, timeout=self.timeout, metadata=self._meta(session_id))
 
-    def plan_path(self, session_id, start_robot_pose=None, goal_robot_pose=None,
-                  goal_sensor_pose=None, unknown_space=None, path_planner=None,
-                  start_robot_state=None, goal_robot_state=None):
+    def plan_path(self, session_id: str, start_robot_pose: Optional[PoseTuple] = None,
+                  goal_robot_pose: Optional[PoseTuple] = None,
+                  goal_sensor_pose: Optional[PoseTuple] = None,
+                  unknown_space: Optional[int] = None, path_planner: Optional[str] = None,
+                  start_robot_state: Optional[Sequence[float]] = None,
+                  goal_robot_state: Optional[Sequence[float]] = None) -> pb.Path:
         """A collision-free path through the session's navigation map (navigation.enabled).
 
         Start: exactly one of start_robot_pose (a flying robot's body pose) and start_robot_state
@@ -365,7 +313,11 @@ class VantageClient:
         return self.stub.PlanPath(request, timeout=self.timeout,
                                   metadata=self._meta(session_id)).path
 
-    def evaluate_views(self, session_id, sensor_poses, metric="fig", metric_params=None):
+    def evaluate_views(self, session_id: str, sensor_poses: Iterable[PoseTuple],
+                       metric: str = "fig", metric_params: Params = None
+                       ) -> Sequence[pb.ScoredView]:
+        """The sensor poses' scores, in the order given (the views of EvaluateViewsResponse;
+        named_states(views, names=session.robot_state_names) names their robot states)."""
         request = pb.EvaluateViewsRequest(
             session_id=session_id, sensor_poses=[pose(*p) for p in sensor_poses],
             metric=pb.Strategy(name=metric, params={k: str(v) for k, v in
@@ -373,12 +325,13 @@ class VantageClient:
         return self.stub.EvaluateViews(request, timeout=self.timeout,
                                        metadata=self._meta(session_id)).views
 
-    def list_methods(self):
+    def list_methods(self) -> pb.ListMethodsResponse:
         return self.stub.ListMethods(pb.ListMethodsRequest(), timeout=self.timeout,
                                      metadata=self._meta())
 
-    def import_model(self, data, model_format=pb.MODEL_FORMAT_BT, config=None, session_id=None,
-                     chunk_bytes=1 << 20):
+    def import_model(self, data: bytes, model_format: int = pb.MODEL_FORMAT_BT,
+                     config: Optional[pb.SessionConfig] = None,
+                     session_id: Optional[str] = None, chunk_bytes: int = 1 << 20) -> pb.Session:
         """A new session whose model starts as the OctoMap file `data` (bytes); returns it."""
         session_id = session_id or secrets.token_hex(16)
 
@@ -387,22 +340,26 @@ class VantageClient:
                                       format=model_format, data=data[:chunk_bytes])
             for offset in range(chunk_bytes, len(data), chunk_bytes):
                 yield pb.ImportModelChunk(data=data[offset:offset + chunk_bytes])
-        return self.stub.ImportModel(chunks(), timeout=self.timeout,
-                                     metadata=self._meta(session_id))
+        with _vantage_errors():
+            return self.stub.ImportModel(chunks(), timeout=self.timeout,
+                                         metadata=self._meta(session_id))
 
-    def export_model(self, session_id, model_format=pb.MODEL_FORMAT_BT):
+    def export_model(self, session_id: str, model_format: int = pb.MODEL_FORMAT_BT) -> bytes:
         """The model as OctoMap file bytes (.bt by default)."""
-        chunks = self.stub.ExportModel(
-            pb.ExportModelRequest(session_id=session_id, format=model_format),
-            timeout=self.timeout, metadata=self._meta(session_id))
-        return b"".join(chunk.data for chunk in chunks)
+        with _vantage_errors():
+            chunks = self.stub.ExportModel(
+                pb.ExportModelRequest(session_id=session_id, format=model_format),
+                timeout=self.timeout, metadata=self._meta(session_id))
+            return b"".join(chunk.data for chunk in chunks)
 
-    def get_voxels(self, session_id, classes=(pb.VOXEL_CLASS_OCCUPIED,)):
+    def get_voxels(self, session_id: str, classes: Iterable[int] = (pb.VOXEL_CLASS_OCCUPIED,)
+                   ) -> List[Tuple[Vec3, float, int]]:
         """[(center, probability, class)] of the workspace voxels of the given classes."""
         voxels = []
-        for batch in self.stub.GetVoxels(
-                pb.GetVoxelsRequest(session_id=session_id, classes=list(classes)),
-                timeout=self.timeout, metadata=self._meta(session_id)):
-            centers = unpack_points(batch.centers)
-            voxels.extend(zip(centers, batch.probabilities, batch.classes))
+        with _vantage_errors():
+            for batch in self.stub.GetVoxels(
+                    pb.GetVoxelsRequest(session_id=session_id, classes=list(classes)),
+                    timeout=self.timeout, metadata=self._meta(session_id)):
+                centers = unpack_points(batch.centers)
+                voxels.extend(zip(centers, batch.probabilities, batch.classes))
         return voxels
