@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <shared_mutex>
 #include <string>
 #include <vector>
@@ -87,6 +88,10 @@ class Session {
     for (const ScanWarning& warning : warnings) ++warning_counts_[warning.code];
   }
   const std::map<ScanWarningCode, std::uint64_t>& warning_counts() const { return warning_counts_; }
+  // The model's stats after its last scan, for the next scan's change by class (under the write
+  // lock; none before this server's first scan of it).
+  const std::optional<ModelStats>& stats_after_last_scan() const { return stats_after_last_scan_; }
+  void set_stats_after_last_scan(const ModelStats& stats) { stats_after_last_scan_ = stats; }
 
  private:
   const std::string id_;
@@ -101,6 +106,7 @@ class Session {
   const std::uint64_t fixed_bytes_;
   std::atomic<std::uint64_t> memory_bytes_;
   std::map<ScanWarningCode, std::uint64_t> warning_counts_;
+  std::optional<ModelStats> stats_after_last_scan_;
 };
 
 // Memory budgets, in bytes; 0: none.

@@ -1,6 +1,6 @@
 // Errors a program can read: INVALID_ARGUMENT carries a google.rpc.BadRequest with the field's
 // path in the request, RESOURCE_EXHAUSTED a google.rpc.QuotaFailure naming the limit; answers
-// label robot states with the robot's variable names.
+// label robot states with the robot's variable names, and a scan's answer says what it changed.
 #include "vantage/wire/error_details.h"
 
 #include <gmock/gmock.h>
@@ -43,6 +43,9 @@ TEST(FieldPathIn, FindsNothingWhereTheMessageNamesNoFieldOfTheRequest) {
   EXPECT_EQ(FieldOf("points[x] is not finite", v1::IntegrateScanRequest::descriptor()),
             std::nullopt);
   EXPECT_EQ(FieldOf("", plan), std::nullopt);
+  // "model data ..." is about the chunk's data, not config.model.
+  EXPECT_EQ(FieldOf("model data is not an OctoMap .bt file", v1::ImportModelChunk::descriptor()),
+            std::nullopt);
   // The model's and the navigation map's: not one field.
   EXPECT_EQ(FieldOf("resolution must be > 0", v1::CreateSessionRequest::descriptor()),
             std::nullopt);
@@ -156,6 +159,35 @@ TEST_F(ServiceTest, AFreeFlyersStatesAreNamed) {
   EXPECT_THAT(response.robot_state_names(), ElementsAre("x", "y", "z", "qw", "qx", "qy", "qz"));
   ASSERT_GT(response.views_size(), 0);
   EXPECT_EQ(response.views(0).robot_state_size(), 7);
+}
+
+TEST_F(ServiceTest, AScansAnswerSaysWhatItChangedByClass) {
+  const std::string id = Create();
+  v1::IntegrateScanRequest scan = test::SphereScan(id, Vec3(1, 0, 0.3));
+  scan.set_sequence(1);
+  v1::IntegrateScanResponse first;
+  ASSERT_TRUE(Integrate(scan, &first).ok());
+  // From an empty model: everything known now is the scan's doing, and voxels only change class.
+  const v1::ModelStats& stats = first.stats();
+  EXPECT_GT(first.changed().occupied(), 0);
+  EXPECT_EQ(first.changed().occupied(), std::int64_t(stats.occupied()));
+  EXPECT_EQ(first.changed().free(), std::int64_t(stats.free()));
+  EXPECT_EQ(first.changed().unknown(),
+            std::int64_t(stats.unknown()) - std::int64_t(stats.workspace_voxels()));
+  // The same scan again, by its sequence: integrated once, nothing changed.
+  v1::IntegrateScanResponse again;
+  ASSERT_TRUE(Integrate(scan, &again).ok());
+  EXPECT_TRUE(again.duplicate());
+  EXPECT_EQ(again.changed().occupied(), 0);
+  EXPECT_EQ(again.changed().free(), 0);
+  EXPECT_EQ(again.stats().occupied(), stats.occupied());
+  // From the other side: the change is the difference of the two answers' stats.
+  v1::IntegrateScanResponse second;
+  ASSERT_TRUE(Integrate(test::SphereScan(id, Vec3(-1, 0, 0.3)), &second).ok());
+  EXPECT_GT(second.changed().occupied(), 0);
+  EXPECT_EQ(second.changed().occupied(),
+            std::int64_t(second.stats().occupied()) - std::int64_t(stats.occupied()));
+  EXPECT_EQ(second.changed().occupied() + second.changed().free() + second.changed().unknown(), 0);
 }
 
 }  // namespace

@@ -16,9 +16,10 @@ constexpr int kMaxDepth = 6;  // a request's fields nest no deeper than this
 // Words that begin sentences as well as name fields: a message beginning with one names that
 // field only when it is the request's own (a top-level field, or a path from the top).
 bool IsAlsoAWord(std::string_view word) {
-  for (std::string_view common : {"a",   "d",     "unknown", "free", "message", "code", "max",
-                                  "min", "count", "state",   "path", "type",    "name", "no",
-                                  "the", "one",   "it",      "each", "every",   "this", "data"}) {
+  for (std::string_view common :
+       {"a",     "d",     "unknown", "free", "message", "code", "max", "min",
+        "count", "state", "path",    "type", "name",    "no",   "the", "one",
+        "it",    "each",  "every",   "this", "data",    "model"}) {
     if (word == common) return true;
   }
   return false;

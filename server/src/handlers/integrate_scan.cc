@@ -65,6 +65,9 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
       }
       VANTAGE_RETURN_IF_ERROR(session.files()->Append(record));
     }
+    // Kept from the scan before: a pass over the workspace's voxels is not made twice a scan.
+    const ModelStats before = session.stats_after_last_scan() ? *session.stats_after_last_scan()
+                                                              : planning->model().Stats();
     IntegrationOptions options;
     options.pool = &call.services().pool;
     StatusOr<IntegrationStats> stats = planning->Integrate(*prepared, options);
@@ -72,6 +75,12 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
     if (!stats.ok()) return stats.status();
     if (request.sequence() > 0) session.set_last_sequence(request.sequence());
     wire::ToProto(*stats, response);
+    const ModelStats after = planning->model().Stats();
+    session.set_stats_after_last_scan(after);
+    v1::ClassChange* changed = response->mutable_changed();
+    changed->set_occupied(std::int64_t(after.occupied) - std::int64_t(before.occupied));
+    changed->set_free(std::int64_t(after.free) - std::int64_t(before.free));
+    changed->set_unknown(std::int64_t(after.unknown) - std::int64_t(before.unknown));
     session.CountWarnings(stats->warnings);
     for (const ScanWarning& warning : stats->warnings) {
       spdlog::warn("session={} scan {}: {}", session.id(), planning->model().scans_integrated(),
@@ -89,7 +98,9 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
   }
   response->set_integration_ms(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  wire::ToProto(planning->model().Stats(), response->mutable_stats());
+  wire::ToProto(session.stats_after_last_scan() ? *session.stats_after_last_scan()
+                                                : planning->model().Stats(),
+                response->mutable_stats());
   return Status::Ok();
 }
 
