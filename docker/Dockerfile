@@ -11,6 +11,7 @@ RUN apt-get update \
       libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc libyaml-cpp-dev \
       libassimp-dev libembree-dev libnanoflann-dev nlohmann-json3-dev zlib1g-dev libzstd-dev libssl-dev \
       liburdfdom-dev libkdl-parser-dev liborocos-kdl-dev libompl-dev libfcl-dev \
+      golang-github-gogo-googleapis-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY CMakeLists.txt ./

@@ -5,7 +5,8 @@
 # PYTHONPATH=<build>/python alone is a working tree for Debian's /usr/bin/python3, and
 # `pip install <build>/python` installs it; the wheel goes to <build>/python-dist.
 find_program(VANTAGE_GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)
-find_program(VANTAGE_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+# Only for the wheel: a build without Debian's Python (the container's) stages the tree alone.
+find_program(VANTAGE_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT VANTAGE_GOOGLEAPIS_ROOT)
   message(FATAL_ERROR "VANTAGE_GOOGLEAPIS_ROOT (set by proto/) is needed for google/rpc/*.proto")
 endif()
@@ -91,8 +92,11 @@ add_custom_target(vantage_python_stubs ALL DEPENDS ${staged_files})
 file(STRINGS pyproject.toml version_line REGEX "^version = ")
 string(REGEX REPLACE "^version = \"([^\"]+)\".*" "\\1" VANTAGE_PYTHON_VERSION "${version_line}")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS pyproject.toml)
-execute_process(COMMAND ${VANTAGE_DEBIAN_PYTHON} -c "import setuptools, wheel, pip"
-                RESULT_VARIABLE no_wheel_tools OUTPUT_QUIET ERROR_QUIET)
+set(no_wheel_tools 1)
+if(VANTAGE_DEBIAN_PYTHON)
+  execute_process(COMMAND ${VANTAGE_DEBIAN_PYTHON} -c "import setuptools, wheel, pip"
+                  RESULT_VARIABLE no_wheel_tools OUTPUT_QUIET ERROR_QUIET)
+endif()
 if(no_wheel_tools)
   message(STATUS "Python wheel not built: Debian's python3 lacks pip, setuptools or wheel")
   set(VANTAGE_PYTHON_WHEEL "" CACHE INTERNAL "")
