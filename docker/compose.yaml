@@ -12,6 +12,7 @@ services:
         BASE: ${BASE:-local/bookworm}
     ports:
       - "127.0.0.1:50051:50051"
+      - "127.0.0.1:9464:9464"  # Prometheus metrics
     volumes:
       - vantage-state:/var/lib/vantage
     restart: unless-stopped

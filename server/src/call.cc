@@ -6,11 +6,12 @@
 
 namespace vantage::server {
 
-Call::Call(Services& services, grpc::CallbackServerContext* context, std::string session_id)
-    : services_(services),
-      stop_(StopFor(context)),
-      received_(std::chrono::steady_clock::now()),
-      session_id_(std::move(session_id)) {
+Call::Call(Services& services, grpc::CallbackServerContext* context, const char* method)
+    : services_(services), stop_(StopFor(context)), received_(std::chrono::steady_clock::now()) {
+  if (services.metrics != nullptr) {
+    method_index_ = services.metrics->MethodIndex(method);
+    services.metrics->Started(method_index_);
+  }
   if (services.auth == nullptr) return;
   const auto& metadata = context->client_metadata();
   const auto found = metadata.find("authorization");
@@ -63,6 +64,9 @@ std::string LoggedSession(const Call& call) {
 }  // namespace
 
 void LogStart(const char* method, const Call& call) {
+  if (ServerMetrics* metrics = call.services().metrics) {
+    metrics->queue_wait_seconds.Observe(call.MillisecondsSinceReceived() / 1000.0);
+  }
   spdlog::debug("rpc={} session={} started", method, LoggedSession(call));
 }
 
@@ -74,6 +78,9 @@ void LogUnparsable(const char* method, std::uint64_t so_far) {
 void LogCall(const char* method, const Call& call, const Status& status) {
   const std::string session = LoggedSession(call);
   const double ms = call.MillisecondsSinceReceived();
+  if (ServerMetrics* metrics = call.services().metrics) {
+    metrics->Handled(call.method_index(), wire::ToGrpcCode(status.code()), ms / 1000.0);
+  }
   if (status.ok()) {
     spdlog::info("rpc={} session={} tenant={} status=OK ms={:.2f}", method, session,
                  call.tenant().LogName(), ms);

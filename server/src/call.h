@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "metrics/server_metrics.h"
 #include "request_bytes.h"
 #include "security/auth.h"
 #include "session_store.h"
@@ -42,13 +43,15 @@ struct Services {
   ThreadPool& pool;
   ServiceLimits limits;
   const Authenticator* auth = nullptr;                // null: no auth file, every caller anonymous
+  ServerMetrics* metrics = nullptr;                   // null: none kept
   std::atomic<std::uint64_t> unparsable_requests{0};  // requests whose bytes did not parse
 };
 
 // One call as its handler sees it.
 class Call {
  public:
-  Call(Services& services, grpc::CallbackServerContext* context, std::string session_id);
+  // Counts the call as started (the metrics' grpc_server_started_total).
+  Call(Services& services, grpc::CallbackServerContext* context, const char* method);
 
   Services& services() const { return services_; }
   SessionStore& sessions() const { return services_.sessions; }
@@ -64,9 +67,12 @@ class Call {
   // Who is calling, and whether the call's credentials were good (checked before any work).
   const Tenant& tenant() const { return tenant_; }
   const Status& authenticated() const { return authenticated_; }
+  // The method's index in the metrics (-1: none kept).
+  int method_index() const { return method_index_; }
 
  private:
   Services& services_;
+  int method_index_ = -1;
   StopCheck stop_;
   std::chrono::steady_clock::time_point received_;
   std::string session_id_;
@@ -81,7 +87,7 @@ StopCheck StopFor(grpc::CallbackServerContext* context);
 Status Guarded(const char* method, const std::function<Status()>& body);
 
 // One line per call: method, tenant, session, status, milliseconds, and the error when it failed
-// (what came from the request cut short).
+// (what came from the request cut short); and the call counted as handled in the metrics.
 void LogCall(const char* method, const Call& call, const Status& status);
 // At debug level, the moment a worker takes the call up (tests wait for it instead of sleeping).
 void LogStart(const char* method, const Call& call);
@@ -124,12 +130,13 @@ grpc::ServerUnaryReactor* RunUnary(Services& services, WorkQueue& work,
                                    UnaryHandler<Request, Response> handler) {
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   struct State {
-    State(Services& services, grpc::CallbackServerContext* context) : call(services, context, "") {}
+    State(Services& services, grpc::CallbackServerContext* context, const char* method)
+        : call(services, context, method) {}
     Call call;
     Request request;
     Response response;
   };
-  auto state = std::make_shared<State>(services, context);
+  auto state = std::make_shared<State>(services, context, method);
   work.Submit([reactor, state, method, request_bytes, response_bytes, handler]() {
     Call& call = state->call;
     Status status = Guarded(method, [&] {
@@ -206,7 +213,7 @@ class StreamCall final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
  private:
   StreamCall(Services& services, WorkQueue& work, grpc::CallbackServerContext* context,
              const char* method)
-      : call_(services, context, ""), work_(work), method_(method) {}
+      : call_(services, context, method), work_(work), method_(method) {}
 
   // On a worker: the next message, or the end. Finish or StartWrite is the last use of `this`.
   void WriteNext() {
@@ -312,7 +319,7 @@ class ClientStreamCall final : public grpc::ServerReadReactor<grpc::ByteBuffer> 
  private:
   ClientStreamCall(Services& services, WorkQueue& work, grpc::CallbackServerContext* context,
                    const char* method, grpc::ByteBuffer* response)
-      : call_(services, context, ""), work_(work), method_(method), response_(response) {}
+      : call_(services, context, method), work_(work), method_(method), response_(response) {}
 
   Call call_;
   WorkQueue& work_;

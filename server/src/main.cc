@@ -117,6 +117,9 @@ int main(int argc, char** argv) {
   const std::string host = options.listen.substr(0, options.listen.rfind(':'));
   // Scripts read this line to find the port.
   std::printf("vantage-server listening on %s:%d\n", host.c_str(), (*server)->port());
+  if (const vantage::server::HttpListener* metrics = (*server)->metrics_listener()) {
+    std::printf("vantage-server metrics on %s:%d\n", metrics->host().c_str(), metrics->port());
+  }
   std::fflush(stdout);
   spdlog::info("serving on {}:{} ({} max sessions, session ttl {} s, ray walk {})", host,
                (*server)->port(), options.max_sessions, options.session_ttl_s,

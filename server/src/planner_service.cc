@@ -22,8 +22,9 @@ const google::protobuf::ServiceDescriptor& ServiceDescriptor() {
 }  // namespace
 
 PlannerService::PlannerService(SessionStore& sessions, WorkQueue& work, ThreadPool& pool,
-                               ServiceLimits limits, const Authenticator* auth)
-    : work_(work), planner_(pool), services_{sessions, planner_, pool, limits, auth} {
+                               ServiceLimits limits, const Authenticator* auth,
+                               ServerMetrics* metrics)
+    : work_(work), planner_(pool), services_{sessions, planner_, pool, limits, auth, metrics} {
   RouteProtobufLogs();
   Unary("CreateSession", &handlers::CreateSession);
   Unary("GetSession", &handlers::GetSession);

@@ -14,8 +14,9 @@ namespace vantage::server {
 class PlannerService final : public v1::ViewPlanner::Service {
  public:
   // `auth` (null: no auth file) outlives the service.
+  // `metrics` (null: none kept) outlives it too.
   PlannerService(SessionStore& sessions, WorkQueue& work, ThreadPool& pool, ServiceLimits limits,
-                 const Authenticator* auth);
+                 const Authenticator* auth, ServerMetrics* metrics = nullptr);
 
   // Frees the planner's buffers kept between plans (when no session is left).
   void ReleaseScratch() const { planner_.ReleaseScratch(); }

@@ -6,13 +6,32 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 
+#include "http/viewer_api.h"
 #include "security/tls.h"
 #include "vantage/wire/conversions.h"
 
 namespace vantage::server {
+namespace {
+
+// The viewer's files: the option's folder, else beside the binary (the build tree's
+// server/viewer) or where it is installed (../share/vantage/viewer); empty when none has them.
+std::string ViewerFilesDir(const std::string& option) {
+  if (!option.empty()) return option;
+  std::error_code error;
+  const std::filesystem::path binary = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return "";
+  for (const std::filesystem::path& dir :
+       {binary.parent_path() / "viewer", binary.parent_path() / "../share/vantage/viewer"}) {
+    if (std::filesystem::exists(dir / "index.html", error)) return dir.lexically_normal().string();
+  }
+  return "";
+}
+
+}  // namespace
 
 StatusOr<std::unique_ptr<VantageServer>> VantageServer::Start(const ServerOptions& options) {
   VANTAGE_RETURN_IF_ERROR(ValidateServerOptions(options));
@@ -38,6 +57,7 @@ StatusOr<std::unique_ptr<VantageServer>> VantageServer::Start(const ServerOption
     state.compact_records = options.compact_records;
     state.compact_bytes = std::uint64_t(options.compact_mb) << 20;
     state.keep_evicted = options.keep_evicted;
+    state.metrics = &server->metrics_->state;
     StatusOr<std::unique_ptr<StateStore>> store = StateStore::Open(state);
     if (!store.ok()) return store.status();
     server->state_ = std::move(*store);
@@ -62,8 +82,9 @@ StatusOr<std::unique_ptr<VantageServer>> VantageServer::Start(const ServerOption
   limits.max_ray_m = options.max_ray_m;
   limits.max_plan_rays = options.max_plan_rays;
   limits.export_chunk_bytes = std::min<std::size_t>(1 << 20, limits.max_message_bytes - 4096);
-  server->service_ = std::make_unique<PlannerService>(*server->sessions_, *server->work_,
-                                                      *server->pool_, limits, server->auth_.get());
+  server->service_ =
+      std::make_unique<PlannerService>(*server->sessions_, *server->work_, *server->pool_, limits,
+                                       server->auth_.get(), server->metrics_.get());
   if (server->state_) VANTAGE_RETURN_IF_ERROR(server->RestoreSessions());
 
   grpc::EnableDefaultHealthCheckService(true);
@@ -82,6 +103,24 @@ StatusOr<std::unique_ptr<VantageServer>> VantageServer::Start(const ServerOption
         (options.tls_cert.empty() ? std::string()
                                   : " (with TLS: are tls-cert and tls-key a certificate and its "
                                     "key?)"));
+  }
+  if (!options.metrics_listen.empty()) {
+    HttpListenerOptions http;
+    http.listen = options.metrics_listen;
+    http.tls_cert = options.tls_cert, http.tls_key = options.tls_key;
+    http.tls_client_ca = options.tls_client_ca;
+    http.auth = server->auth_.get();
+    ViewerOptions viewer;
+    viewer.files_dir = ViewerFilesDir(options.viewer_dir);
+    viewer.auth = server->auth_.get();
+    viewer.remote_without_auth = options.viewer_remote;
+    StatusOr<std::unique_ptr<HttpListener>> listener = HttpListener::Start(
+        http, [raw = server.get()] { return raw->metrics_->Render(*raw->sessions_); },
+        [raw = server.get(), viewer](httplib::Server* routes) {
+          AddViewerRoutes(routes, raw->sessions_.get(), viewer);
+        });
+    if (!listener.ok()) return listener.status();
+    server->metrics_listener_ = std::move(*listener);
   }
   server->server_->GetHealthCheckService()->SetServingStatus(true);
   if (server->auth_ == nullptr) {
@@ -179,6 +218,7 @@ Status VantageServer::RestoreSessions() {
                                                record.created_unix_ms(), std::move(found.files),
                                                sequence, record.tenant()));
     ++restored;
+    metrics_->sessions_recovered.Add();
   }
   spdlog::info(
       "state directory {}: {} sessions restored ({} journaled scans replayed) in {:.0f} ms",
@@ -200,6 +240,7 @@ void VantageServer::JanitorLoop(std::chrono::milliseconds period) {
   while (!janitor_wake_.wait_for(lock, period, [this] { return stopping_; })) {
     for (const std::string& id : sessions_->EvictIdle()) {
       spdlog::info("evicted idle session {}", id);
+      metrics_->evictions.Add();
     }
     // Once idle, what the last calls and connections freed goes back to the system too.
     if (sessions_->size() > 0) {

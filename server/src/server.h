@@ -11,6 +11,8 @@
 #include <mutex>
 #include <thread>
 
+#include "http/http_listener.h"
+#include "metrics/server_metrics.h"
 #include "planner_service.h"
 #include "server_options.h"
 #include "session_store.h"
@@ -28,6 +30,9 @@ class VantageServer {
   int port() const { return port_; }
   std::shared_ptr<grpc::Channel> InProcessChannel();
   SessionStore& sessions() { return *sessions_; }
+  const ServerMetrics& metrics() const { return *metrics_; }
+  // The metrics' HTTP listener (none without metrics_listen).
+  const HttpListener* metrics_listener() const { return metrics_listener_.get(); }
 
   // Health NOT_SERVING, then waits up to `grace` for in-flight calls before cancelling them.
   void Shutdown(std::chrono::milliseconds grace);
@@ -39,6 +44,7 @@ class VantageServer {
   // Brings back the sessions of the state directory.
   Status RestoreSessions();
 
+  std::unique_ptr<ServerMetrics> metrics_ = std::make_unique<ServerMetrics>();
   std::unique_ptr<Authenticator> auth_;  // null without an auth file
   std::unique_ptr<StateStore> state_;
   std::unique_ptr<SessionStore> sessions_;
@@ -47,6 +53,7 @@ class VantageServer {
   std::unique_ptr<PlannerService> service_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
+  std::unique_ptr<HttpListener> metrics_listener_;
 
   std::mutex janitor_mutex_;
   std::condition_variable janitor_wake_;

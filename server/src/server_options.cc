@@ -122,6 +122,18 @@ Status CheckListen(const ServerOptions& options) {
   return Status::Ok();
 }
 
+Status CheckMetricsListen(const ServerOptions& options) {
+  const std::string& listen = options.metrics_listen;
+  if (listen.empty()) return Status::Ok();
+  const std::size_t colon = listen.rfind(':');
+  const std::string port = colon == std::string::npos ? "" : listen.substr(colon + 1);
+  if (colon == 0 || port.empty() || port.size() > 5 ||
+      port.find_first_not_of("0123456789") != std::string::npos || std::stoi(port) > 65535) {
+    return Status::InvalidArgument("metrics-listen must be HOST:PORT, got '" + listen + "'");
+  }
+  return Status::Ok();
+}
+
 bool IsLogLevel(const std::string& level) {
   return level == "off" || spdlog::level::from_str(level) != spdlog::level::off;
 }
@@ -234,6 +246,21 @@ std::vector<ServerOption> MakeTable() {
       "tenants and the SHA-256 of their bearer tokens (YAML; see Security): every call then needs "
       "`authorization: Bearer <token>`, and a session is its tenant's alone; empty: no auth",
       &ServerOptions::auth_file, no_check));
+  table.push_back(TextOption(
+      "metrics-listen", "HOST:PORT",
+      "serve Prometheus metrics at http://HOST:PORT/metrics (https with tls-cert; with an "
+      "auth-file an admin tenant's bearer token is needed); the second line on stdout, "
+      "`vantage-server metrics on HOST:PORT`, names the port; empty: none",
+      &ServerOptions::metrics_listen, CheckMetricsListen));
+  table.push_back(TextOption(
+      "viewer-dir", "DIR",
+      "the browser view's files (index.html, viewer.js, three.min.js) that the metrics listener "
+      "serves at /; empty: beside the binary (viewer/) or installed (../share/vantage/viewer)",
+      &ServerOptions::viewer_dir, no_check));
+  table.push_back(Bool("viewer-remote",
+                       "without an auth-file, let hosts other than loopback read the sessions "
+                       "through the viewer's API (with one, tokens decide)",
+                       &ServerOptions::viewer_remote));
   return table;
 }
 

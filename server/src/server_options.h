@@ -41,6 +41,12 @@ struct ServerOptions {
   std::string tls_key;
   std::string tls_client_ca;
   std::string auth_file;
+  // Prometheus metrics over HTTP (with TLS when tls_cert is set): empty: none.
+  std::string metrics_listen;
+  // The browser view on that listener: its files (empty: found beside the binary), and whether,
+  // without an auth file, hosts other than loopback may read the sessions through it.
+  std::string viewer_dir;
+  bool viewer_remote = false;
 };
 
 // One option: `--name VALUE` on the command line, `name: VALUE` (or name_with_underscores) in YAML.

@@ -32,8 +32,27 @@ class Locked {
   Value* value_;
 };
 
+// What the browser view shows of a session besides its model: the scans' poses in order, and the
+// last plan's ranked views (kept small: poses and numbers, at most kMaxViewerScans scans).
+struct ViewerScan {
+  Pose sensor_pose = Pose::Identity();
+  std::uint64_t points = 0;
+  std::uint64_t occupied = 0;  // the workspace's occupied voxels after it
+  std::uint64_t unknown = 0;
+};
+struct ViewerPlan {
+  std::uint64_t after_scans = 0;
+  std::vector<std::pair<Pose, double>> views;  // sensor pose and score, best first
+};
+struct ViewerHistory {
+  std::vector<ViewerScan> scans;
+  ViewerPlan plan;
+};
+
 class Session {
  public:
+  static constexpr std::size_t kMaxViewerScans = 4096;
+
   using ReadAccess = Locked<std::shared_lock<std::shared_mutex>, const PlanningSession>;
   using WriteAccess = Locked<std::unique_lock<std::shared_mutex>, PlanningSession>;
 
@@ -92,6 +111,19 @@ class Session {
   // lock; none before this server's first scan of it).
   const std::optional<ModelStats>& stats_after_last_scan() const { return stats_after_last_scan_; }
   void set_stats_after_last_scan(const ModelStats& stats) { stats_after_last_scan_ = stats; }
+  // The viewer's history: written by scans and plans, read by the HTTP listener (own lock).
+  void RecordScan(const ViewerScan& scan) {
+    std::lock_guard<std::mutex> lock(history_mutex_);
+    if (history_.scans.size() < kMaxViewerScans) history_.scans.push_back(scan);
+  }
+  void RecordPlan(ViewerPlan plan) {
+    std::lock_guard<std::mutex> lock(history_mutex_);
+    history_.plan = std::move(plan);
+  }
+  ViewerHistory history() const {
+    std::lock_guard<std::mutex> lock(history_mutex_);
+    return history_;
+  }
 
  private:
   const std::string id_;
@@ -107,6 +139,8 @@ class Session {
   std::atomic<std::uint64_t> memory_bytes_;
   std::map<ScanWarningCode, std::uint64_t> warning_counts_;
   std::optional<ModelStats> stats_after_last_scan_;
+  mutable std::mutex history_mutex_;
+  ViewerHistory history_;
 };
 
 // Memory budgets, in bytes; 0: none.
@@ -146,6 +180,7 @@ class SessionStore {
   std::uint64_t Available(const Session& session, const Tenant& tenant) const;
   // Every session's accounted memory and what is reserved.
   std::uint64_t MemoryInUse() const;
+  const MemoryBudget& budget() const { return budget_; }
 
   // Every call names its caller: a session belongs to the tenant that created it, and for any
   // other (admins excepted) it does not exist, the same not_found as for an unknown id.

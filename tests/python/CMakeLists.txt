@@ -21,3 +21,24 @@ set_tests_properties(python_client_venv PROPERTIES
   TIMEOUT 180
   ENVIRONMENT
     "VANTAGE_PYTHON_DIR=${VANTAGE_PYTHON_DIR};VANTAGE_PYTHON_WHEEL=${VANTAGE_PYTHON_WHEEL};${python_client_env}")
+
+# The Prometheus metrics scraped during a vantage-load run, parsed with Debian's
+# python3-prometheus-client.
+add_test(NAME metrics_scraped_under_load
+  COMMAND ${VANTAGE_DEBIAN_PYTHON} -m unittest -v test_metrics
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(metrics_scraped_under_load PROPERTIES
+  TIMEOUT 120
+  ENVIRONMENT
+    "VANTAGE_SERVER=$<TARGET_FILE:vantage-server>;VANTAGE_LOAD=$<TARGET_FILE:vantage-load>;PYTHONDONTWRITEBYTECODE=1")
+
+# The browser view in headless Chromium (Debian's chromium and chromium-driver, python3-selenium),
+# against a vantage-sim session; the screenshot is kept in the build tree (the README's copy is
+# docs/viewer.png).
+add_test(NAME viewer_in_chromium
+  COMMAND ${VANTAGE_DEBIAN_PYTHON} -m unittest -v test_viewer
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(viewer_in_chromium PROPERTIES
+  TIMEOUT 300
+  ENVIRONMENT
+    "PYTHONPATH=${VANTAGE_PYTHON_DIR};VANTAGE_SERVER=$<TARGET_FILE:vantage-server>;VANTAGE_SIM=$<TARGET_FILE:vantage-sim>;VANTAGE_VIEWER_SCREENSHOT=${CMAKE_BINARY_DIR}/viewer.png;PYTHONDONTWRITEBYTECODE=1")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # RViz under Xvfb: the loop over ROS with rviz:=true, screenshots once the last view is in until
-# one shows the occupied-voxel markers in their blue (check_screenshot.py), 30 tries 2 s apart
-# while the robot lingers 200 s; then the launch is stopped.
+# one shows the occupied-voxel markers in their blue (check_screenshot.py), every 2 s while the
+# robot lingers (200 s); then the launch is stopped.
 # Usage: rviz_screenshot.sh BUILD_DIR OUT.png
 set -euo pipefail
 build=$(cd "$1" && pwd)
@@ -26,8 +26,9 @@ xvfb-run -a -s "-screen 0 1280x720x24" bash -c '
     sleep 0.2
   done
   grep -q "^view  6/6" "$WORK/launch.log" || { cat "$WORK/launch.log"; stop; exit 1; }
-  # RViz draws the latched markers once it is up; on a loaded machine that takes a while.
-  for _ in $(seq 30); do
+  # RViz draws the latched markers once it is up; on a loaded machine that takes a while: try
+  # until they show or the launch ends (the robot lingers 200 s).
+  while kill -0 "$launch" 2>/dev/null; do
     sleep 2
     import -window root "$OUT"
     if /usr/bin/python3 "$CHECK" "$OUT"; then stop; exit 0; fi

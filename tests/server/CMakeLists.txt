@@ -3,6 +3,7 @@ add_executable(vantage_server_tests
   durability_test.cc
   error_details_test.cc
   governance_test.cc
+  metrics_test.cc
   paths_service_test.cc
   raw_requests_test.cc
   robots_service_test.cc
@@ -12,7 +13,8 @@ add_executable(vantage_server_tests
   session_store_test.cc
   server_process_test.cc
 )
-target_link_libraries(vantage_server_tests PRIVATE vantage::server GTest::gmock GTest::gtest GTest::gtest_main)
+target_link_libraries(vantage_server_tests PRIVATE vantage::server GTest::gmock GTest::gtest GTest::gtest_main
+  PkgConfig::CPP_HTTPLIB)
 target_include_directories(vantage_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/core)
 target_compile_definitions(vantage_server_tests PRIVATE
   VANTAGE_SERVER_BINARY="$<TARGET_FILE:vantage-server>")

@@ -4,39 +4,35 @@
 
 namespace vantage::wire {
 
-grpc::Status ToGrpcStatus(const Status& status, const google::protobuf::Descriptor* request) {
-  grpc::StatusCode code = grpc::StatusCode::UNKNOWN;
-  switch (status.code()) {
+grpc::StatusCode ToGrpcCode(StatusCode code) {
+  switch (code) {
     case StatusCode::kOk:
-      return grpc::Status::OK;
+      return grpc::StatusCode::OK;
     case StatusCode::kInvalidArgument:
-      code = grpc::StatusCode::INVALID_ARGUMENT;
-      break;
+      return grpc::StatusCode::INVALID_ARGUMENT;
     case StatusCode::kNotFound:
-      code = grpc::StatusCode::NOT_FOUND;
-      break;
+      return grpc::StatusCode::NOT_FOUND;
     case StatusCode::kFailedPrecondition:
-      code = grpc::StatusCode::FAILED_PRECONDITION;
-      break;
+      return grpc::StatusCode::FAILED_PRECONDITION;
     case StatusCode::kAlreadyExists:
-      code = grpc::StatusCode::ALREADY_EXISTS;
-      break;
+      return grpc::StatusCode::ALREADY_EXISTS;
     case StatusCode::kResourceExhausted:
-      code = grpc::StatusCode::RESOURCE_EXHAUSTED;
-      break;
+      return grpc::StatusCode::RESOURCE_EXHAUSTED;
     case StatusCode::kCancelled:
-      code = grpc::StatusCode::CANCELLED;
-      break;
+      return grpc::StatusCode::CANCELLED;
     case StatusCode::kDeadlineExceeded:
-      code = grpc::StatusCode::DEADLINE_EXCEEDED;
-      break;
+      return grpc::StatusCode::DEADLINE_EXCEEDED;
     case StatusCode::kInternal:
-      code = grpc::StatusCode::INTERNAL;
-      break;
+      return grpc::StatusCode::INTERNAL;
     case StatusCode::kUnauthenticated:
-      code = grpc::StatusCode::UNAUTHENTICATED;
-      break;
+      return grpc::StatusCode::UNAUTHENTICATED;
   }
+  return grpc::StatusCode::UNKNOWN;
+}
+
+grpc::Status ToGrpcStatus(const Status& status, const google::protobuf::Descriptor* request) {
+  if (status.ok()) return grpc::Status::OK;
+  const grpc::StatusCode code = ToGrpcCode(status.code());
   std::string message = status.message().size() <= kMaxStatusMessage
                             ? status.message()
                             : Bounded(status.message(), kMaxStatusMessage - 32);

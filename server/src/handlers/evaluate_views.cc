@@ -66,6 +66,9 @@ Status EvaluateViews(Call& call, const v1::EvaluateViewsRequest& request,
                   response->add_views());
   }
   response->set_voxel_visits(evaluation->voxel_visits);
+  if (ServerMetrics* metrics = call.services().metrics) {
+    metrics->voxel_visits.Add(evaluation->voxel_visits);
+  }
   for (std::string& name : planning->robot().StateNames()) {
     response->add_robot_state_names(std::move(name));
   }

@@ -77,11 +77,17 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
     wire::ToProto(*stats, response);
     const ModelStats after = planning->model().Stats();
     session.set_stats_after_last_scan(after);
+    session.RecordScan({prepared->sensor_pose, stats->points, after.occupied, after.unknown});
     v1::ClassChange* changed = response->mutable_changed();
     changed->set_occupied(std::int64_t(after.occupied) - std::int64_t(before.occupied));
     changed->set_free(std::int64_t(after.free) - std::int64_t(before.free));
     changed->set_unknown(std::int64_t(after.unknown) - std::int64_t(before.unknown));
     session.CountWarnings(stats->warnings);
+    if (ServerMetrics* metrics = call.services().metrics) {
+      metrics->scans_integrated.Add();
+      metrics->scan_points.Add(stats->points);
+      metrics->scan_warnings.Add(stats->warnings.size());
+    }
     for (const ScanWarning& warning : stats->warnings) {
       spdlog::warn("session={} scan {}: {}", session.id(), planning->model().scans_integrated(),
                    warning.message);

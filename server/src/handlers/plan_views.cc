@@ -60,6 +60,17 @@ Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsR
                                       "; the session's scans were warned of: " + warned);
   }
   wire::ToProto(*planned, robot, response);
+  ViewerPlan shown;
+  shown.after_scans = (*session)->Read()->model().scans_integrated();
+  for (const ScoredView& view : planned->plan.views) {
+    shown.views.emplace_back(view.view.sensor_pose, view.score);
+  }
+  (*session)->RecordPlan(std::move(shown));
+  if (ServerMetrics* metrics = call.services().metrics) {
+    metrics->plan_synthesis_seconds.Observe(response->timings().synthesis_ms() / 1000.0);
+    metrics->plan_evaluation_seconds.Observe(response->timings().evaluation_ms() / 1000.0);
+    metrics->voxel_visits.Add(response->voxel_visits());
+  }
   for (std::string& name : (*session)->Read()->robot().StateNames()) {
     response->add_robot_state_names(std::move(name));
   }

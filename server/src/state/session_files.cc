@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <sstream>
@@ -72,10 +73,18 @@ Status SessionFiles::Append(const std::string& request) {
     }
     return written;
   }
-  if (options_.fsync == FsyncPolicy::kAlways && ::fdatasync(journal_fd_) != 0) {
-    const int error = errno;
-    (void)::ftruncate(journal_fd_, off_t(journal_bytes_));
-    return IoError("fsync " + dir_ + "/journal", error);
+  if (options_.fsync == FsyncPolicy::kAlways) {
+    const auto start = std::chrono::steady_clock::now();
+    if (::fdatasync(journal_fd_) != 0) {
+      const int error = errno;
+      (void)::ftruncate(journal_fd_, off_t(journal_bytes_));
+      return IoError("fsync " + dir_ + "/journal", error);
+    }
+    ObserveFsync(start);
+  }
+  if (options_.metrics != nullptr) {
+    options_.metrics->journal_writes.Add();
+    options_.metrics->journal_bytes.Add(record.size());
   }
   dirty_ = options_.fsync == FsyncPolicy::kInterval;
   journal_bytes_ += record.size();
@@ -131,7 +140,14 @@ Status SessionFiles::Compact(const PartialModel& model, const PartialModel* navi
     ::unlink((dir_ + "/" + NavigationSnapshotName(record_.generation())).c_str());
   }
   record_ = std::move(record);
+  if (options_.metrics != nullptr) options_.metrics->compactions.Add();
   return Status::Ok();
+}
+
+void SessionFiles::ObserveFsync(std::chrono::steady_clock::time_point start) const {
+  if (options_.metrics == nullptr) return;
+  options_.metrics->fsync_seconds.Observe(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }
 
 Status SessionFiles::Update(const std::function<void(state::SessionRecord*)>& change) {
@@ -147,8 +163,11 @@ Status SessionFiles::Update(const std::function<void(state::SessionRecord*)>& ch
 void SessionFiles::Flush() {
   std::lock_guard<std::mutex> lock(flush_mutex_);
   if (!dirty_ || journal_fd_ < 0) return;
+  const auto start = std::chrono::steady_clock::now();
   if (::fdatasync(journal_fd_) != 0) {
     spdlog::error("state directory: fsync of {}/journal failed: {}", dir_, std::strerror(errno));
+  } else {
+    ObserveFsync(start);
   }
   dirty_ = false;
 }

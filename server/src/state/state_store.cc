@@ -230,6 +230,7 @@ StatusOr<std::shared_ptr<SessionFiles>> StateStore::Create(const state::SessionR
 }
 
 void StateStore::Quarantine(const std::string& session_dir, const std::string& why) {
+  if (options_.metrics != nullptr) options_.metrics->quarantined.Add();
   const fs::path dir(session_dir);
   const fs::path target =
       fs::path(options_.dir) / "quarantine" /

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -21,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "metrics/server_metrics.h"
 #include "state/journal.h"
 #include "vantage/partial_model.h"
 #include "vantage/state/v1/state.pb.h"
@@ -45,6 +47,7 @@ struct StateOptions {
   std::uint64_t compact_records = 8;           // a snapshot after this many journal records
   std::uint64_t compact_bytes = 256ull << 20;  // or this many journal bytes
   bool keep_evicted = false;                   // evicted sessions' files go to DIR/evicted
+  StateMetrics* metrics = nullptr;             // what the files' work is counted in; null: none
 };
 
 // One session's files. Calls come with the session's write lock held (Flush excepted).
@@ -76,6 +79,9 @@ class SessionFiles {
   void Remove(bool keep);
 
  private:
+  // The fsync begun at `start`, in the metrics.
+  void ObserveFsync(std::chrono::steady_clock::time_point start) const;
+
   std::string dir_;
   state::SessionRecord record_;
   int journal_fd_ = -1;

@@ -17,6 +17,7 @@ namespace vantage::wire {
 inline constexpr std::size_t kMaxStatusMessage = 1024;
 // INVALID_ARGUMENT and RESOURCE_EXHAUSTED carry their google.rpc details (error_details.h) for a
 // request of type `request` (null: no field path is looked for).
+grpc::StatusCode ToGrpcCode(StatusCode code);
 grpc::Status ToGrpcStatus(const Status& status,
                           const google::protobuf::Descriptor* request = nullptr);
 // For clients: a call's gRPC status as a core status, its message prefixed with `what`.
