@@ -2,7 +2,7 @@
 // selected session's views and plan, and (when a scan came in) its occupied voxels.
 'use strict';
 
-const OCCUPIED = 0xd9822b;
+const COLOURS = { occupied: 0xd9822b, frontier: 0xc62828, unknown: 0x9e9e9e };
 const TAKEN = 0x555555;
 const state = { selected: null, scans: -1, detail: null, timer: null };
 
@@ -65,6 +65,10 @@ async function getJson(path) {
   return answer.json();
 }
 
+function voxelClass() {
+  return document.getElementById('voxel-class').value;
+}
+
 function showVoxels(centres, size) {
   if (voxels) {
     scene.remove(voxels);
@@ -72,7 +76,7 @@ function showVoxels(centres, size) {
   }
   const count = centres.length / 3;
   const geometry = new THREE.BoxBufferGeometry(size, size, size);
-  const material = new THREE.MeshLambertMaterial({ color: OCCUPIED });
+  const material = new THREE.MeshLambertMaterial({ color: COLOURS[voxelClass()] });
   voxels = new THREE.InstancedMesh(geometry, material, Math.max(count, 1));
   voxels.count = count;
   const matrix = new THREE.Matrix4();
@@ -83,7 +87,7 @@ function showVoxels(centres, size) {
   voxels.instanceMatrix.needsUpdate = true;
   scene.add(voxels);
   const shown = document.getElementById('voxel-count');
-  shown.textContent = count + ' occupied voxels drawn';
+  shown.textContent = count + ' ' + voxelClass() + ' voxels drawn';
   shown.dataset.count = String(count);
 }
 
@@ -171,7 +175,8 @@ async function refreshSession(id) {
   showViews(detail);
   drawPlot(detail.views_taken.map((view) => view.occupied));
   if (detail.scans !== state.scans) {
-    const answer = await fetch('api/sessions/' + id + '/voxels?class=occupied', { headers: headers() });
+    const answer = await fetch('api/sessions/' + id + '/voxels?class=' + voxelClass(),
+                               { headers: headers() });
     if (!answer.ok) throw new Error('voxels: ' + answer.status);
     const centres = new Float32Array(await answer.arrayBuffer());
     showVoxels(centres, Number(answer.headers.get('X-Voxel-Size')));
@@ -214,6 +219,7 @@ async function refresh() {
 
 document.getElementById('token').value = sessionStorage.getItem('vantage-token') || '';
 document.getElementById('token').addEventListener('change', () => { state.selected = null; refresh(); });
+document.getElementById('voxel-class').addEventListener('change', () => { state.scans = -1; refresh(); });
 resize();
 animate();
 refresh();

@@ -16,7 +16,7 @@ from PIL import Image
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.by import By
-from selenium.webdriver.support.ui import WebDriverWait
+from selenium.webdriver.support.ui import Select, WebDriverWait
 
 from vantage_client import VantageClient, pb
 
@@ -54,6 +54,7 @@ class ViewerInChromium(unittest.TestCase):
         cls.session = kept[0].split()[1]
         with VantageClient(cls.address, token="alice-token") as client:
             cls.occupied = len(client.get_voxels(cls.session, [pb.VOXEL_CLASS_OCCUPIED]))
+            cls.frontier = len(client.get_voxels(cls.session, [pb.VOXEL_CLASS_FRONTIER_UNKNOWN]))
 
         options = webdriver.ChromeOptions()
         for flag in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
@@ -114,6 +115,11 @@ class ViewerInChromium(unittest.TestCase):
         grey = sum(1 for r, g, b in pixels if 60 < r < 120 and abs(r - g) < 8 and abs(g - b) < 8)
         self.assertGreater(orange, 500, "the model is not drawn")
         self.assertGreater(grey, 20, "the frusta of the views taken are not drawn")
+        # The frontier on request: GetVoxels' frontier unknown voxels.
+        self.assertGreater(self.frontier, 0)
+        Select(self.browser.find_element(By.ID, "voxel-class")).select_by_value("frontier")
+        self.wait_for(lambda b: b.find_element(By.ID, "voxel-count").get_attribute("data-count")
+                      == str(self.frontier), "the frontier voxels drawn")
 
     def test_a_wrong_token_gets_a_message_and_no_data(self):
         self.open_with("not-a-token")
