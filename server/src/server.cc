@@ -115,7 +115,8 @@ StatusOr<std::unique_ptr<VantageServer>> VantageServer::Start(const ServerOption
     viewer.auth = server->auth_.get();
     viewer.remote_without_auth = options.viewer_remote;
     StatusOr<std::unique_ptr<HttpListener>> listener = HttpListener::Start(
-        http, [raw = server.get()] { return raw->metrics_->Render(*raw->sessions_); },
+        http,
+        [raw = server.get()] { return raw->metrics_->Render(*raw->sessions_, raw->auth_.get()); },
         [raw = server.get(), viewer](httplib::Server* routes) {
           AddViewerRoutes(routes, raw->sessions_.get(), viewer);
         });

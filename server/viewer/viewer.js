@@ -106,9 +106,9 @@ function frustum(pose, color, depth, hfov, vfov) {
   return lines;
 }
 
-function scoreColor(rank, count) {
-  // Best yellow, worst blue.
-  const t = count > 1 ? rank / (count - 1) : 0;
+// By score: the best yellow, the worst blue.
+function scoreColor(score, best, worst) {
+  const t = best > worst ? (best - score) / (best - worst) : 0;
   return new THREE.Color().setHSL(0.16 + 0.5 * t, 0.9, 0.5);
 }
 
@@ -121,10 +121,18 @@ function showViews(detail) {
   const [x0, y0, z0] = detail.workspace.min, [x1, y1, z1] = detail.workspace.max;
   const depth = 0.25 * Math.max(x1 - x0, y1 - y0, z1 - z0), hfov = detail.sensor.horizontal_fov_deg, vfov = detail.sensor.vertical_fov_deg;
   for (const view of detail.views_taken) frusta.add(frustum(view.pose, TAKEN, depth, hfov, vfov));
+  // The order they were taken in: a line from each view to the next.
+  if (detail.views_taken.length > 1) {
+    const path = detail.views_taken.map((view) => new THREE.Vector3(...view.pose.position));
+    frusta.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(path),
+                              new THREE.LineBasicMaterial({ color: TAKEN })));
+  }
   const planned = detail.plan.views;
-  planned.forEach((view, rank) => {
-    frusta.add(frustum(view.pose, scoreColor(rank, planned.length), depth * 1.5, hfov, vfov));
-  });
+  const scores = planned.map((view) => view.score);
+  const best = Math.max(...scores), worst = Math.min(...scores);
+  for (const view of planned) {
+    frusta.add(frustum(view.pose, scoreColor(view.score, best, worst), depth * 1.5, hfov, vfov));
+  }
   document.getElementById('scan-count').textContent = detail.views_taken.length + ' views taken';
   document.getElementById('plan-count').textContent =
       planned.length + ' views in the last plan (after scan ' + detail.plan.after_scans + ')';
@@ -175,8 +183,11 @@ async function refreshSession(id) {
   showViews(detail);
   drawPlot(detail.views_taken.map((view) => view.occupied));
   if (detail.scans !== state.scans) {
-    const answer = await fetch('api/sessions/' + id + '/voxels?class=' + voxelClass(),
-                               { headers: headers() });
+    // Big models are drawn coarser: about 300 000 cubes at most.
+    const known = voxelClass() === 'occupied' ? detail.occupied : 0;
+    const coarsen = Math.min(16, Math.max(1, Math.ceil(Math.cbrt(known / 300000))));
+    const answer = await fetch('api/sessions/' + id + '/voxels?class=' + voxelClass() +
+                               '&coarsen=' + coarsen, { headers: headers() });
     if (!answer.ok) throw new Error('voxels: ' + answer.status);
     const centres = new Float32Array(await answer.arrayBuffer());
     showVoxels(centres, Number(answer.headers.get('X-Voxel-Size')));

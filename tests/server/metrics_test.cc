@@ -122,7 +122,7 @@ TEST(MetricsListener, ServesTheTextOverHttp) {
 TEST(MetricsListener, WithAnAuthFileOnlyAnAdminsTokenSeesThem) {
   const std::string auth = Folder() + "/auth.yaml";
   std::ofstream(auth) << "tenants:\n  - name: alice\n    token_sha256: "
-                      << test::TokenSha256Hex("alice-token")
+                      << test::TokenSha256Hex("alice-token") << "\n    max_sessions: 2"
                       << "\n  - name: root\n    token_sha256: "
                       << test::TokenSha256Hex("root-token") << "\n    admin: true\n";
   ServerOptions options;
@@ -142,6 +142,10 @@ TEST(MetricsListener, WithAnAuthFileOnlyAnAdminsTokenSeesThem) {
   const httplib::Result root = client.Get("/metrics", {{"Authorization", "Bearer root-token"}});
   EXPECT_EQ(root->status, 200);
   EXPECT_THAT(root->body, HasSubstr("grpc_server_started_total"));
+  // Every tenant of the file, with its quotas, though none has a session yet.
+  EXPECT_THAT(root->body, HasSubstr("vantage_sessions{tenant=\"alice\"} 0\n"));
+  EXPECT_THAT(root->body,
+              HasSubstr("vantage_tenant_quota{tenant=\"alice\",quota=\"sessions\"} 2\n"));
 }
 
 TEST(MetricsListener, ABadAddressIsRefusedNamingTheOption) {

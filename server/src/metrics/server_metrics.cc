@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "security/auth.h"
 #include "session_store.h"
 #include "vantage/v1/planner.grpc.pb.h"
 
@@ -101,12 +102,15 @@ void RenderHistogram(const char* name, const char* help, const metrics::Histogra
   out->HistogramSamples(name, {}, histogram);
 }
 
-void RenderSessions(const SessionStore& store, metrics::TextWriter* out) {
+void RenderSessions(const SessionStore& store, const Authenticator* auth,
+                    metrics::TextWriter* out) {
   struct TenantFigures {
     std::uint64_t sessions = 0;
     std::uint64_t bytes = 0;
   };
   std::map<std::string, TenantFigures> tenants;
+  std::vector<Tenant> known = auth != nullptr ? auth->Tenants() : std::vector<Tenant>();
+  for (const Tenant& tenant : known) tenants[tenant.name];
   Tenant everyone;
   everyone.admin = true;
   for (const std::shared_ptr<Session>& session : store.List(everyone)) {
@@ -132,14 +136,24 @@ void RenderSessions(const SessionStore& store, metrics::TextWriter* out) {
               "session; 0: none).");
   out->Sample("vantage_memory_budget_bytes", {{"budget", "server"}}, store.budget().server);
   out->Sample("vantage_memory_budget_bytes", {{"budget", "session"}}, store.budget().session);
+  if (known.empty()) return;
+  out->Family("vantage_tenant_quota", "gauge",
+              "Each tenant's quotas from the auth file: sessions and memory bytes (0: none of its "
+              "own).");
+  for (const Tenant& tenant : known) {
+    out->Sample("vantage_tenant_quota", {{"tenant", tenant.name}, {"quota", "sessions"}},
+                std::uint64_t(tenant.max_sessions));
+    out->Sample("vantage_tenant_quota", {{"tenant", tenant.name}, {"quota", "memory_bytes"}},
+                std::uint64_t(tenant.max_memory_mb) << 20);
+  }
 }
 
 }  // namespace
 
-std::string ServerMetrics::Render(const SessionStore& sessions) const {
+std::string ServerMetrics::Render(const SessionStore& sessions, const Authenticator* auth) const {
   metrics::TextWriter out;
   RenderGrpc(service_, methods_, &out);
-  RenderSessions(sessions, &out);
+  RenderSessions(sessions, auth, &out);
   RenderHistogram("vantage_queue_wait_seconds",
                   "Time calls waited for a worker thread after they arrived.", queue_wait_seconds,
                   &out);

@@ -17,6 +17,7 @@
 
 namespace vantage::server {
 
+class Authenticator;
 class SessionStore;
 
 // The state directory's work (state/ counts it).
@@ -53,7 +54,8 @@ class ServerMetrics {
   StateMetrics state;
 
   // The text of a scrape: the counters, and the store's sessions and memory by tenant.
-  std::string Render(const SessionStore& sessions) const;
+  // `auth` (null: no auth file) gives every tenant, with its quotas, sessions or not.
+  std::string Render(const SessionStore& sessions, const Authenticator* auth = nullptr) const;
 
  private:
   struct Method {

@@ -51,6 +51,12 @@ class Authenticator {
   // constant time, so the time says nothing about which (if any) came close.
   StatusOr<Tenant> Authenticate(std::string_view authorization) const;
   std::size_t size() const { return tenants_.size(); }
+  // The tenants, without their hashes (for the metrics' quotas).
+  std::vector<Tenant> Tenants() const {
+    std::vector<Tenant> tenants;
+    for (const auto& [tenant, hash] : tenants_) tenants.push_back(tenant);
+    return tenants;
+  }
 
  private:
   std::vector<std::pair<Tenant, TokenHash>> tenants_;
