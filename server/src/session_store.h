@@ -45,7 +45,9 @@ struct ViewerPlan {
   std::vector<std::pair<Pose, double>> views;  // sensor pose and score, best first
 };
 struct ViewerHistory {
-  std::vector<ViewerScan> scans;
+  std::vector<ViewerScan> scans;  // the first kMaxViewerScans
+  std::uint64_t total_scans = 0;  // every scan the model holds (a restored session's too)
+  ViewerScan last;                // the latest, past the cap too
   ViewerPlan plan;
 };
 
@@ -68,7 +70,9 @@ class Session {
         files_(std::move(files)),
         last_sequence_(last_sequence),
         fixed_bytes_(FixedBytes(config_)),
-        memory_bytes_(fixed_bytes_ + planning_.MemoryBytes()) {}
+        memory_bytes_(fixed_bytes_ + planning_.MemoryBytes()) {
+    history_.total_scans = planning_.model().scans_integrated();
+  }
 
   // What a session holds besides its octree: the sensor's rays and the session itself.
   static std::uint64_t FixedBytes(const SessionConfig& config) {
@@ -115,6 +119,8 @@ class Session {
   void RecordScan(const ViewerScan& scan) {
     std::lock_guard<std::mutex> lock(history_mutex_);
     if (history_.scans.size() < kMaxViewerScans) history_.scans.push_back(scan);
+    ++history_.total_scans;
+    history_.last = scan;
   }
   void RecordPlan(ViewerPlan plan) {
     std::lock_guard<std::mutex> lock(history_mutex_);

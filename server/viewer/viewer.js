@@ -4,7 +4,7 @@
 
 const COLOURS = { occupied: 0xd9822b, frontier: 0xc62828, unknown: 0x9e9e9e };
 const TAKEN = 0x555555;
-const state = { selected: null, scans: -1, detail: null, timer: null };
+const state = { selected: null, scans: -1, detail: null, timer: null, refreshing: false };
 
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0xffffff);
@@ -73,12 +73,15 @@ function showVoxels(centres, size) {
   if (voxels) {
     scene.remove(voxels);
     voxels.geometry.dispose();
+    voxels.material.dispose();
   }
   const count = centres.length / 3;
   const geometry = new THREE.BoxBufferGeometry(size, size, size);
   const material = new THREE.MeshLambertMaterial({ color: COLOURS[voxelClass()] });
   voxels = new THREE.InstancedMesh(geometry, material, Math.max(count, 1));
   voxels.count = count;
+  // three.js r111 culls an InstancedMesh by its one cube at the origin: draw it always.
+  voxels.frustumCulled = false;
   const matrix = new THREE.Matrix4();
   for (let i = 0; i < count; ++i) {
     matrix.makeTranslation(centres[3 * i], centres[3 * i + 1], centres[3 * i + 2]);
@@ -113,7 +116,12 @@ function scoreColor(score, best, worst) {
 }
 
 function clearFrusta() {
-  while (frusta.children.length > 0) frusta.remove(frusta.children[0]);
+  while (frusta.children.length > 0) {
+    const shape = frusta.children[0];
+    frusta.remove(shape);
+    shape.geometry.dispose();
+    shape.material.dispose();
+  }
 }
 
 function showViews(detail) {
@@ -133,7 +141,7 @@ function showViews(detail) {
   for (const view of planned) {
     frusta.add(frustum(view.pose, scoreColor(view.score, best, worst), depth * 1.5, hfov, vfov));
   }
-  document.getElementById('scan-count').textContent = detail.views_taken.length + ' views taken';
+  document.getElementById('scan-count').textContent = detail.scans + ' views taken';
   document.getElementById('plan-count').textContent =
       planned.length + ' views in the last plan (after scan ' + detail.plan.after_scans + ')';
 }
@@ -183,13 +191,26 @@ async function refreshSession(id) {
   showViews(detail);
   drawPlot(detail.views_taken.map((view) => view.occupied));
   if (detail.scans !== state.scans) {
-    // Big models are drawn coarser: about 300 000 cubes at most.
-    const known = voxelClass() === 'occupied' ? detail.occupied : 0;
-    const coarsen = Math.min(16, Math.max(1, Math.ceil(Math.cbrt(known / 300000))));
-    const answer = await fetch('api/sessions/' + id + '/voxels?class=' + voxelClass() +
-                               '&coarsen=' + coarsen, { headers: headers() });
+    const wanted = voxelClass();
+    // Big models are drawn coarser, about 300 000 cubes at most: a surface (occupied, frontier)
+    // shrinks with the square of the factor, a volume (unknown) with its cube.
+    const [x0, y0, z0] = detail.workspace.min, [x1, y1, z1] = detail.workspace.max;
+    const cells = ((x1 - x0) * (y1 - y0) * (z1 - z0)) / detail.resolution ** 3;
+    const known = wanted === 'unknown' ? (detail.scans > 0 ? detail.unknown : cells)
+                                       : Math.max(detail.occupied, 1);
+    const shrink = wanted === 'unknown' ? Math.cbrt : Math.sqrt;
+    let coarsen = Math.min(16, Math.max(1, Math.ceil(shrink(known / 300000))));
+    let answer = null;
+    for (;;) {
+      answer = await fetch('api/sessions/' + id + '/voxels?class=' + wanted + '&coarsen=' + coarsen,
+                           { headers: headers() });
+      if (answer.status !== 413 || coarsen >= 16) break;
+      coarsen = Math.min(16, 2 * coarsen);  // more than the server sends at once
+    }
     if (!answer.ok) throw new Error('voxels: ' + answer.status);
     const centres = new Float32Array(await answer.arrayBuffer());
+    // The session or the class may have changed meanwhile: then this answer is not shown.
+    if (state.selected !== id || voxelClass() !== wanted) return;
     showVoxels(centres, Number(answer.headers.get('X-Voxel-Size')));
     state.scans = detail.scans;
   }
@@ -204,6 +225,8 @@ function select(id) {
 }
 
 async function refresh() {
+  if (state.refreshing) return;  // the one before is still waiting for the server
+  state.refreshing = true;
   try {
     const list = await getJson('api/sessions');
     document.getElementById('error').textContent = '';
@@ -224,6 +247,8 @@ async function refresh() {
     if (state.selected) await refreshSession(state.selected);
   } catch (error) {
     refuse(error.message);
+  } finally {
+    state.refreshing = false;
   }
   document.body.dataset.refreshed = String(Number(document.body.dataset.refreshed || 0) + 1);
 }

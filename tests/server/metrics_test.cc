@@ -148,6 +148,56 @@ TEST(MetricsListener, WithAnAuthFileOnlyAnAdminsTokenSeesThem) {
               HasSubstr("vantage_tenant_quota{tenant=\"alice\",quota=\"sessions\"} 2\n"));
 }
 
+// The viewer's API: a session's summary, its voxels as float32 triples, bad parameters named,
+// and without an auth file loopback callers only (by address and by the Host they name).
+TEST(ViewerApi, ServesSessionsAndVoxelsToLoopbackAndRefusesRebinding) {
+  ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.threads = 2;
+  options.metrics_listen = "127.0.0.1:0";
+  auto server = VantageServer::Start(options).value();
+  auto stub = v1::ViewPlanner::NewStub(server->InProcessChannel());
+  v1::CreateSessionRequest create;
+  *create.mutable_config() = test::SmallConfig();
+  v1::Session session;
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(stub->CreateSession(&context, create, &session).ok());
+  }
+  {
+    grpc::ClientContext context;
+    v1::IntegrateScanResponse scanned;
+    ASSERT_TRUE(stub->IntegrateScan(
+                        &context, test::SphereScan(session.session_id(), Vec3(1, 0, 0.3)), &scanned)
+                    .ok());
+  }
+  httplib::Client client("127.0.0.1", server->metrics_listener()->port());
+  const httplib::Result list = client.Get("/api/sessions");
+  ASSERT_TRUE(list);
+  EXPECT_EQ(list->status, 200);
+  EXPECT_THAT(list->body, HasSubstr("\"id\":\"" + session.session_id() + "\""));
+  EXPECT_THAT(list->body, HasSubstr("\"scans\":1"));
+  const std::string voxels = "/api/sessions/" + session.session_id() + "/voxels";
+  const httplib::Result occupied = client.Get(voxels);
+  ASSERT_TRUE(occupied);
+  EXPECT_EQ(occupied->status, 200);
+  const std::size_t count = std::stoul(occupied->get_header_value("X-Voxel-Count"));
+  EXPECT_GT(count, 0u);
+  EXPECT_EQ(occupied->body.size(), count * 12);
+  // Coarser: fewer cells, each twice the voxel.
+  const httplib::Result coarse = client.Get(voxels + "?coarsen=2");
+  EXPECT_LT(std::stoul(coarse->get_header_value("X-Voxel-Count")), count);
+  EXPECT_DOUBLE_EQ(std::stod(coarse->get_header_value("X-Voxel-Size")),
+                   2 * std::stod(occupied->get_header_value("X-Voxel-Size")));
+  EXPECT_EQ(client.Get(voxels + "?class=free")->status, 400);
+  EXPECT_EQ(client.Get(voxels + "?coarsen=0")->status, 400);
+  EXPECT_EQ(client.Get(voxels + "?class=%FF")->status, 400);
+  EXPECT_EQ(client.Get("/api/sessions/0123456789abcdef0123456789abcdef")->status, 404);
+  const httplib::Result rebound = client.Get("/api/sessions", {{"Host", "evil.example:9464"}});
+  EXPECT_EQ(rebound->status, 403);
+  EXPECT_THAT(rebound->body, Not(HasSubstr(session.session_id())));
+}
+
 TEST(MetricsListener, ABadAddressIsRefusedNamingTheOption) {
   ServerOptions options;
   options.listen = "127.0.0.1:0";

@@ -98,6 +98,9 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
           session.files()->Compact(planning->model(), planning->navigation_map(),
                                    planning->model().scans_integrated(), session.last_sequence());
       if (!compacted.ok()) {
+        if (ServerMetrics* metrics = call.services().metrics) {
+          metrics->state.compaction_failures.Add();
+        }
         spdlog::warn("session={} compaction failed: {}", session.id(), compacted.message());
       }
     }

@@ -49,8 +49,13 @@ Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsR
                                           view_bytes, 4096, call.limits().max_message_bytes));
   SessionPlanMemory memory(call.sessions(), **session, call.tenant());
   plan_request.memory = &memory;
-  StatusOr<PlannedViews> planned =
-      (*session)->Read()->Plan(call.services().planner, plan_request, criteria, call.stop());
+  StatusOr<PlannedViews> planned = Status::Internal("not planned");
+  std::uint64_t planned_after_scans = 0;  // the model's scans the plan saw
+  {
+    const Session::ReadAccess planning = (*session)->Read();
+    planned = planning->Plan(call.services().planner, plan_request, criteria, call.stop());
+    planned_after_scans = planning->model().scans_integrated();
+  }
   if (!planned.ok()) {
     if (planned.status().code() != StatusCode::kFailedPrecondition) return planned.status();
     // A plan that cannot go ahead after scans that looked wrong says which they were.
@@ -61,7 +66,7 @@ Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsR
   }
   wire::ToProto(*planned, robot, response);
   ViewerPlan shown;
-  shown.after_scans = (*session)->Read()->model().scans_integrated();
+  shown.after_scans = planned_after_scans;
   for (const ScoredView& view : planned->plan.views) {
     shown.views.emplace_back(view.view.sensor_pose, view.score);
   }

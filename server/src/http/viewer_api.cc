@@ -1,7 +1,6 @@
 #include "http/viewer_api.h"
 
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -20,13 +19,29 @@ namespace {
 
 using nlohmann::json;
 
+// A voxel answer holds at most this many centres (12 bytes each); more asks for coarsen.
+constexpr std::size_t kMaxVoxels = 2'000'000;
+
+// JSON text; bytes that are not UTF-8 (from a query) are replaced rather than thrown on.
+std::string Text(const json& value) {
+  return value.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
 void Error(httplib::Response* response, int status, const std::string& message) {
   response->status = status;
-  response->set_content(json{{"error", message}}.dump(), "application/json");
+  response->set_content(Text(json{{"error", message}}), "application/json");
 }
 
 bool IsLoopback(const std::string& address) {
   return address.rfind("127.", 0) == 0 || address == "::1" || address == "::ffff:127.0.0.1";
+}
+
+// A Host header naming loopback: a page elsewhere whose name was rebound to 127.0.0.1 (DNS
+// rebinding) sends its own name, and is refused.
+bool NamesLoopback(const std::string& host) {
+  const std::string name = host.rfind('[', 0) == 0 ? host.substr(0, host.find(']') + 1)
+                                                   : host.substr(0, host.rfind(':'));
+  return name == "localhost" || name == "[::1]" || name.rfind("127.", 0) == 0;
 }
 
 // The caller, by the request's bearer token (anonymous without an auth file); false with the
@@ -34,7 +49,8 @@ bool IsLoopback(const std::string& address) {
 bool Caller(const ViewerOptions& options, const httplib::Request& request,
             httplib::Response* response, Tenant* tenant) {
   if (options.auth == nullptr) {
-    if (!options.remote_without_auth && !IsLoopback(request.remote_addr)) {
+    if (!options.remote_without_auth &&
+        (!IsLoopback(request.remote_addr) || !NamesLoopback(request.get_header_value("Host")))) {
       Error(response, 403,
             "without an auth file the viewer's data goes to loopback callers only "
             "(vantage-server --viewer-remote opens it)");
@@ -64,8 +80,9 @@ json Summary(const Session& session, const ViewerHistory& history) {
   return json{{"id", session.id()},
               {"tenant", session.tenant()},
               {"created_unix_ms", session.created_ms()},
-              {"scans", history.scans.size()},
-              {"occupied", history.scans.empty() ? 0 : history.scans.back().occupied}};
+              {"scans", history.total_scans},
+              {"occupied", history.last.occupied},
+              {"unknown", history.last.unknown}};
 }
 
 json Details(const Session& session) {
@@ -84,6 +101,7 @@ json Details(const Session& session) {
   }
   json details = Summary(session, history);
   details["resolution"] = config.model.resolution;
+  details["views_shown"] = history.scans.size();  // the first Session::kMaxViewerScans
   details["workspace"] = json{{"min", Vector(config.model.workspace.min)},
                               {"max", Vector(config.model.workspace.max)}};
   details["sensor"] = json{{"horizontal_fov_deg", config.sensor.horizontal_fov_deg},
@@ -116,7 +134,7 @@ void Voxels(const Session& session, const httplib::Request& request, httplib::Re
   } else if (wanted == "unknown") {
     query.classes = {VoxelFilter::kUnknown};
   } else {
-    Error(response, 400, "class must be occupied, frontier or unknown, got '" + wanted + "'");
+    Error(response, 400, "class must be occupied, frontier or unknown");
     return;
   }
   int coarsen = 1;
@@ -127,7 +145,7 @@ void Voxels(const Session& session, const httplib::Request& request, httplib::Re
                   ? std::stoi(text)
                   : 0;
     if (coarsen < 1 || coarsen > 16) {
-      Error(response, 400, "coarsen must be in [1, 16], got '" + text + "'");
+      Error(response, 400, "coarsen must be a whole number in [1, 16]");
       return;
     }
   }
@@ -140,28 +158,35 @@ void Voxels(const Session& session, const httplib::Request& request, httplib::Re
   const Vec3 origin = session.config().model.workspace.min;
   const double cell = resolution * coarsen;
   std::set<std::tuple<long, long, long>> cells;  // coarse cells holding a voxel of the class
+  std::string body;                              // the centres, as float32 x, y, z
+  std::size_t count = 0;
+  const auto append = [&](const Vec3& centre) {
+    const float xyz[3] = {float(centre.x()), float(centre.y()), float(centre.z())};
+    body.append(reinterpret_cast<const char*>(xyz), sizeof(xyz));  // little-endian hosts
+    ++count;
+  };
   VoxelCursor cursor(grid, query);
   std::vector<VoxelRecord> batch;
-  std::vector<float> centres;
   while (cursor.Next(65536, &batch)) {
     for (const VoxelRecord& voxel : batch) {
       if (coarsen == 1) {
-        for (int axis = 0; axis < 3; ++axis) centres.push_back(float(voxel.centre[axis]));
-        continue;
+        append(voxel.centre);
+      } else {
+        const Vec3 at = (voxel.centre - origin) / cell;
+        cells.emplace(long(std::floor(at.x())), long(std::floor(at.y())), long(std::floor(at.z())));
       }
-      const Vec3 at = (voxel.centre - origin) / cell;
-      cells.emplace(long(std::floor(at.x())), long(std::floor(at.y())), long(std::floor(at.z())));
+      if (count > kMaxVoxels || cells.size() > kMaxVoxels) {
+        Error(response, 413,
+              "more than " + std::to_string(kMaxVoxels) + " " + wanted +
+                  " voxels at coarsen=" + std::to_string(coarsen) + ": ask for a larger coarsen");
+        return;
+      }
     }
     batch.clear();
   }
-  for (const auto& [x, y, z] : cells) {
-    const Vec3 centre = origin + cell * Vec3(x + 0.5, y + 0.5, z + 0.5);
-    for (int axis = 0; axis < 3; ++axis) centres.push_back(float(centre[axis]));
-  }
-  std::string body(centres.size() * sizeof(float), '\0');
-  std::memcpy(body.data(), centres.data(), body.size());  // x86-64 and aarch64: little-endian
+  for (const auto& [x, y, z] : cells) append(origin + cell * Vec3(x + 0.5, y + 0.5, z + 0.5));
   response->set_header("X-Voxel-Size", std::to_string(cell));
-  response->set_header("X-Voxel-Count", std::to_string(centres.size() / 3));
+  response->set_header("X-Voxel-Count", std::to_string(count));
   response->set_content(std::move(body), "application/octet-stream");
 }
 
@@ -181,22 +206,22 @@ void ServeFile(const std::string& dir, const std::string& name, const std::strin
 
 void AddViewerRoutes(httplib::Server* server, SessionStore* sessions,
                      const ViewerOptions& options) {
-  server->Get("/api/sessions", [sessions, options](const httplib::Request& request,
-                                                   httplib::Response& response) {
-    Tenant tenant;
-    if (!Caller(options, request, &response, &tenant)) return;
-    json list = json::array();
-    for (const std::shared_ptr<Session>& session : sessions->List(tenant)) {
-      list.push_back(Summary(*session, session->history()));
-    }
-    response.set_content(json{{"sessions", std::move(list)}}.dump(), "application/json");
-  });
+  server->Get("/api/sessions",
+              [sessions, options](const httplib::Request& request, httplib::Response& response) {
+                Tenant tenant;
+                if (!Caller(options, request, &response, &tenant)) return;
+                json list = json::array();
+                for (const std::shared_ptr<Session>& session : sessions->List(tenant)) {
+                  list.push_back(Summary(*session, session->history()));
+                }
+                response.set_content(Text(json{{"sessions", std::move(list)}}), "application/json");
+              });
   server->Get(R"(/api/sessions/([0-9a-f]{1,64}))",
               [sessions, options](const httplib::Request& request, httplib::Response& response) {
                 Tenant tenant;
                 if (!Caller(options, request, &response, &tenant)) return;
                 if (auto session = Found(sessions, tenant, request.matches[1], &response)) {
-                  response.set_content(Details(*session).dump(), "application/json");
+                  response.set_content(Text(Details(*session)), "application/json");
                 }
               });
   server->Get(R"(/api/sessions/([0-9a-f]{1,64})/voxels)",
