@@ -1,5 +1,5 @@
 // The few Prometheus primitives the server needs: a counter and a histogram whose updates are
-// single relaxed atomic adds (no lock on the RPC path), and a writer of the text exposition
+// single atomic adds (no lock on the RPC path), and a writer of the text exposition
 // format (version 0.0.4) for a scrape. Debian ships no Prometheus client library for C++.
 #pragma once
 
@@ -14,10 +14,13 @@
 
 namespace vantage::server::metrics {
 
+// Adds release and reads acquire: a scrape that reads a later counter (handled) before an earlier
+// one (started) sees every start of what it saw handled. On x86 the add is one locked instruction
+// whatever its order.
 class Counter {
  public:
-  void Add(std::uint64_t n = 1) { value_.fetch_add(n, std::memory_order_relaxed); }
-  std::uint64_t Value() const { return value_.load(std::memory_order_relaxed); }
+  void Add(std::uint64_t n = 1) { value_.fetch_add(n, std::memory_order_release); }
+  std::uint64_t Value() const { return value_.load(std::memory_order_acquire); }
 
  private:
   std::atomic<std::uint64_t> value_{0};

@@ -59,6 +59,13 @@ void ServerMetrics::Handled(int method, grpc::StatusCode code, double seconds) {
 namespace {
 
 void RenderGrpc(const std::string& service, const auto& methods, metrics::TextWriter* out) {
+  // Handled is read before started, so that a scrape never shows a call handled and not started.
+  std::vector<std::array<std::uint64_t, ServerMetrics::kCodes>> handled(methods.size());
+  for (std::size_t i = 0; i < methods.size(); ++i) {
+    for (int code = 0; code < ServerMetrics::kCodes; ++code) {
+      handled[i][std::size_t(code)] = methods[i]->handled[std::size_t(code)].Value();
+    }
+  }
   out->Family("grpc_server_started_total", "counter",
               "Total number of RPCs started on the server.");
   for (const auto& method : methods) {
@@ -69,14 +76,14 @@ void RenderGrpc(const std::string& service, const auto& methods, metrics::TextWr
   }
   out->Family("grpc_server_handled_total", "counter",
               "Total number of RPCs completed on the server, regardless of success or failure.");
-  for (const auto& method : methods) {
+  for (std::size_t i = 0; i < methods.size(); ++i) {
     for (int code = 0; code < ServerMetrics::kCodes; ++code) {
       out->Sample("grpc_server_handled_total",
                   {{"grpc_code", GrpcCodeLabel(grpc::StatusCode(code))},
-                   {"grpc_method", method->name},
+                   {"grpc_method", methods[i]->name},
                    {"grpc_service", service},
-                   {"grpc_type", method->type}},
-                  method->handled[std::size_t(code)].Value());
+                   {"grpc_type", methods[i]->type}},
+                  handled[i][std::size_t(code)]);
     }
   }
   out->Family("grpc_server_handling_seconds", "histogram",
