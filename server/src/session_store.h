@@ -113,7 +113,11 @@ class Session {
   const std::map<ScanWarningCode, std::uint64_t>& warning_counts() const { return warning_counts_; }
   // The model's stats after its last scan, for the next scan's change by class (under the write
   // lock; none before this server's first scan of it).
-  const std::optional<ModelStats>& stats_after_last_scan() const { return stats_after_last_scan_; }
+  // The model's stats as of its last scan: those kept, else made now from `planning` (its own).
+  const ModelStats& StatsAfterLastScan(const PlanningSession& planning) {
+    if (!stats_after_last_scan_) stats_after_last_scan_ = planning.model().Stats();
+    return *stats_after_last_scan_;
+  }
   void set_stats_after_last_scan(const ModelStats& stats) { stats_after_last_scan_ = stats; }
   // The viewer's history: written by scans and plans, read by the HTTP listener (own lock).
   void RecordScan(const ViewerScan& scan) {

@@ -96,6 +96,15 @@ TEST_F(ServiceTest, TheGrpcMetricsCountTheCallsMade) {
   EXPECT_THAT(text, Not(HasSubstr(id)));  // no label names a session
 }
 
+// A server on loopback with its metrics listener on a free port.
+ServerOptions WithMetrics() {
+  ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.threads = 2;
+  options.metrics_listen = "127.0.0.1:0";
+  return options;
+}
+
 std::string Folder() {
   const std::string folder =
       ::testing::TempDir() + "/vantage_metrics_test_" + std::to_string(::getpid());
@@ -104,10 +113,7 @@ std::string Folder() {
 }
 
 TEST(MetricsListener, ServesTheTextOverHttp) {
-  ServerOptions options;
-  options.listen = "127.0.0.1:0";
-  options.threads = 2;
-  options.metrics_listen = "127.0.0.1:0";
+  ServerOptions options = WithMetrics();
   auto server = VantageServer::Start(options).value();
   ASSERT_NE(server->metrics_listener(), nullptr);
   httplib::Client client("127.0.0.1", server->metrics_listener()->port());
@@ -125,10 +131,7 @@ TEST(MetricsListener, WithAnAuthFileOnlyAnAdminsTokenSeesThem) {
                       << test::TokenSha256Hex("alice-token") << "\n    max_sessions: 2"
                       << "\n  - name: root\n    token_sha256: "
                       << test::TokenSha256Hex("root-token") << "\n    admin: true\n";
-  ServerOptions options;
-  options.listen = "127.0.0.1:0";
-  options.threads = 2;
-  options.metrics_listen = "127.0.0.1:0";
+  ServerOptions options = WithMetrics();
   options.auth_file = auth;
   auto server = VantageServer::Start(options).value();
   httplib::Client client("127.0.0.1", server->metrics_listener()->port());
@@ -151,10 +154,7 @@ TEST(MetricsListener, WithAnAuthFileOnlyAnAdminsTokenSeesThem) {
 // The viewer's API: a session's summary, its voxels as float32 triples, bad parameters named,
 // and without an auth file loopback callers only (by address and by the Host they name).
 TEST(ViewerApi, ServesSessionsAndVoxelsToLoopbackAndRefusesRebinding) {
-  ServerOptions options;
-  options.listen = "127.0.0.1:0";
-  options.threads = 2;
-  options.metrics_listen = "127.0.0.1:0";
+  ServerOptions options = WithMetrics();
   auto server = VantageServer::Start(options).value();
   auto stub = v1::ViewPlanner::NewStub(server->InProcessChannel());
   v1::CreateSessionRequest create;

@@ -69,9 +69,7 @@ Status EvaluateViews(Call& call, const v1::EvaluateViewsRequest& request,
   if (ServerMetrics* metrics = call.services().metrics) {
     metrics->voxel_visits.Add(evaluation->voxel_visits);
   }
-  for (std::string& name : planning->robot().StateNames()) {
-    response->add_robot_state_names(std::move(name));
-  }
+  AddStateNames(planning->robot(), response->mutable_robot_state_names());
   return Status::Ok();
 }
 

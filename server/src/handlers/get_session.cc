@@ -14,9 +14,7 @@ void Describe(const Session& session, v1::Session* proto) {
     counted->set_code(wire::ToProto(code));
     counted->set_count(count);
   }
-  for (std::string& name : planning->robot().StateNames()) {
-    proto->add_robot_state_names(std::move(name));
-  }
+  AddStateNames(planning->robot(), proto->mutable_robot_state_names());
 }
 
 Status GetSession(Call& call, const v1::GetSessionRequest& request, v1::Session* response) {

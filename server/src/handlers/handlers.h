@@ -9,6 +9,12 @@ namespace vantage::server::handlers {
 
 namespace v1 = ::vantage::v1;
 
+// The names of the robot's state variables, for an answer's robot_state_names.
+inline void AddStateNames(const Robot& robot,
+                          google::protobuf::RepeatedPtrField<std::string>* names) {
+  for (std::string& name : robot.StateNames()) names->Add(std::move(name));
+}
+
 Status CreateSession(Call& call, const v1::CreateSessionRequest& request, v1::Session* response);
 Status GetSession(Call& call, const v1::GetSessionRequest& request, v1::Session* response);
 Status ListSessions(Call& call, const v1::ListSessionsRequest& request,

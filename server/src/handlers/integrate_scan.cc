@@ -66,8 +66,7 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
       VANTAGE_RETURN_IF_ERROR(session.files()->Append(record));
     }
     // Kept from the scan before: a pass over the workspace's voxels is not made twice a scan.
-    const ModelStats before = session.stats_after_last_scan() ? *session.stats_after_last_scan()
-                                                              : planning->model().Stats();
+    const ModelStats before = session.StatsAfterLastScan(*planning);
     IntegrationOptions options;
     options.pool = &call.services().pool;
     StatusOr<IntegrationStats> stats = planning->Integrate(*prepared, options);
@@ -107,9 +106,7 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
   }
   response->set_integration_ms(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  wire::ToProto(session.stats_after_last_scan() ? *session.stats_after_last_scan()
-                                                : planning->model().Stats(),
-                response->mutable_stats());
+  wire::ToProto(session.StatsAfterLastScan(*planning), response->mutable_stats());
   return Status::Ok();
 }
 

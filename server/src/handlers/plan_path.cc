@@ -70,9 +70,7 @@ Status PlanPath(Call& call, const v1::PlanPathRequest& request, v1::PlanPathResp
                             : PlanFlyingPath(*planning, query, &memory, call.stop());
   if (!path.ok()) return path.status();
   wire::ToProto(*path, response->mutable_path());
-  for (std::string& name : planning->robot().StateNames()) {
-    response->add_robot_state_names(std::move(name));
-  }
+  AddStateNames(planning->robot(), response->mutable_robot_state_names());
   return Status::Ok();
 }
 

@@ -55,6 +55,7 @@ Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsR
     const Session::ReadAccess planning = (*session)->Read();
     planned = planning->Plan(call.services().planner, plan_request, criteria, call.stop());
     planned_after_scans = planning->model().scans_integrated();
+    AddStateNames(planning->robot(), response->mutable_robot_state_names());
   }
   if (!planned.ok()) {
     if (planned.status().code() != StatusCode::kFailedPrecondition) return planned.status();
@@ -75,9 +76,6 @@ Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsR
     metrics->plan_synthesis_seconds.Observe(response->timings().synthesis_ms() / 1000.0);
     metrics->plan_evaluation_seconds.Observe(response->timings().evaluation_ms() / 1000.0);
     metrics->voxel_visits.Add(response->voxel_visits());
-  }
-  for (std::string& name : (*session)->Read()->robot().StateNames()) {
-    response->add_robot_state_names(std::move(name));
   }
   response->mutable_timings()->set_queue_ms(queue_ms);
   return Status::Ok();
