@@ -47,6 +47,14 @@ Status SelectGreedySet(const WorkspaceGrid& grid, const Sensor& sensor,
       }
     }
     if (fresh[best]) {
+      // A view that adds nothing now never will (marginal gains only shrink as the set grows):
+      // it leaves the candidates, so the set holds only views with a gain and ends, shorter than
+      // k, where the gain runs out; a robot never flies to a view for nothing.
+      if (!(rest[best].score > 0)) {
+        rest.erase(rest.begin() + long(best));
+        fresh.erase(fresh.begin() + long(best));
+        continue;
+      }
       VANTAGE_RETURN_IF_ERROR(take(std::move(rest[best]), &chosen));
       rest.erase(rest.begin() + long(best));
       fresh.erase(fresh.begin() + long(best));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "scenes.h"
 #include "vantage/planner.h"
@@ -138,4 +139,30 @@ TEST_F(GreedySetTest, TheVisitingOrderStartsNearTheRobotAndIsShort) {
 }
 
 }  // namespace
+TEST_F(GreedySetTest, HoldsOnlyViewsWithAGainAndEndsWhereTheGainRunsOut) {
+  // Each ring view twice, and two that look away from the sphere: asked for all of them, the set
+  // takes each ring view once, never the copy (it adds nothing after the view itself) nor a view
+  // that sees nothing, so no view in its visiting order comes without a gain.
+  std::vector<Pose> poses;
+  for (const Pose& pose : poses_) poses.push_back(pose), poses.push_back(pose);
+  poses.push_back(LookAt(Vec3(1, 0, 0.2), Vec3(3, 0, 0.2)));
+  poses.push_back(LookAt(Vec3(0, 1, 0.2), Vec3(0, 3, 0.2)));
+  const PlanResult plan = Plan(poses, "fig", int(poses.size()), Selection::kGreedySet);
+  ASSERT_EQ(plan.views.size(), poses_.size());
+  std::set<std::size_t> ring_views;
+  for (const ScoredView& view : plan.views) {
+    EXPECT_GT(view.score, 0) << view.candidate_index;
+    ASSERT_LT(view.candidate_index, 2 * poses_.size()) << "a view that looks away";
+    ring_views.insert(view.candidate_index / 2);
+  }
+  EXPECT_EQ(ring_views.size(), poses_.size());
+  EXPECT_EQ(plan.visiting_order.size(), plan.views.size());
+  for (const std::string metric : {"vuv", "proximity_count"}) {
+    for (const ScoredView& view :
+         Plan(poses, metric, int(poses.size()), Selection::kGreedySet).views) {
+      EXPECT_GT(view.score, 0) << metric << " " << view.candidate_index;
+    }
+  }
+}
+
 }  // namespace vantage
