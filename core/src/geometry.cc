@@ -1,5 +1,6 @@
 #include "vantage/geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -80,6 +81,19 @@ Pose LookAt(const Vec3& eye, const Vec3& target) {
   pose.linear().col(2) = z;
   pose.translation() = eye;
   return pose;
+}
+
+std::vector<Vec3> FibonacciDirections(std::int64_t count, double min_z) {
+  const double golden_angle = M_PI * (3.0 - std::sqrt(5.0));
+  std::vector<Vec3> directions;
+  directions.reserve(std::size_t(std::max<std::int64_t>(count, 0)));
+  for (std::int64_t i = 0; i < count; ++i) {
+    const double z = 1.0 - (double(i) + 0.5) / double(count) * (1.0 - min_z);
+    const double ring = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double phi = golden_angle * double(i);
+    directions.emplace_back(ring * std::cos(phi), ring * std::sin(phi), z);
+  }
+  return directions;
 }
 
 }  // namespace vantage

@@ -89,7 +89,7 @@ TEST(Registry, UnknownMetricListsTheAvailableOnes) {
 TEST(Registry, UnknownSynthesisMethodListsTheAvailableOnes) {
   const Status status = MakeSynthesisMethod("grid", {}).status();
   EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
-  EXPECT_THAT(status.message(), HasSubstr("available: frontier_normals, random, state_space, view_sphere"));
+  EXPECT_THAT(status.message(), HasSubstr("available: frontier_clusters, frontier_normals, random, state_space, view_sphere"));
 }
 
 TEST(Registry, ParameterErrorsNameTheStrategyAndKey) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "scenes.h"
 #include "ur5.h"
@@ -142,6 +143,110 @@ TEST(FrontierNormals, ClusteringMergesNeighbouringFrontierVoxels) {
   EXPECT_EQ(count({{"cluster_size", "0"}, {"max_candidates", "100000"}}), frontier);
   EXPECT_LT(count({{"cluster_size", "0.2"}}), frontier / 2);
   EXPECT_EQ(count({{"cluster_size", "0"}, {"max_candidates", "5"}}), 5u);
+}
+
+// An open-topped box (0.2 m, 2 cm walls) at the origin, as a view from its side leaves it: the
+// walls known, the space around and above it free, its inside and the shadow behind its -x wall
+// unknown. `lid_z`, when given, puts an occupied plate across the workspace at that height.
+PartialModel OpenBoxSeenFromTheSide(std::optional<double> lid_z = std::nullopt) {
+  PartialModel model = MakeModel(0.02, Box{Vec3(-0.3, -0.3, -0.3), Vec3(0.3, 0.3, 0.3)});
+  test::FillBox(model, Box{Vec3(-0.3, -0.3, -0.3), Vec3(0.3, 0.3, 0.3)}, 0.2);
+  test::FillBox(model, Box{Vec3(-0.3, -0.1, -0.1), Vec3(-0.1, 0.1, 0.1)}, 0.5);      // the shadow
+  test::FillBox(model, Box{Vec3(-0.1, -0.1, -0.1), Vec3(0.1, 0.1, 0.1)}, 0.9);       // the walls
+  test::FillBox(model, Box{Vec3(-0.08, -0.08, -0.08), Vec3(0.08, 0.08, 0.1)}, 0.5);  // inside
+  if (lid_z)
+    test::FillBox(model, Box{Vec3(-0.3, -0.3, *lid_z), Vec3(0.3, 0.3, *lid_z + 0.02)}, 0.9);
+  return model;
+}
+
+bool InsideTheBox(const Vec3& point) {
+  return std::abs(point.x()) < 0.08 && std::abs(point.y()) < 0.08 && point.z() > -0.08 &&
+         point.z() < 0.1;
+}
+
+// Whether the segment from `from` to `to` crosses an occupied voxel of `grid`.
+bool Blocked(const PartialModel& model, const WorkspaceGrid& grid, const Vec3& from,
+             const Vec3& to) {
+  const int steps = int((to - from).norm() / (0.25 * model.resolution())) + 1;
+  for (int i = 0; i <= steps; ++i) {
+    const Vec3 point = from + (to - from) * double(i) / steps;
+    const std::optional<VoxelKey> key = model.KeyOf(point);
+    if (!key || !model.InWorkspace(*key)) continue;
+    if (grid.Class(grid.Index(*key)) == VoxelClass::kOccupied) return true;
+  }
+  return false;
+}
+
+TEST(FrontierClusters, AViewLooksIntoAnOpenBoxThroughItsOpening) {
+  const PartialModel model = OpenBoxSeenFromTheSide();
+  const WorkspaceGrid grid(model);
+  const Sensor sensor(SensorConfig{});
+  const FreeFlyer robot;
+  const SynthesisContext context{model, grid, sensor, robot, Vec3::Zero()};
+  const std::vector<Pose> poses = MakeSynthesisMethod("frontier_clusters", {{"sphere_count", "0"}})
+                                      .value()
+                                      ->Generate(context, {})
+                                      .value();
+  ASSERT_FALSE(poses.empty());
+  int looking_in = 0;
+  for (const Pose& pose : poses) {
+    const Vec3 eye = pose.translation();
+    const Vec3 axis = pose.linear().col(2);
+    // Where the optical axis meets the opening's plane (z = 0.1), and a point past it.
+    if (eye.z() <= 0.1 || axis.z() >= 0) continue;
+    const Vec3 at_opening = eye + (0.1 - eye.z()) / axis.z() * axis;
+    const Vec3 inside = eye + (0.05 - eye.z()) / axis.z() * axis;
+    if (InsideTheBox(inside) && std::abs(at_opening.x()) < 0.08 &&
+        std::abs(at_opening.y()) < 0.08 && !Blocked(model, grid, eye, inside)) {
+      ++looking_in;
+    }
+  }
+  // The inner rim's four sides at three stand-offs each: most of them look in.
+  EXPECT_GE(looking_in, 4) << poses.size() << " views";
+  // Views at the three stand-offs (0.4, 0.7 and 1.0 m) from their clusters.
+  for (const Pose& pose : poses) EXPECT_GE(pose.translation().norm(), 0.3);
+}
+
+TEST(FrontierClusters, AViewSlidesBackWhenItsLineOfSightIsBlocked) {
+  // A plate 0.17 m above the opening: every view above the box stands below it.
+  const PartialModel model = OpenBoxSeenFromTheSide(0.26);
+  const WorkspaceGrid grid(model);
+  const Sensor sensor(SensorConfig{});
+  const FreeFlyer robot;
+  const SynthesisContext context{model, grid, sensor, robot, Vec3::Zero()};
+  const std::vector<Pose> poses = MakeSynthesisMethod("frontier_clusters", {{"sphere_count", "0"}})
+                                      .value()
+                                      ->Generate(context, {})
+                                      .value();
+  ASSERT_FALSE(poses.empty());
+  int below_the_plate = 0;
+  for (const Pose& pose : poses) {
+    const Vec3 eye = pose.translation();
+    // Its target is where the optical axis goes; nothing occupied between them.
+    EXPECT_LT(eye.z(), 0.26) << eye.transpose();
+    if (eye.z() > 0.1 && eye.z() < 0.26) ++below_the_plate;
+    EXPECT_FALSE(Blocked(model, grid, eye, eye + 0.1 * pose.linear().col(2))) << eye.transpose();
+  }
+  EXPECT_GE(below_the_plate, 4);
+}
+
+TEST(FrontierClusters, AddsTheSphereAndRefusesAnEmptyRange) {
+  const PartialModel model = OpenBoxSeenFromTheSide();
+  const WorkspaceGrid grid(model);
+  const Sensor sensor(SensorConfig{});
+  const FreeFlyer robot;
+  const SynthesisContext context{model, grid, sensor, robot, Vec3::Zero()};
+  const auto generate = [&](const ParamMap& params) {
+    return MakeSynthesisMethod("frontier_clusters", params).value()->Generate(context, {});
+  };
+  const std::size_t aimed = generate({{"sphere_count", "0"}})->size();
+  EXPECT_EQ(generate({{"sphere_count", "10"}})->size(), aimed + 10);
+  EXPECT_EQ(generate({{"sphere_count", "10"}, {"max_clusters", "0"}})->size(), 10u);
+  const StatusOr<std::vector<Pose>> empty =
+      generate({{"min_distance", "0.8"}, {"max_distance", "0.5"}});
+  ASSERT_FALSE(empty.ok());
+  EXPECT_EQ(empty.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(empty.status().message().find("min_distance"), std::string::npos);
 }
 
 // state_space: a turntable 1 m from the centre, a UR5 on a base 0.5 m from it.

@@ -144,7 +144,7 @@ class ServerTest(unittest.TestCase):
         # The first scan came from +x; the best view looks at the other side.
         best_x = float(views[0].split("at (")[1].split(",")[0])
         self.assertLess(best_x, 0)
-        self.assertIn("server offers 4 synthesis methods and 10 metrics", lines[0])
+        self.assertIn("server offers 5 synthesis methods and 10 metrics", lines[0])
 
     def test_the_example_runs_as_a_module_of_the_package(self):
         # From an empty folder: only the package (installed, or on PYTHONPATH) can be found.

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "vantage/status.h"
 
@@ -37,5 +39,9 @@ Pose MakePose(const Vec3& position, const Eigen::Quaterniond& orientation);
 // A camera pose at `eye` whose optical axis (z) points at `target`, with image-up (-y) as close
 // to world +z as possible (world +y when looking straight up or down). eye != target.
 Pose LookAt(const Vec3& eye, const Vec3& target);
+
+// `count` unit directions spread evenly (a Fibonacci lattice) over the cap of the unit sphere
+// whose z is at least `min_z` (-1: the whole sphere), from the top down.
+std::vector<Vec3> FibonacciDirections(std::int64_t count, double min_z = -1.0);
 
 }  // namespace vantage

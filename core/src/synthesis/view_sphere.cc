@@ -14,16 +14,10 @@ class ViewSphereImpl final : public SynthesisMethod {
 
   StatusOr<std::vector<Pose>> Generate(const SynthesisContext& context,
                                        const StopCheck&) const override {
-    const double golden_angle = M_PI * (3.0 - std::sqrt(5.0));
     // The lattice covers the cap above min_elevation: z from sin(min_elevation) to 1.
-    const double z_min = std::sin(min_elevation_deg_ * M_PI / 180.0);
     std::vector<Pose> poses;
-    poses.reserve(std::size_t(count_));
-    for (std::int64_t i = 0; i < count_; ++i) {
-      const double z = 1.0 - (double(i) + 0.5) / double(count_) * (1.0 - z_min);
-      const double ring = std::sqrt(std::max(0.0, 1.0 - z * z));
-      const double phi = golden_angle * double(i);
-      const Vec3 direction(ring * std::cos(phi), ring * std::sin(phi), z);
+    for (const Vec3& direction :
+         FibonacciDirections(count_, std::sin(min_elevation_deg_ * M_PI / 180.0))) {
       poses.push_back(LookAt(context.object_center + radius_ * direction, context.object_center));
     }
     return poses;
