@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numeric>
 #include <ostream>
 #include <sstream>
 
@@ -13,20 +14,6 @@
 
 namespace vantage::sim_client {
 namespace {
-
-std::vector<double> Curve(const SimResult& result, int max_views) {
-  std::vector<double> curve;
-  for (const StepRecord& step : result.steps) curve.push_back(step.coverage);
-  while (!curve.empty() && int(curve.size()) < max_views) curve.push_back(curve.back());
-  return curve;
-}
-
-int ViewsTo(const std::vector<double>& curve, double level) {
-  for (std::size_t i = 0; i < curve.size(); ++i) {
-    if (curve[i] >= level) return int(i + 1);
-  }
-  return 0;
-}
 
 std::string Fixed(double value, int digits) {
   char text[64];
@@ -60,23 +47,56 @@ std::vector<std::string> DefaultComparisonMetrics() {
   return result;
 }
 
+int ViewsTo(const std::vector<double>& curve, double level) {
+  for (std::size_t i = 0; i < curve.size(); ++i) {
+    if (curve[i] >= level) return int(i + 1);
+  }
+  return 0;
+}
+
+double AreaUnderCurve(const std::vector<double>& curve, int n) {
+  if (curve.empty() || n < 1) return 0;
+  const auto at = [&](int view) {
+    return curve[std::min<std::size_t>(view - 1, curve.size() - 1)];
+  };
+  double sum = 0;
+  for (int view = 1; view < n; ++view) sum += at(view);
+  return (sum + at(n) / 2) / n;
+}
+
 std::string MarkdownTable(const std::vector<MethodSummary>& rows, int max_views) {
   std::ostringstream table;
-  table << "| object | synthesis | metric | coverage@" << max_views
-        << " | views to 90 % | views to 95 % | AUC | ms/plan |\n"
-        << "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: |\n";
+  const bool oracle = !rows.empty() && rows.front().has_oracle;
   const auto views = [](double mean, int reached, int runs) {
     if (reached == 0) return std::string("-");
     std::string text = Fixed(mean, 1);
     if (reached < runs) text += " (" + std::to_string(reached) + "/" + std::to_string(runs) + ")";
     return text;
   };
-  for (const MethodSummary& row : rows) {
-    table << "| " << row.object << " | " << row.synthesis << " | " << row.metric << " | "
-          << Fixed(100 * row.final_coverage, 1) << " % | "
-          << views(row.views_to_90, row.reached_90, row.runs) << " | "
-          << views(row.views_to_95, row.reached_95, row.runs) << " | " << Fixed(row.auc, 3) << " | "
-          << Fixed(row.ms_per_plan, 0) << " |\n";
+  if (oracle) {
+    table << "| object | synthesis | metric | visible | coverage@" << max_views << " | of visible@"
+          << max_views << " | views to 90 % | views to 95 % | views to 99 % | AUC@10 | ms/plan |\n"
+          << "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+    for (const MethodSummary& row : rows) {
+      table << "| " << row.object << " | " << row.synthesis << " | " << row.metric << " | "
+            << Fixed(100 * row.visible_share, 1) << " % | " << Fixed(100 * row.final_coverage, 1)
+            << " % | " << Fixed(100 * row.final_visible, 1) << " % | "
+            << views(row.visible_to_90, row.visible_reached_90, row.runs) << " | "
+            << views(row.visible_to_95, row.visible_reached_95, row.runs) << " | "
+            << views(row.visible_to_99, row.visible_reached_99, row.runs) << " | "
+            << Fixed(row.visible_auc, 3) << " | " << Fixed(row.ms_per_plan, 0) << " |\n";
+    }
+  } else {
+    table << "| object | synthesis | metric | coverage@" << max_views
+          << " | views to 90 % | views to 95 % | AUC | ms/plan |\n"
+          << "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: |\n";
+    for (const MethodSummary& row : rows) {
+      table << "| " << row.object << " | " << row.synthesis << " | " << row.metric << " | "
+            << Fixed(100 * row.final_coverage, 1) << " % | "
+            << views(row.views_to_90, row.reached_90, row.runs) << " | "
+            << views(row.views_to_95, row.reached_95, row.runs) << " | " << Fixed(row.auc, 3)
+            << " | " << Fixed(row.ms_per_plan, 0) << " |\n";
+    }
   }
   if (rows.empty() || !rows.front().flown) return table.str();
   // The flights: what the paths came to against straight lines between the same views.
@@ -92,84 +112,242 @@ std::string MarkdownTable(const std::vector<MethodSummary>& rows, int max_views)
   return table.str();
 }
 
-StatusOr<std::vector<MethodSummary>> RunComparison(const CompareConfig& config, std::ostream& log) {
+std::string MethodsTable(const std::vector<RunCurves>& runs, int max_views) {
+  // Per method, per object: the mean over seeds of the views to 95 % (never: max_views + 1).
+  using Method = std::pair<std::string, std::string>;
+  std::map<Method, std::map<std::string, std::vector<int>>> to95, to99;
+  std::vector<Method> order;
+  std::vector<std::string> objects;
+  for (const RunCurves& run : runs) {
+    if (run.visible_coverage.empty()) continue;
+    const Method method{run.synthesis, run.metric};
+    if (std::find(order.begin(), order.end(), method) == order.end()) order.push_back(method);
+    if (std::find(objects.begin(), objects.end(), run.object) == objects.end()) {
+      objects.push_back(run.object);
+    }
+    const int v95 = ViewsTo(run.visible_coverage, 0.95), v99 = ViewsTo(run.visible_coverage, 0.99);
+    to95[method][run.object].push_back(v95 > 0 ? v95 : max_views + 1);
+    to99[method][run.object].push_back(v99 > 0 ? v99 : max_views + 1);
+  }
+  if (order.empty()) return "";
+  const auto mean = [](const std::vector<int>& values) {
+    return std::accumulate(values.begin(), values.end(), 0.0) / double(values.size());
+  };
+  const auto median = [](std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    const std::size_t n = values.size();
+    return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  };
+  std::ostringstream table;
+  table << "| synthesis | metric | mean views to 95 % | median over objects | worst object | "
+           "objects past 5 views to 95 % | objects past 10 views to 99 % |\n"
+        << "| --- | --- | ---: | ---: | --- | ---: | ---: |\n";
+  std::map<std::string, double> best_per_object;
+  for (const Method& method : order) {
+    std::vector<double> per_object;
+    std::string worst;
+    double worst_views = -1;
+    int past5 = 0, past10 = 0;
+    for (const std::string& object : objects) {
+      const auto it = to95[method].find(object);
+      if (it == to95[method].end()) continue;
+      const double views = mean(it->second);
+      per_object.push_back(views);
+      if (views > worst_views) worst_views = views, worst = object;
+      const auto& seeds95 = it->second;
+      const auto& seeds99 = to99[method][object];
+      past5 += std::any_of(seeds95.begin(), seeds95.end(), [](int v) { return v > 5; }) ? 1 : 0;
+      past10 += std::any_of(seeds99.begin(), seeds99.end(), [](int v) { return v > 10; }) ? 1 : 0;
+      auto [best, added] = best_per_object.try_emplace(object, views);
+      if (!added) best->second = std::min(best->second, views);
+    }
+    table << "| " << method.first << " | " << method.second << " | "
+          << Fixed(std::accumulate(per_object.begin(), per_object.end(), 0.0) /
+                       double(per_object.size()),
+                   2)
+          << " | " << Fixed(median(per_object), 1) << " | " << worst << " ("
+          << Fixed(worst_views, 1) << ") | " << past5 << " of " << per_object.size() << " | "
+          << past10 << " of " << per_object.size() << " |\n";
+  }
+  // The hardest objects: those whose best method needs the most views to 95 %.
+  std::vector<std::pair<double, std::string>> hardest;
+  for (const auto& [object, views] : best_per_object) hardest.emplace_back(-views, object);
+  std::sort(hardest.begin(), hardest.end());
+  table << "\nHardest objects (views to 95 % of the visible surface by their best method; "
+        << max_views + 1 << " = not within " << max_views << "):";
+  for (std::size_t i = 0; i < std::min<std::size_t>(5, hardest.size()); ++i) {
+    table << (i ? ", " : " ") << hardest[i].second << " " << Fixed(-hardest[i].first, 1);
+  }
+  table << "\n";
+  return table.str();
+}
+
+namespace {
+
+MethodSummary Summarise(const std::vector<RunCurves>& runs, const std::vector<SimResult>& results,
+                        const CompareConfig& config) {
+  const RunCurves& first = runs.front();
+  MethodSummary row;
+  row.object = first.object, row.synthesis = first.synthesis, row.metric = first.metric;
+  const int k = config.base.max_views;
+  const double n = double(runs.size());
+  double plan_ms = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const RunCurves& run = runs[i];
+    ++row.runs;
+    row.final_coverage += run.coverage.back() / n;
+    row.auc += std::accumulate(run.coverage.begin(), run.coverage.end(), 0.0) / k / n;
+    plan_ms += run.ms_per_plan / n;
+    const auto add = [](const std::vector<double>& curve, double level, double* sum, int* count) {
+      const int views = ViewsTo(curve, level);
+      if (views > 0) *sum += views, ++*count;
+    };
+    add(run.coverage, 0.90, &row.views_to_90, &row.reached_90);
+    add(run.coverage, 0.95, &row.views_to_95, &row.reached_95);
+    if (!run.visible_coverage.empty()) {
+      row.has_oracle = true;
+      row.visible_share += run.visible_share / n;
+      row.final_visible += run.visible_coverage.back() / n;
+      row.visible_auc += AreaUnderCurve(run.visible_coverage, config.auc_views) / n;
+      add(run.visible_coverage, 0.90, &row.visible_to_90, &row.visible_reached_90);
+      add(run.visible_coverage, 0.95, &row.visible_to_95, &row.visible_reached_95);
+      add(run.visible_coverage, 0.99, &row.visible_to_99, &row.visible_reached_99);
+    }
+    if (config.base.fly_paths) {
+      const FlightFigures& flight = results[i].flight;
+      row.flown = true;
+      row.travelled_m += flight.travelled_m / n;
+      row.straight_m += flight.straight_m / n;
+      if (flight.to_95_m >= 0) row.travelled_to_95_m += flight.to_95_m, ++row.reached_95_flown;
+      row.collisions += flight.collisions;
+      row.straight_collisions += flight.straight_collisions;
+      row.moves_without_path += flight.straight_moves;
+    }
+  }
+  const auto divide = [](double* sum, int count) {
+    if (count > 0) *sum /= count;
+  };
+  divide(&row.views_to_90, row.reached_90);
+  divide(&row.views_to_95, row.reached_95);
+  divide(&row.visible_to_90, row.visible_reached_90);
+  divide(&row.visible_to_95, row.visible_reached_95);
+  divide(&row.visible_to_99, row.visible_reached_99);
+  divide(&row.travelled_to_95_m, row.reached_95_flown);
+  row.ms_per_plan = plan_ms;
+  return row;
+}
+
+std::vector<std::pair<std::string, std::string>> Methods(const CompareConfig& config) {
+  std::vector<std::pair<std::string, std::string>> methods = config.pairs;
+  if (methods.empty()) {
+    for (const std::string& synthesis : config.synthesis) {
+      for (const std::string& metric : config.metrics) methods.emplace_back(synthesis, metric);
+    }
+  }
+  methods.emplace_back("random", "random_views");
+  return methods;
+}
+
+}  // namespace
+
+StatusOr<ComparisonResult> RunComparison(const CompareConfig& config, std::ostream& log) {
   std::error_code error;
   std::filesystem::create_directories(config.out_dir, error);
   if (error) return Status::InvalidArgument("cannot create " + config.out_dir);
   std::ofstream csv(config.out_dir + "/comparison.csv");
   csv << "object,synthesis,metric,seed,final_coverage,views_to_90,views_to_95,auc,ms_per_plan,"
-         "views_taken\n";
+         "views_taken,visible_share,final_visible,visible_to_90,visible_to_95,visible_to_99,"
+         "visible_auc10\n";
+  std::ofstream curves_csv(config.out_dir + "/comparison_curves.csv");
+  curves_csv << "object,synthesis,metric,seed,view,coverage,visible_coverage\n";
   std::unique_ptr<Backend> backend = MakeInProcessBackend();
   const int k = config.base.max_views;
-  std::vector<MethodSummary> rows;
+  ComparisonResult comparison;
   for (const std::string& object : config.objects) {
     StatusOr<sim::Mesh> mesh = sim::LoadObject(object, config.base.size);
     if (!mesh.ok()) return mesh.status();
-    std::vector<std::pair<std::string, std::vector<double>>> plot;
-    std::vector<std::pair<std::string, std::string>> methods;
-    for (const std::string& synthesis : config.synthesis) {
-      for (const std::string& metric : config.metrics) methods.emplace_back(synthesis, metric);
+    SimConfig base = config.base;
+    base.object = object;
+    if (config.oracle) {
+      StatusOr<std::vector<Vec3>> voxels = OracleVisibleVoxels(base, *mesh, *config.oracle);
+      if (!voxels.ok()) return voxels.status();
+      base.oracle_voxels = std::make_shared<const std::vector<Vec3>>(std::move(*voxels));
     }
-    methods.emplace_back("random", "random_views");
-    for (const auto& [synthesis, metric] : methods) {
-      MethodSummary row{object, synthesis, metric};
-      std::vector<double> mean_curve(std::size_t(k), 0.0);
-      double plan_ms = 0;
-      int plans = 0;
+    std::vector<std::pair<std::string, std::vector<double>>> plot;
+    for (const auto& [synthesis, metric] : Methods(config)) {
+      std::vector<RunCurves> runs;
+      std::vector<SimResult> results;
       for (const std::uint64_t seed : config.seeds) {
-        SimConfig run = config.base;
-        run.object = object;
+        SimConfig run = base;
         run.synthesis = synthesis;
         run.metric = metric;
         run.seed = seed;
         StatusOr<SimResult> result = RunReconstruction(run, *mesh, *backend);
         if (!result.ok()) return result.status();
         backend->Close();
-        const std::vector<double> curve = Curve(*result, k);
-        double auc = 0;
-        for (std::size_t i = 0; i < curve.size(); ++i) {
-          auc += curve[i] / k;
-          mean_curve[i] += curve[i] / double(config.seeds.size());
-        }
+        RunCurves curves;
+        curves.object = object, curves.synthesis = synthesis, curves.metric = metric;
+        curves.seed = seed;
+        double plan_ms = 0;
+        int plans = 0;
         for (const StepRecord& step : result->steps) {
+          curves.coverage.push_back(step.coverage);
+          if (config.oracle) curves.visible_coverage.push_back(step.visible_coverage);
           if (step.plan_ms > 0) plan_ms += step.plan_ms, ++plans;
         }
-        const int to90 = ViewsTo(curve, 0.90), to95 = ViewsTo(curve, 0.95);
-        ++row.runs;
-        row.final_coverage += curve.back() / double(config.seeds.size());
-        row.auc += auc / double(config.seeds.size());
-        if (to90 > 0) row.views_to_90 += to90, ++row.reached_90;
-        if (to95 > 0) row.views_to_95 += to95, ++row.reached_95;
-        if (run.fly_paths) {
-          const FlightFigures& flight = result->flight;
-          row.flown = true;
-          row.travelled_m += flight.travelled_m / double(config.seeds.size());
-          row.straight_m += flight.straight_m / double(config.seeds.size());
-          if (flight.to_95_m >= 0) row.travelled_to_95_m += flight.to_95_m, ++row.reached_95_flown;
-          row.collisions += flight.collisions;
-          row.straight_collisions += flight.straight_collisions;
-          row.moves_without_path += flight.straight_moves;
+        curves.views_taken = result->steps.size();
+        // A run that stopped early keeps its last coverage.
+        for (std::vector<double>* curve : {&curves.coverage, &curves.visible_coverage}) {
+          while (!curve->empty() && int(curve->size()) < k) curve->push_back(curve->back());
         }
-        csv << object << "," << synthesis << "," << metric << "," << seed << "," << curve.back()
-            << "," << to90 << "," << to95 << "," << auc << "," << (plans ? plan_ms / plans : 0.0)
-            << "," << result->steps.size() << "\n";
+        curves.visible_share = result->visible_share;
+        curves.ms_per_plan = plans ? plan_ms / plans : 0.0;
+        const std::vector<double>& visible = curves.visible_coverage;
+        csv << object << "," << synthesis << "," << metric << "," << seed << ","
+            << curves.coverage.back() << "," << ViewsTo(curves.coverage, 0.90) << ","
+            << ViewsTo(curves.coverage, 0.95) << ","
+            << std::accumulate(curves.coverage.begin(), curves.coverage.end(), 0.0) / k << ","
+            << curves.ms_per_plan << "," << curves.views_taken << "," << curves.visible_share << ","
+            << (visible.empty() ? -1 : visible.back()) << "," << ViewsTo(visible, 0.90) << ","
+            << ViewsTo(visible, 0.95) << "," << ViewsTo(visible, 0.99) << ","
+            << AreaUnderCurve(visible, config.auc_views) << "\n";
+        for (std::size_t view = 0; view < curves.coverage.size(); ++view) {
+          curves_csv << object << "," << synthesis << "," << metric << "," << seed << ","
+                     << view + 1 << "," << curves.coverage[view] << ","
+                     << (visible.empty() ? -1 : visible[view]) << "\n";
+        }
         log << object << " " << synthesis << " " << metric << " seed " << seed << ": coverage "
-            << Fixed(100 * curve.back(), 1) << " % after " << result->steps.size() << " views, AUC "
-            << Fixed(auc, 3) << ", " << Fixed(result->total_s, 1) << " s\n"
+            << Fixed(100 * curves.coverage.back(), 1) << " %";
+        if (!visible.empty()) {
+          log << ", of visible " << Fixed(100 * visible.back(), 1) << " % (95 % at view "
+              << ViewsTo(visible, 0.95) << ")";
+        }
+        log << " after " << curves.views_taken << " views, " << Fixed(result->total_s, 1) << " s\n"
             << std::flush;
+        runs.push_back(std::move(curves));
+        results.push_back(std::move(*result));
       }
-      if (row.reached_90) row.views_to_90 /= row.reached_90;
-      if (row.reached_95) row.views_to_95 /= row.reached_95;
-      if (row.reached_95_flown) row.travelled_to_95_m /= row.reached_95_flown;
-      row.ms_per_plan = plans ? plan_ms / plans : 0.0;
-      rows.push_back(row);
-      plot.emplace_back(metric, mean_curve);
+      MethodSummary row = Summarise(runs, results, config);
+      std::vector<double> mean_curve(std::size_t(k), 0.0);
+      for (const RunCurves& run : runs) {
+        const std::vector<double>& curve = config.oracle ? run.visible_coverage : run.coverage;
+        for (std::size_t i = 0; i < mean_curve.size(); ++i) {
+          mean_curve[i] += curve[i] / double(runs.size());
+        }
+      }
+      plot.emplace_back(synthesis == "view_sphere" ? metric : synthesis + "+" + metric, mean_curve);
+      comparison.rows.push_back(std::move(row));
+      for (RunCurves& run : runs) comparison.runs.push_back(std::move(run));
     }
     std::ofstream(config.out_dir + "/comparison_" + object + ".svg")
-        << CoverageSvg(object + ": coverage against views", plot, k);
+        << CoverageSvg(object + (config.oracle ? ": coverage of the visible surface against views"
+                                               : ": coverage against views"),
+                       plot, k);
   }
-  std::ofstream(config.out_dir + "/comparison.md") << MarkdownTable(rows, k);
-  return rows;
+  std::ofstream md(config.out_dir + "/comparison.md");
+  md << MarkdownTable(comparison.rows, k);
+  if (config.oracle) md << "\n" << MethodsTable(comparison.runs, k);
+  return comparison;
 }
 
 }  // namespace vantage::sim_client

@@ -1,12 +1,17 @@
 // The method comparison: synthesis methods x metrics x objects x seeds, each a simulated
-// reconstruction in this process, summarised as a markdown table, a CSV and plots.
+// reconstruction in this process, summarised as a markdown table, a CSV and plots. With an oracle
+// each object's coverage is also measured against the surface that the whole view space sees at
+// all, so a loss splits into what no view sees and what the plan missed.
 #pragma once
 
 #include <iosfwd>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "reconstruction.h"
+#include "visible_surface.h"
 
 namespace vantage::sim_client {
 
@@ -19,9 +24,26 @@ struct CompareConfig {
   std::vector<std::string> synthesis = {"view_sphere"};
   // Metrics; "random_views" (a random next view, the baseline) is always added.
   std::vector<std::string> metrics = DefaultComparisonMetrics();
+  // (synthesis, metric) pairs to run instead of every synthesis x metric (empty: those).
+  std::vector<std::pair<std::string, std::string>> pairs;
   std::vector<std::uint64_t> seeds = {1};
-  SimConfig base;  // everything else (max_views, resolution, sensor, ...)
+  SimConfig base;  // everything else (max_views, resolution, sensor, random_start, ...)
   std::string out_dir = "comparison";
+  // The free flyer's view space for the coverage of what can be seen at all (empty: none).
+  std::optional<OracleConfig> oracle;
+  // The area under the coverage curve over this many views (SCONE / PC-NBV's protocol).
+  int auc_views = 10;
+};
+
+// One run's curves (one value per view, a run that stopped early keeping its last).
+struct RunCurves {
+  std::string object, synthesis, metric;
+  std::uint64_t seed = 0;
+  std::vector<double> coverage;          // of all the samples
+  std::vector<double> visible_coverage;  // of those the oracle sees (empty without one)
+  double visible_share = -1;             // the share of the samples the oracle sees
+  double ms_per_plan = 0;
+  std::size_t views_taken = 0;
 };
 
 struct MethodSummary {
@@ -32,6 +54,14 @@ struct MethodSummary {
   int reached_90 = 0, reached_95 = 0, runs = 0;
   double auc = 0;  // mean coverage over views 1..max_views (a run that stopped keeps its last)
   double ms_per_plan = 0;
+  // With an oracle (means over seeds): the share of the surface it sees, the coverage of that
+  // after max_views, the views to 90 / 95 / 99 % of it (over the seeds that got there), and the
+  // area under that curve over auc_views views, (c1 + ... + c9 + c10 / 2) / 10.
+  bool has_oracle = false;
+  double visible_share = 0, final_visible = 0;
+  double visible_to_90 = 0, visible_to_95 = 0, visible_to_99 = 0;
+  int visible_reached_90 = 0, visible_reached_95 = 0, visible_reached_99 = 0;
+  double visible_auc = 0;
   // With base.fly_paths: the way flown and what straight lines between the same views would have
   // been (means over seeds), the way to 95 % (over the seeds that got there), and counts summed
   // over seeds: paths nearer the true surface than the body, straight lines that would have
@@ -41,10 +71,26 @@ struct MethodSummary {
   int reached_95_flown = 0, collisions = 0, straight_collisions = 0, moves_without_path = 0;
 };
 
-// Runs every combination, writes DIR/comparison.md, .csv and comparison_<object>.svg, and
-// prints a line per run to `log`.
-StatusOr<std::vector<MethodSummary>> RunComparison(const CompareConfig& config, std::ostream& log);
+struct ComparisonResult {
+  std::vector<MethodSummary> rows;
+  std::vector<RunCurves> runs;
+};
 
+// Runs every combination, writes DIR/comparison.md, comparison.csv, comparison_curves.csv and
+// comparison_<object>.svg, and prints a line per run to `log`.
+StatusOr<ComparisonResult> RunComparison(const CompareConfig& config, std::ostream& log);
+
+// The per-object table (with the oracle's columns when the rows have them).
 std::string MarkdownTable(const std::vector<MethodSummary>& rows, int max_views);
+
+// The methods over all objects, from the runs against an oracle: mean and median (over objects)
+// of the views to 95 % of the visible surface (a run that never got there counts as max_views + 1),
+// the objects where 95 % took more than 5 views or 99 % more than 10, and the hardest objects.
+std::string MethodsTable(const std::vector<RunCurves>& runs, int max_views);
+
+// (c1 + ... + c(n-1) + cn / 2) / n over the first n views of `curve` (its last value carried on).
+double AreaUnderCurve(const std::vector<double>& curve, int n);
+// The first view (1-based) at which `curve` reaches `level`; 0 if it never does.
+int ViewsTo(const std::vector<double>& curve, double level);
 
 }  // namespace vantage::sim_client

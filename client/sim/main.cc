@@ -10,6 +10,7 @@
 #include "vantage/ray_walk.h"
 #include "vantage/registry.h"
 #include "vantage/sim/objects.h"
+#include "visible_surface.h"
 
 namespace {
 
@@ -227,6 +228,22 @@ int main(int argc, char** argv) {
   compare_app->add_option("--seeds", seeds, "comma-separated")->capture_default_str();
   compare_app->add_option("--out", compare.out_dir, "folder for comparison.md/.csv/.svg")
       ->capture_default_str();
+  std::string pairs;
+  compare_app->add_option("--pairs", pairs,
+                          "comma-separated synthesis:metric pairs, run instead of every "
+                          "synthesis method x metric");
+  std::size_t oracle_views = 0;
+  std::string oracle_radii = "0.6,1.0,1.4";
+  compare_app
+      ->add_option("--oracle-views", oracle_views,
+                   "also measure coverage of what N views on each oracle sphere see at all "
+                   "(0: not)")
+      ->capture_default_str();
+  compare_app
+      ->add_option("--oracle-radii", oracle_radii, "the oracle's spheres (m), comma-separated")
+      ->capture_default_str();
+  compare_app->add_flag("--random-start", compare.base.random_start,
+                        "each seed's first view from a random direction on the view sphere");
   AddCommonOptions(*compare_app, compare.base, sensor, engine, region);
 
   CLI11_PARSE(app, argc, argv);
@@ -240,11 +257,35 @@ int main(int argc, char** argv) {
     compare.metrics = Split(metrics, ',');
     compare.seeds.clear();
     for (const std::string& seed : Split(seeds, ',')) compare.seeds.push_back(std::stoull(seed));
-    StatusOr<std::vector<MethodSummary>> rows = RunComparison(compare, std::cout);
-    if (!rows.ok()) return Fail(rows.status());
-    std::cout << "\n"
-              << MarkdownTable(*rows, compare.base.max_views) << "\nwritten to " << compare.out_dir
-              << "/comparison.md, comparison.csv, comparison_<object>.svg\n";
+    for (const std::string& pair : Split(pairs, ',')) {
+      const std::size_t colon = pair.find(':');
+      if (colon == std::string::npos || colon == 0 || colon + 1 == pair.size()) {
+        return Fail(
+            Status::InvalidArgument("--pairs takes synthesis:metric pairs, got '" + pair + "'"));
+      }
+      compare.pairs.emplace_back(pair.substr(0, colon), pair.substr(colon + 1));
+    }
+    if (oracle_views > 0) {
+      OracleConfig oracle;
+      oracle.views_per_radius = oracle_views;
+      oracle.radii.clear();
+      for (const std::string& radius : Split(oracle_radii, ',')) {
+        char* end = nullptr;
+        const double value = std::strtod(radius.c_str(), &end);
+        if (end == radius.c_str() || *end != '\0' || !(value > 0)) {
+          return Fail(Status::InvalidArgument(
+              "--oracle-radii takes positive radii in metres, got '" + radius + "'"));
+        }
+        oracle.radii.push_back(value);
+      }
+      compare.oracle = oracle;
+    }
+    StatusOr<ComparisonResult> result = RunComparison(compare, std::cout);
+    if (!result.ok()) return Fail(result.status());
+    std::cout << "\n" << MarkdownTable(result->rows, compare.base.max_views);
+    if (compare.oracle) std::cout << "\n" << MethodsTable(result->runs, compare.base.max_views);
+    std::cout << "\nwritten to " << compare.out_dir
+              << "/comparison.md, comparison.csv, comparison_curves.csv, comparison_<object>.svg\n";
     return 0;
   }
 

@@ -1,20 +1,20 @@
 #include "reconstruction.h"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <set>
+#include <random>
 #include <sstream>
 
 #include "flight.h"
 #include "vantage/registry.h"
 #include "vantage/sim/coverage.h"
 #include "vantage/sim/range_simulator.h"
+#include "visible_surface.h"
 
 namespace vantage::sim_client {
 namespace {
@@ -23,24 +23,6 @@ using Clock = std::chrono::steady_clock;
 
 double MillisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-// The object's surface samples, less those within a voxel of the table top: below the workspace
-// (and resting on the table, most of them), no model holds them.
-std::vector<Vec3> CoverageSamples(const SimConfig& config, const sim::Mesh& mesh,
-                                  const SimScene& scene, std::size_t* dropped) {
-  std::vector<Vec3> samples = sim::SampleSurface(mesh, config.coverage_samples, config.seed);
-  const double lowest = scene.table_top + config.resolution;
-  const std::size_t all = samples.size();
-  samples.erase(std::remove_if(samples.begin(), samples.end(),
-                               [&](const Vec3& sample) { return sample.z() < lowest; }),
-                samples.end());
-  *dropped = all - samples.size();
-  return samples;
-}
-
-double CoverageTolerance(const SimConfig& config) {
-  return config.coverage_tolerance > 0 ? config.coverage_tolerance : config.resolution;
 }
 
 PlanRequest MakeRequest(const SimConfig& config, int view) {
@@ -144,7 +126,16 @@ StatusOr<View> InitialView(const SimConfig& config, const SessionConfig& session
     }
     return View{robot.SensorPose(start), start};
   }
-  Pose first = LookAt(centre + config.view_radius * Vec3(1, 0, 0.3).normalized(), centre);
+  Vec3 from = Vec3(1, 0, 0.3).normalized();
+  if (config.random_start) {
+    // Uniform on the sphere: z uniform in [-1, 1], the azimuth uniform.
+    std::mt19937_64 engine(config.seed * 0x9E3779B97F4A7C15ull + 1);
+    const auto uniform = [&engine] { return double(engine() >> 11) * 0x1.0p-53; };
+    const double z = 2 * uniform() - 1, phi = 2 * M_PI * uniform();
+    const double ring = std::sqrt(std::max(0.0, 1 - z * z));
+    from = Vec3(ring * std::cos(phi), ring * std::sin(phi), z);
+  }
+  Pose first = LookAt(centre + config.view_radius * from, centre);
   if (config.robot.kind == RobotKind::kArm) {
     Vec3 toward = session.robot.arm.base_pose.translation() - centre;
     toward.z() = 0;
@@ -206,6 +197,11 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
   const double tolerance = CoverageTolerance(config);
   SimResult result;
   const std::vector<Vec3> samples = CoverageSamples(config, mesh, scene, &result.samples_on_table);
+  std::vector<Vec3> visible_samples;
+  if (config.oracle_voxels) {
+    visible_samples = SamplesNear(samples, *config.oracle_voxels, tolerance);
+    result.visible_share = samples.empty() ? 0.0 : double(visible_samples.size()) / samples.size();
+  }
   const sim::NoiseConfig noise{config.noise_stddev, config.seed};
   StatusOr<View> initial = InitialView(config, session, **robot);
   if (!initial.ok()) return initial.status();
@@ -261,6 +257,9 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
     record.sensor_pose = step.view.sensor_pose;
     record.score = step.expected_score;
     record.coverage = sim::Coverage(samples, *occupied, tolerance);
+    if (config.oracle_voxels) {
+      record.visible_coverage = sim::Coverage(visible_samples, *occupied, tolerance);
+    }
     record.points = step.points;
     record.scan_ms = step.sense_ms;
     record.integrate_ms = step.integrate_ms;
@@ -303,62 +302,6 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
   return result;
 }
 
-StatusOr<ReachableFigures> ReachableCoverage(const SimConfig& config, const sim::Mesh& mesh,
-                                             std::size_t views) {
-  const SessionConfig session = MakeSessionConfig(config, mesh);
-  StatusOr<std::shared_ptr<const Robot>> robot = MakeRobot(session.robot);
-  if (!robot.ok()) return robot.status();
-  StatusOr<PartialModel> model = PartialModel::Create(session.model);
-  if (!model.ok()) return model.status();
-  const Sensor sensor(session.sensor);
-  const SimScene scene = MakeScene(mesh, config.robot, config.obstacles);
-  const double tolerance = CoverageTolerance(config);
-  std::size_t on_table = 0;
-  const std::vector<Vec3> samples = CoverageSamples(config, mesh, scene, &on_table);
-
-  ParamMap params = {{"count", std::to_string(views)}};
-  std::string synthesis = "view_sphere";
-  if (config.robot.kind == RobotKind::kFreeFlyer || config.robot.kind == RobotKind::kDrone) {
-    params["radius"] = std::to_string(config.view_radius);
-  } else {
-    synthesis = "state_space";
-    for (const auto& [key, value] : config.synthesis_params) params.emplace(key, value);
-    params["count"] = std::to_string(views);
-    params["seed"] = std::to_string(config.seed);
-  }
-  StatusOr<std::unique_ptr<SynthesisMethod>> method = MakeSynthesisMethod(synthesis, params);
-  if (!method.ok()) return method.status();
-  const WorkspaceGrid grid(*model);
-  const SynthesisContext context{*model, grid, sensor, **robot, session.model.workspace.Center()};
-  StatusOr<std::vector<View>> candidates = (*method)->GenerateViews(context, {});
-  if (!candidates.ok()) return candidates.status();
-
-  // Every hit as the centre of its voxel, as the model's occupied voxels would hold it.
-  const sim::RangeSimulator simulator(scene.mesh);
-  const double resolution = config.resolution;
-  std::set<std::array<std::int64_t, 3>> voxels;
-  std::size_t used = 0;
-  for (const View& view : *candidates) {
-    if (view.state.empty() && !(*robot)->StateForSensorPose(view.sensor_pose)) continue;
-    if (!view.state.empty() && !(*robot)->IsFeasible(view.state)) continue;
-    ++used;
-    for (const Vec3& point : simulator.Scan(sensor, view.sensor_pose).points) {
-      const Vec3 world = view.sensor_pose * point;
-      voxels.insert({std::int64_t(std::floor(world.x() / resolution)),
-                     std::int64_t(std::floor(world.y() / resolution)),
-                     std::int64_t(std::floor(world.z() / resolution))});
-    }
-  }
-  std::vector<Vec3> centres;
-  centres.reserve(voxels.size());
-  for (const auto& key : voxels) {
-    const Vec3 corner(static_cast<double>(key[0]), static_cast<double>(key[1]),
-                      static_cast<double>(key[2]));
-    centres.push_back((corner + Vec3::Constant(0.5)) * resolution);
-  }
-  return ReachableFigures{sim::Coverage(samples, centres, tolerance), used};
-}
-
 Status WriteReports(const std::string& dir, const SimConfig& config, const SimResult& result) {
   std::error_code error;
   std::filesystem::create_directories(dir, error);
@@ -385,6 +328,13 @@ Status WriteReports(const std::string& dir, const SimConfig& config, const SimRe
     integrate_ms.push_back(step.integrate_ms);
   }
   summary["coverage"] = coverage;
+  if (result.visible_share >= 0) {
+    // Against what the oracle's views see at all.
+    nlohmann::json visible = nlohmann::json::array();
+    for (const StepRecord& step : result.steps) visible.push_back(step.visible_coverage);
+    summary["visible_share"] = result.visible_share;
+    summary["visible_coverage"] = visible;
+  }
   summary["views"] = views;
   summary["timings"] = {{"plan_ms", plan_ms},
                         {"scan_ms", scan_ms},

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,12 @@ struct SimConfig {
   UnknownSpace unknown_space = UnknownSpace::kObstacle;
   // Boxes besides the object (a pole, a wall): sensed, mapped, and flown round (--obstacles).
   std::vector<Box> obstacles;
+  // The free flyer's first view from a direction drawn by the seed (on the view sphere, looking
+  // at the centre) instead of the fixed one.
+  bool random_start = false;
+  // The surface the whole view space sees (OracleVisibleVoxels): with it, each step also gives
+  // the coverage of the samples near it.
+  std::shared_ptr<const std::vector<Vec3>> oracle_voxels;
 };
 
 struct StepRecord {
@@ -68,6 +75,8 @@ struct StepRecord {
   Pose sensor_pose;
   double score = 0;     // the planner's score of this view (0 for the first)
   double coverage = 0;  // after integrating it
+  // Of the samples the oracle's views see (-1 without an oracle).
+  double visible_coverage = -1;
   std::size_t points = 0;
   double scan_ms = 0;
   double integrate_ms = 0;
@@ -102,6 +111,8 @@ struct SimResult {
   // Surface samples left out of the coverage: those within a voxel of the table top, below the
   // workspace (an arm or a turntable's scene).
   std::size_t samples_on_table = 0;
+  // With an oracle: the share of the samples (off the table) that its views see at all.
+  double visible_share = -1;
   std::string stop_reason;
   double total_s = 0;
   FlightFigures flight;
@@ -121,17 +132,6 @@ using ProgressFn = std::function<void(const StepRecord&, const SimConfig&)>;
 
 StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& mesh,
                                       Backend& backend, const ProgressFn& progress = {});
-
-// The share of the object's surface (its samples off the table) that at least one of `views`
-// reachable views sees: the state_space synthesis's draws (its parameters from config, seeded by
-// config.seed) for an arm or a turntable, the view sphere's for the free flyer. An upper bound, up
-// to sampling, of what any plan can cover with this robot.
-struct ReachableFigures {
-  double coverage = 0;
-  std::size_t views = 0;  // the reachable views used (a lattice or the draws may give fewer)
-};
-StatusOr<ReachableFigures> ReachableCoverage(const SimConfig& config, const sim::Mesh& mesh,
-                                             std::size_t views);
 
 // The line printed per view: "view  3/12  score ...  coverage  71.2 %  plan ...".
 std::string ProgressLine(const StepRecord& step, const SimConfig& config);

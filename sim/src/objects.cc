@@ -10,8 +10,35 @@ struct CachedMesh {
   const char* name;
   const char* file;
 };
+// The Stanford three, then the benchmark's objects: most of them hard for a planner (cavities,
+// holes, handles, thin parts, self-occlusion).
 constexpr CachedMesh kCachedMeshes[] = {
-    {"bunny", "bunny00.off"}, {"armadillo", "armadillo.off"}, {"dragon", "ChineseDragon-10kv.off"}};
+    {"bunny", "bunny00.off"},
+    {"armadillo", "armadillo.off"},
+    {"dragon", "ChineseDragon-10kv.off"},
+    {"knot", "knot.off"},
+    {"knot2", "knot2.off"},
+    {"spool", "spool.off"},
+    {"pipe", "pipe.off"},
+    {"helmet", "helmet.off"},
+    {"handle", "handle.off"},
+    {"cheese", "cheese.off"},
+    {"shark_part", "mech-holes-shark.off"},
+    {"pinion", "pinion.off"},
+    {"rotor", "rotor.off"},
+    {"coupling", "couplingdown.off"},
+    {"cactus", "cactus.off"},
+    {"dragknob", "dragknob.off"},
+    {"anchor", "anchor.off"},
+    {"joint", "joint.off"},
+    {"part", "part.off"},
+    {"three_holes", "double-torus-3-holes.off"},
+    {"turbine", "turbine.off"},
+    {"mushroom", "mushroom.off"},
+    {"open_cube", "open_cube.off"},
+    {"fandisk", "fandisk.off"},
+    {"hand", "hand.off"},
+    {"tripod", "tripod.off"}};
 
 }  // namespace
 
@@ -25,7 +52,10 @@ std::string MeshCacheDir() {
 }
 
 std::vector<std::string> ObjectNames() {
-  return {"bunny", "armadillo", "dragon", "sphere", "box", "torus", "cup"};
+  std::vector<std::string> names;
+  for (const CachedMesh& cached : kCachedMeshes) names.push_back(cached.name);
+  for (const char* generated : {"sphere", "box", "torus", "cup"}) names.push_back(generated);
+  return names;
 }
 
 StatusOr<Mesh> LoadObject(const std::string& name_or_path, double longest_side) {

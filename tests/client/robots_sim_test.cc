@@ -11,6 +11,7 @@
 #include "robot_setup.h"
 #include "server.h"
 #include "vantage/sim/objects.h"
+#include "visible_surface.h"
 
 namespace vantage::sim_client {
 namespace {
