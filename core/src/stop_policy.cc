@@ -64,7 +64,11 @@ StopSuggestion StopTracker::Suggest(const PlanResult& plan, const std::string& m
     detail << "none of " << plan.candidates << " candidates is feasible";
   } else {
     const double best = plan.views.front().score;
-    if (criteria.min_information > 0 && best < criteria.min_information) {
+    if (!(best > 0)) {
+      // No candidate expects to see anything new: a robot would fly to a view for nothing.
+      suggestion.reason = StopReason::kLowInformation;
+      detail << "no candidate expects to see anything new: ";
+    } else if (criteria.min_information > 0 && best < criteria.min_information) {
       suggestion.reason = StopReason::kLowInformation;
     } else if (criteria.min_relative_information > 0 && first > 0 &&
                best < criteria.min_relative_information * first) {

@@ -189,5 +189,20 @@ TEST(StopTracker, FollowsTheCriteriaInOrderAndKeepsTheFirstBestScorePerMetric) {
   EXPECT_EQ(tracker.Suggest(plan, "vuv", 2, criteria).reason, StopReason::kLowInformation);
 }
 
+TEST(StopTracker, StopsWhenNoCandidateExpectsAnyGain) {
+  // Without an information threshold: a best score of 0 means no view sees anything new.
+  StopTracker tracker;
+  PlanResult plan;
+  plan.candidates = 5;
+  plan.views.resize(1);
+  plan.views[0].score = 10;
+  EXPECT_EQ(tracker.Suggest(plan, "fig", 1, {}).reason, StopReason::kNone);
+  plan.views[0].score = 0;
+  const StopSuggestion none = tracker.Suggest(plan, "fig", 2, {});
+  EXPECT_EQ(none.reason, StopReason::kLowInformation);
+  EXPECT_EQ(none.detail,
+            "no candidate expects to see anything new: best fig score 0, the first was 10");
+}
+
 }  // namespace
 }  // namespace vantage

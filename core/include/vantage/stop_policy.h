@@ -14,7 +14,7 @@ namespace vantage {
 enum class StopReason {
   kNone,                 // go on
   kMaxScans,             // the budget of scans is spent
-  kLowInformation,       // the NBV's expected information is below the threshold
+  kLowInformation,       // the NBV's expected information is below the threshold, or none
   kNoFeasibleCandidate,  // synthesis left nothing feasible
 };
 // "none", "max_scans", "low_information", "no_feasible_candidate".
