@@ -97,6 +97,16 @@ void AddCommonOptions(CLI::App& app, SimConfig& config, std::string& sensor, std
   app.add_option("--region", region,
                  "where scans update the model: workspace (its box and ring) or everywhere")
       ->capture_default_str();
+  app.add_option_function<std::string>(
+         "--surface-update",
+         [&config](const std::string& name) {
+           StatusOr<SurfaceUpdate> update = SurfaceUpdateFromName(name);
+           if (!update.ok()) throw CLI::ValidationError(update.status().message());
+           config.surface_update = *update;
+         },
+         "how scans update surface voxels: keep (a seen surface stays) or octomap (OctoMap's "
+         "update: misses wear it away)")
+      ->default_str("keep");
   app.add_option("--engine", engine, "reference or fast")->capture_default_str();
   app.add_option("--samples", config.coverage_samples, "ground-truth surface samples")
       ->capture_default_str();

@@ -73,6 +73,7 @@ PlanRequest MakeRequest(const SimConfig& config, int view) {
 SessionConfig MakeSessionConfig(const SimConfig& config, const sim::Mesh& mesh) {
   SessionConfig spec;
   spec.model.resolution = config.resolution;
+  spec.model.surface_update = config.surface_update;
   // The object's bounds with a margin, so the planner sees the space around the surface.
   const Box bounds = mesh.Bounds();
   const double margin = std::max(3 * config.resolution, 0.1 * bounds.Size().maxCoeff());
@@ -376,6 +377,7 @@ Status WriteReports(const std::string& dir, const SimConfig& config, const SimRe
       {"misses_as_points", config.misses_as_points},
       {"integration_region",
        config.region == IntegrationRegion::kWorkspace ? "workspace" : "everywhere"},
+      {"surface_update", SurfaceUpdateName(config.surface_update)},
       {"engine", EngineKindName(config.engine)},
       {"coverage_samples", config.coverage_samples},
       {"coverage_tolerance",

@@ -40,6 +40,8 @@ struct SimConfig {
   bool misses_as_points = false;
   // Where scans update the model: the workspace (the default), or the whole OctoMap.
   IntegrationRegion region = IntegrationRegion::kWorkspace;
+  // How the session's model takes hits and misses on surface voxels.
+  SurfaceUpdate surface_update = SurfaceUpdate::kKeep;
   // An OctoMap file (.bt or .ot) the session's model starts as.
   std::string prior_file;
   // A session of the server to go on with instead of a new one.

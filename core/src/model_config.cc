@@ -75,6 +75,17 @@ Status ValidateModelConfig(const PartialModelConfig& config) {
   return Status::Ok();
 }
 
+const char* SurfaceUpdateName(SurfaceUpdate update) {
+  return update == SurfaceUpdate::kOctomap ? "octomap" : "keep";
+}
+
+StatusOr<SurfaceUpdate> SurfaceUpdateFromName(const std::string& name) {
+  if (name == "keep") return SurfaceUpdate::kKeep;
+  if (name == "octomap") return SurfaceUpdate::kOctomap;
+  return Status::InvalidArgument("model.surface_update must be one of: keep, octomap; got '" +
+                                 name + "'");
+}
+
 StatusOr<ModelFormat> ModelFormatFromName(const std::string& name) {
   if (name == "bt" || name == ".bt") return ModelFormat::kBinary;
   if (name == "ot" || name == ".ot") return ModelFormat::kFull;

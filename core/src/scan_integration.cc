@@ -28,6 +28,38 @@ using internal::ToOctomap;
 
 namespace {
 
+// One scan's update of one voxel, by the model's surface rule (each voxel is updated once a scan,
+// occupied winning, before this is called).
+class CellUpdate {
+ public:
+  CellUpdate(octomap::OcTree* tree, const PartialModelConfig& config)
+      : tree_(tree),
+        keep_surfaces_(config.surface_update == SurfaceUpdate::kKeep),
+        occupied_above_(float(octomap::logodds(config.band.unknown_max))) {}
+
+  void operator()(const octomap::OcTreeKey& key, bool occupied) const {
+    if (!keep_surfaces_) {
+      tree_->updateNode(key, occupied, /*lazy_eval=*/true);
+      return;
+    }
+    const octomap::OcTreeNode* node = tree_->search(key);
+    const float now = node != nullptr ? node->getLogOdds() : 0.0f;
+    if (occupied) {
+      // A hit is the surface: misses before it (rays that passed the voxel's corner) are dropped.
+      tree_->updateNode(key, tree_->getProbHitLog() + std::max(0.0f, -now), /*lazy_eval=*/true);
+    } else if (node == nullptr || now <= occupied_above_) {
+      tree_->updateNode(key, false, /*lazy_eval=*/true);
+    }
+  }
+
+  bool keeps_surfaces() const { return keep_surfaces_; }
+
+ private:
+  octomap::OcTree* tree_;
+  bool keep_surfaces_;
+  float occupied_above_;  // log-odds of the band's top: above it a voxel is occupied
+};
+
 // The dense integration's byte maps, kept from scan to scan (of any model) so that a scan touches
 // no fresh pages: as many as scans run at once, each kept while it is at most 64 MB.
 class MarkBuffers {
@@ -210,7 +242,7 @@ internal::KeyMap MarkScan(const octomap::OcTree& tree, const ScanRays& scan,
 
 // The third step: one update per voxel of the update box, occupied winning over free (the inner
 // nodes are left to the caller, once at the end).
-void ApplyMarks(octomap::OcTree* tree, const DenseBox& box, const internal::KeyMap& map,
+void ApplyMarks(const CellUpdate& update, const DenseBox& box, const internal::KeyMap& map,
                 const std::vector<std::uint8_t>& marks) {
   octomap::OcTreeKey key;
   for (int z = box.update_lo[2]; z <= box.update_hi[2]; ++z) {
@@ -222,7 +254,7 @@ void ApplyMarks(octomap::OcTree* tree, const DenseBox& box, const internal::KeyM
       for (int x = box.update_lo[0]; x <= box.update_hi[0]; ++x, ++cell) {
         if (marks[cell] == 0) continue;
         key[0] = octomap::key_type(x);
-        tree->updateNode(key, (marks[cell] & 2) != 0, /*lazy_eval=*/true);
+        update(key, (marks[cell] & 2) != 0);
       }
     }
   }
@@ -233,13 +265,13 @@ void ApplyMarks(octomap::OcTree* tree, const DenseBox& box, const internal::KeyM
 // it from the origin, but is advanced (exactly, AdvanceTo) to two voxels before it comes near the
 // box, records keys from a voxel before and stops a voxel after; an end point outside the box
 // updates nothing, and a ray that does not come within a voxel and a half is not walked.
-bool IntegrateDense(octomap::OcTree* tree, const ScanRays& scan, const IntegrationOptions& options,
-                    const std::optional<KeyBox>& clip_to) {
+bool IntegrateDense(octomap::OcTree* tree, const CellUpdate& update, const ScanRays& scan,
+                    const IntegrationOptions& options, const std::optional<KeyBox>& clip_to) {
   const DenseBox box = DenseBoxOf(*tree, scan, clip_to);
   if (box.cells > options.max_dense_voxels) return false;
   std::unique_ptr<std::vector<std::uint8_t>> buffer = MarkBuffers::Take();
   const internal::KeyMap map = MarkScan(*tree, scan, options, clip_to, box, *buffer);
-  ApplyMarks(tree, box, map, *buffer);
+  ApplyMarks(update, box, map, *buffer);
   MarkBuffers::GiveBack(std::move(buffer));
   tree->updateInnerOccupancy();
   tree->prune();
@@ -248,10 +280,11 @@ bool IntegrateDense(octomap::OcTree* tree, const ScanRays& scan, const Integrati
 
 // OctoMap's own path with rays without a return: its computeUpdate for the points, the misses'
 // keys added to the free set, each key updated once (occupied winning), as insertPointCloud does.
-void IntegratePlain(octomap::OcTree* tree, const octomap::Pointcloud& cloud,
+void IntegratePlain(octomap::OcTree* tree, const CellUpdate& update,
+                    const octomap::Pointcloud& cloud,
                     const std::vector<octomap::point3d>& miss_ends, const octomap::point3d& origin,
                     double octomap_range) {
-  if (miss_ends.empty()) {
+  if (miss_ends.empty() && !update.keeps_surfaces()) {
     tree->insertPointCloud(cloud, origin, octomap_range, /*lazy_eval=*/false,
                            /*discretize=*/false);
     return;
@@ -265,8 +298,8 @@ void IntegratePlain(octomap::OcTree* tree, const octomap::Pointcloud& cloud,
       if (occupied_cells.count(key) == 0) free_cells.insert(key);
     }
   }
-  for (const octomap::OcTreeKey& key : free_cells) tree->updateNode(key, false, true);
-  for (const octomap::OcTreeKey& key : occupied_cells) tree->updateNode(key, true, true);
+  for (const octomap::OcTreeKey& key : free_cells) update(key, false);
+  for (const octomap::OcTreeKey& key : occupied_cells) update(key, true);
   tree->updateInnerOccupancy();
 }
 
@@ -389,9 +422,10 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
   } else {
     workspace_reached_ = true;
   }
-  stats.dense = options.dense && IntegrateDense(tree_.get(), rays, options, clip_to);
+  const CellUpdate update(tree_.get(), config_);
+  stats.dense = options.dense && IntegrateDense(tree_.get(), update, rays, options, clip_to);
   stats.clipped = stats.dense && clip_to.has_value();
-  if (!stats.dense) IntegratePlain(tree_.get(), cloud, miss_ends, origin, octomap_range);
+  if (!stats.dense) IntegratePlain(tree_.get(), update, cloud, miss_ends, origin, octomap_range);
   ++scans_;
   return stats;
 }

@@ -11,6 +11,7 @@ add_executable(vantage_core_tests
   plan_paths_test.cc
   planner_test.cc
   reconstructor_test.cc
+  revisit_test.cc
   registration_test.cc
   robots_test.cc
   scan_diagnostics_test.cc

@@ -28,14 +28,15 @@ std::uint64_t ExpectSameLeaves(const PartialModel& a, const PartialModel& b, con
   return voxels;
 }
 
-TEST(DenseIntegration, MakesTheMapInsertPointCloudMakes) {
-  // The default walk is the process's (VANTAGE_RAY_WALK); the scalar one is compared as well.
-  RecordProperty("ray_walk", RayWalkName(DefaultRayWalk()));
+// Four scans of a sphere, with each path. Under OctoMap's update the plain path is
+// insertPointCloud; under keep (the default) it applies the same rule voxel by voxel as the dense
+// one, and both must make one map.
+void ExpectEveryPathMakesThePlainPathsMap(SurfaceUpdate update) {
   const Box workspace{Vec3::Constant(-0.3), Vec3::Constant(0.3)};
-  PartialModel dense = test::MakeModel(0.01, workspace);
-  PartialModel serial = test::MakeModel(0.01, workspace);
-  PartialModel plain = test::MakeModel(0.01, workspace);
-  PartialModel scalar = test::MakeModel(0.01, workspace);  // dense, with the scalar walk
+  PartialModel dense = test::MakeModel(0.01, workspace, update);
+  PartialModel serial = test::MakeModel(0.01, workspace, update);
+  PartialModel plain = test::MakeModel(0.01, workspace, update);
+  PartialModel scalar = test::MakeModel(0.01, workspace, update);  // dense, with the scalar walk
   ThreadPool pool(3);
   const Sensor sensor(SensorConfig{64, 48, 58, 45, 0.1, 3.0});
   const Vec3 eyes[] = {Vec3(1, 0, 0.2), Vec3(-0.6, 0.7, -0.3), Vec3(0.1, -0.9, 0.5),
@@ -78,6 +79,16 @@ TEST(DenseIntegration, MakesTheMapInsertPointCloudMakes) {
   EXPECT_GT(a.occupied, 500u);
 }
 
+TEST(DenseIntegration, MakesTheMapInsertPointCloudMakes) {
+  // The default walk is the process's (VANTAGE_RAY_WALK); the scalar one is compared as well.
+  RecordProperty("ray_walk", RayWalkName(DefaultRayWalk()));
+  ExpectEveryPathMakesThePlainPathsMap(SurfaceUpdate::kOctomap);
+}
+
+TEST(DenseIntegration, KeepsSurfacesAlikeOnEveryPath) {
+  ExpectEveryPathMakesThePlainPathsMap(SurfaceUpdate::kKeep);
+}
+
 // Rays whose components are equal on two or three axes pass exactly through voxel edges and
 // corners, where the traversal must pick the axis OctoMap picks (ties go to the later axis).
 TEST(DenseIntegration, TiesBetweenAxesGoTheWayOctoMapGoes) {
@@ -96,9 +107,11 @@ TEST(DenseIntegration, TiesBetweenAxesGoTheWayOctoMapGoes) {
     points.push_back(origin + Vec3(a, -a, a));
   }
   ThreadPool pool(2);
-  PartialModel wide = test::MakeModel(0.01, workspace);
-  PartialModel scalar = test::MakeModel(0.01, workspace);
-  PartialModel plain = test::MakeModel(0.01, workspace);
+  // OctoMap's own update, for insertPointCloud's map.
+  const SurfaceUpdate octomap = SurfaceUpdate::kOctomap;
+  PartialModel wide = test::MakeModel(0.01, workspace, octomap);
+  PartialModel scalar = test::MakeModel(0.01, workspace, octomap);
+  PartialModel plain = test::MakeModel(0.01, workspace, octomap);
   IntegrationOptions options;
   options.pool = &pool;
   options.region = IntegrationRegion::kEverywhere;
@@ -169,7 +182,7 @@ std::uint64_t ExpectClippedEqualsInsertPointCloud(const Box& workspace, double r
   }
   std::vector<Vec3> all = points;
   all.insert(all.end(), far_points.begin(), far_points.end());
-  PartialModel plain = test::MakeModel(resolution, workspace);
+  PartialModel plain = test::MakeModel(resolution, workspace, SurfaceUpdate::kOctomap);
   IntegrationOptions octomap_path;
   octomap_path.dense = false;
   EXPECT_FALSE(plain.Integrate(all, origin, max_range, octomap_path).value().dense);
@@ -179,7 +192,7 @@ std::uint64_t ExpectClippedEqualsInsertPointCloud(const Box& workspace, double r
   for (const RayWalk walk : {RayWalk::kScalar, RayWalk::kAvx512}) {
     SCOPED_TRACE(RayWalkName(walk));
     for (const bool as_directions : {false, true}) {
-      PartialModel clipped = test::MakeModel(resolution, workspace);
+      PartialModel clipped = test::MakeModel(resolution, workspace, SurfaceUpdate::kOctomap);
       IntegrationOptions options;
       options.pool = &pool;
       options.walk = walk;

@@ -60,10 +60,12 @@ inline void FillBox(PartialModel& model, const Box& box, double probability) {
   }
 }
 
-inline PartialModel MakeModel(double resolution, const Box& workspace) {
+inline PartialModel MakeModel(double resolution, const Box& workspace,
+                              SurfaceUpdate surface_update = SurfaceUpdate::kKeep) {
   PartialModelConfig config;
   config.resolution = resolution;
   config.workspace = workspace;
+  config.surface_update = surface_update;
   return PartialModel::Create(config).value();
 }
 

@@ -115,6 +115,10 @@ Status FromProto(const v1::SessionConfig& proto, SessionConfig* config) {
       FromProto(model.integration_region(), "model.integration_region");
   if (!region.ok()) return region.status();
   if (*region) m.integration_region = **region;
+  StatusOr<std::optional<SurfaceUpdate>> surface =
+      FromProto(model.surface_update(), "model.surface_update");
+  if (!surface.ok()) return surface.status();
+  if (*surface) m.surface_update = **surface;
 
   const v1::SensorConfig& sensor = proto.sensor();
   SensorConfig& s = config->sensor;
@@ -146,6 +150,7 @@ void ToProto(const SessionConfig& config, v1::SessionConfig* proto) {
   model->set_unknown_min(m.band.unknown_min);
   model->set_unknown_max(m.band.unknown_max);
   model->set_integration_region(ToProto(m.integration_region));
+  model->set_surface_update(ToProto(m.surface_update));
 
   v1::SensorConfig* sensor = proto->mutable_sensor();
   const SensorConfig& s = config.sensor;

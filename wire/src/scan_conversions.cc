@@ -167,4 +167,22 @@ v1::IntegrationRegion ToProto(IntegrationRegion region) {
                                                  : v1::INTEGRATION_REGION_EVERYWHERE;
 }
 
+StatusOr<std::optional<SurfaceUpdate>> FromProto(v1::SurfaceUpdate update,
+                                                 const std::string& field) {
+  switch (update) {
+    case v1::SURFACE_UPDATE_UNSPECIFIED:
+      return std::optional<SurfaceUpdate>();
+    case v1::SURFACE_UPDATE_KEEP:
+      return std::optional<SurfaceUpdate>(SurfaceUpdate::kKeep);
+    case v1::SURFACE_UPDATE_OCTOMAP:
+      return std::optional<SurfaceUpdate>(SurfaceUpdate::kOctomap);
+    default:
+      return Status::InvalidArgument(field + " " + std::to_string(int(update)) + " is not known");
+  }
+}
+
+v1::SurfaceUpdate ToProto(SurfaceUpdate update) {
+  return update == SurfaceUpdate::kKeep ? v1::SURFACE_UPDATE_KEEP : v1::SURFACE_UPDATE_OCTOMAP;
+}
+
 }  // namespace vantage::wire

@@ -63,6 +63,20 @@ enum class IntegrationRegion {
   kEverywhere,
 };
 
+// How a scan's rays update voxels that hold a surface.
+enum class SurfaceUpdate {
+  // A surface once seen stays: a hit makes a voxel occupied whatever misses it had (a ray that
+  // grazed it before), and a miss does not lower a voxel that is occupied. Rays that pass a
+  // surface voxel's corner on their way to the surface beyond would otherwise wear seen surface
+  // back into the unknown band or free space, and a plan would see the object's inside behind it.
+  kKeep,
+  // OctoMap's own update (insertPointCloud): every hit and miss adds its log-odds. For scenes that
+  // move, where free space must clear what was there.
+  kOctomap,
+};
+const char* SurfaceUpdateName(SurfaceUpdate update);
+StatusOr<SurfaceUpdate> SurfaceUpdateFromName(const std::string& name);
+
 struct PartialModelConfig {
   double resolution = 0.01;  // metres, edge of the finest voxel
   // Where the object lies: the voxels whose centres are inside. Unmeasured ones count as unknown
@@ -75,6 +89,7 @@ struct PartialModelConfig {
   OccupancyBand band;
   // Where scans update the model unless a scan says otherwise.
   IntegrationRegion integration_region = IntegrationRegion::kWorkspace;
+  SurfaceUpdate surface_update = SurfaceUpdate::kKeep;
 };
 
 // OK or an invalid_argument naming the field ("model.resolution must be > 0, got 0").

@@ -125,6 +125,8 @@ PartialModelConfig NavigationModelConfig(const NavigationConfig& config,
   navigation.resolution = NavigationResolution(config, model.resolution);
   navigation.workspace = NavigationBox(config, position_limits);
   navigation.integration_region = IntegrationRegion::kWorkspace;
+  // Obstacles that move must clear: the navigation map keeps OctoMap's update.
+  navigation.surface_update = SurfaceUpdate::kOctomap;
   return navigation;
 }
 

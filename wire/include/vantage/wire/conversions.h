@@ -76,6 +76,10 @@ void ToProto(const IntegrationStats& stats, v1::IntegrateScanResponse* proto);
 StatusOr<std::optional<IntegrationRegion>> FromProto(v1::IntegrationRegion region,
                                                      const std::string& field);
 v1::IntegrationRegion ToProto(IntegrationRegion region);
+// UNSPECIFIED is empty (the default, KEEP); unknown values name `field`.
+StatusOr<std::optional<SurfaceUpdate>> FromProto(v1::SurfaceUpdate update,
+                                                 const std::string& field);
+v1::SurfaceUpdate ToProto(SurfaceUpdate update);
 void FromProto(const v1::IntegrateScanResponse& proto, IntegrationStats* stats);
 
 // A session's description (times in milliseconds since the Unix epoch).
