@@ -43,6 +43,9 @@ find_library(CONSOLE_BRIDGE_LIBRARY console_bridge REQUIRED)
 # linked by path, as KDL is, so that the installed static library needs no CMake packages of them.
 find_library(FCL_LIBRARY fcl REQUIRED)
 find_library(ASSIMP_LIBRARY assimp REQUIRED)
+# Set-cover selection: GLPK's branch and bound, linked by path as well.
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+find_library(GLPK_LIBRARY glpk REQUIRED)
 
 add_subdirectory(core)
 

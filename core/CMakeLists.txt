@@ -35,6 +35,7 @@ add_library(vantage_core
   src/scan_integration.cc
   src/sensor.cc
   src/session.cc
+  src/set_cover.cc
   src/simd/ray_walker.cc
   src/simd/scalar_walk.cc
   src/status.cc
@@ -52,13 +53,13 @@ target_include_directories(vantage_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${strategy_list_dir})
-target_include_directories(vantage_core SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_include_directories(vantage_core SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS} ${GLPK_INCLUDE_DIR})
 # The public headers need Eigen only; OctoMap and dynamicEDT3D stay inside.
 target_link_libraries(vantage_core
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE octomap octomath dynamicedt3d ${KDL_PARSER_LIBRARY} ${URDFDOM_MODEL_LIBRARY}
           ${KDL_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY} ${OMPL_LIBRARIES} ${FCL_LIBRARY}
-          ${ASSIMP_LIBRARY})
+          ${ASSIMP_LIBRARY} ${GLPK_LIBRARY})
 set_target_properties(vantage_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 # The AVX-512 walk exists for x86-64 only; robot computers are often ARM boards, where the scalar
 # walk runs alone. VANTAGE_AVX512_WALK=OFF leaves it out on x86-64 too (the portable build's test).

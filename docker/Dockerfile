@@ -10,7 +10,7 @@ RUN apt-get update \
       libeigen3-dev liboctomap-dev libdynamicedt3d-dev libspdlog-dev libcli11-dev \
       libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc libyaml-cpp-dev \
       libassimp-dev libembree-dev libnanoflann-dev nlohmann-json3-dev zlib1g-dev libzstd-dev libssl-dev \
-      liburdfdom-dev libkdl-parser-dev liborocos-kdl-dev libompl-dev libfcl-dev \
+      liburdfdom-dev libkdl-parser-dev liborocos-kdl-dev libompl-dev libfcl-dev libglpk-dev \
       golang-github-gogo-googleapis-dev libcpp-httplib-dev libjs-three \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
@@ -32,7 +32,7 @@ RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libgrpc++1.51 libprotobuf32 liboctomap1.9 libdynamicedt3d1.9 libspdlog1.10 \
       libyaml-cpp0.7 libassimp5 libembree3-3 zlib1g libzstd1 \
-      liburdfdom-model3.0 libkdl-parser1d liborocos-kdl1.5 libconsole-bridge1.0 libompl16 libfcl0.7 \
+      liburdfdom-model3.0 libkdl-parser1d liborocos-kdl1.5 libconsole-bridge1.0 libompl16 libfcl0.7 libglpk40 \
       libcpp-httplib0.11 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin vantage \

@@ -98,6 +98,18 @@ void AddCommonOptions(CLI::App& app, SimConfig& config, std::string& sensor, std
                  "where scans update the model: workspace (its box and ring) or everywhere")
       ->capture_default_str();
   app.add_option_function<std::string>(
+         "--set-selection",
+         [&config](const std::string& name) {
+           StatusOr<Selection> selection = SelectionFromName(name);
+           if (!selection.ok() || *selection == Selection::kIndependent) {
+             throw CLI::ValidationError("--set-selection must be greedy_set or set_cover, got '" +
+                                        name + "'");
+           }
+           config.set_selection = *selection;
+         },
+         "with --views-per-plan > 1: how the set is chosen, greedy_set or set_cover (fig, vuv)")
+      ->default_str("greedy_set");
+  app.add_option_function<std::string>(
          "--surface-update",
          [&config](const std::string& name) {
            StatusOr<SurfaceUpdate> update = SurfaceUpdateFromName(name);

@@ -62,7 +62,7 @@ PlanRequest MakeRequest(const SimConfig& config, int view) {
   query.metric_params = config.metric_params;
   if (config.views_per_plan > 1) {
     query.top_k = config.views_per_plan;
-    query.selection = Selection::kGreedySet;
+    query.selection = config.set_selection;
   }
   if (config.fly_paths) query.paths = 1;
   return query;

@@ -48,8 +48,10 @@ struct SimConfig {
   std::string resume_session;
   double min_relative_information = 0.0;  // stop when the NBV's score falls below this share
   EngineKind engine = EngineKind::kFast;
-  // Views taken from each plan (a greedy set of this many, visited in its order) before the next.
+  // Views taken from each plan (a set of this many, visited in its order) before the next.
   int views_per_plan = 1;
+  // How that set is chosen: greedy_set (any metric) or set_cover (fig, vuv).
+  Selection set_selection = Selection::kGreedySet;
   // The robot that moves the sensor; an arm or a turntable puts the object on a table.
   SimRobot robot;
   std::size_t coverage_samples = 20000;

@@ -34,14 +34,23 @@ double MillisecondsSince(Clock::time_point start) {
 }  // namespace
 
 const char* SelectionName(Selection selection) {
-  return selection == Selection::kGreedySet ? "greedy_set" : "independent";
+  switch (selection) {
+    case Selection::kGreedySet:
+      return "greedy_set";
+    case Selection::kSetCover:
+      return "set_cover";
+    default:
+      return "independent";
+  }
 }
 
 StatusOr<Selection> SelectionFromName(const std::string& name) {
   if (name == "independent" || name.empty()) return Selection::kIndependent;
   if (name == "greedy_set") return Selection::kGreedySet;
-  return Status::InvalidArgument("selection must be one of: independent, greedy_set; got '" +
-                                 name.substr(0, 40) + "'");
+  if (name == "set_cover") return Selection::kSetCover;
+  return Status::InvalidArgument(
+      "selection must be one of: independent, greedy_set, set_cover; got '" + name.substr(0, 40) +
+      "'");
 }
 
 Planner::Planner(ThreadPool& pool) : pool_(pool) {}
@@ -159,6 +168,12 @@ Status ValidatePlanRequest(const PlanRequest& request, const Robot& robot) {
   }
   if (!(request.min_overlap >= 0 && request.min_overlap <= 1)) {
     return Status::InvalidArgument("min_overlap must be in [0, 1]");
+  }
+  if (request.selection == Selection::kSetCover && request.metric != "fig" &&
+      request.metric != "vuv") {
+    return Status::InvalidArgument(
+        "selection set_cover covers voxels as fig or vuv counts them; metric '" +
+        request.metric.substr(0, 40) + "' is not one of those (greedy_set takes any metric)");
   }
   if (request.current_state) {
     VANTAGE_RETURN_IF_ERROR(robot.ValidateState(*request.current_state, "current_robot_pose"));
@@ -309,6 +324,10 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
     if (request.selection == Selection::kGreedySet && request.top_k > 1 && scored.size() > 1) {
       VANTAGE_RETURN_IF_ERROR(internal::SelectGreedySet(grid, sensor, **engine, metric, request,
                                                         stop, (*scratch)[0], &scored));
+    }
+    if (request.selection == Selection::kSetCover && request.top_k > 1 && scored.size() > 1) {
+      VANTAGE_RETURN_IF_ERROR(
+          internal::SelectSetCover(grid, **engine, request, stop, (*scratch)[0], &scored));
     }
     if (scored.size() > std::size_t(request.top_k)) scored.resize(std::size_t(request.top_k));
     if (!returns_all) {

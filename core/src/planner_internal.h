@@ -48,6 +48,16 @@ Status SelectGreedySet(const WorkspaceGrid& grid, const Sensor& sensor,
                        const PlanRequest& request, const StopCheck& stop, PlanScratch& scratch,
                        std::vector<ScoredView>* scored);
 
+// The set cover (Selection::kSetCover) of fig's or vuv's voxels: `scored` (sorted best first,
+// scored alone) is left holding the top_k views that together see the most, each with its
+// marginal score (largest first), found exactly by GLPK within kSetCoverTimeLimitSeconds among the
+// best kMaxSetCoverCandidates views with a gain (else the greedy set over them).
+inline constexpr std::size_t kMaxSetCoverCandidates = 256;
+inline constexpr double kSetCoverTimeLimitSeconds = 2.0;
+Status SelectSetCover(const WorkspaceGrid& grid, const VisibilityEngine& engine,
+                      const PlanRequest& request, const StopCheck& stop, PlanScratch& scratch,
+                      std::vector<ScoredView>* scored);
+
 }  // namespace internal
 
 // A scratch set taken from the planner (TakeScratch) for as long as the lease lives, and given

@@ -4,7 +4,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "scenes.h"
@@ -49,6 +51,7 @@ class GreedySetTest : public ::testing::Test {
   PlanResult Plan(const std::vector<Pose>& poses, const std::string& metric, int k,
                   Selection selection) const {
     PlanRequest request;
+    request.metric = metric;
     request.top_k = k;
     request.selection = selection;
     FixedPoses synthesis(poses);
@@ -163,6 +166,88 @@ TEST_F(GreedySetTest, HoldsOnlyViewsWithAGainAndEndsWhereTheGainRunsOut) {
       EXPECT_GT(view.score, 0) << metric << " " << view.candidate_index;
     }
   }
+}
+
+// What one view covers, as the set cover counts it: fig's unknown voxels weighed by entropy, vuv's
+// first unknown voxel of each ray weighing 1.
+std::map<std::uint32_t, double> Covered(const WorkspaceGrid& grid, const Sensor& sensor,
+                                        const Pose& pose, const std::string& metric) {
+  const ReferenceEngine engine(grid, sensor);
+  ViewTrace trace;
+  engine.Trace(pose, &trace);
+  std::map<std::uint32_t, double> covered;
+  for (const TracedRay& ray : trace.rays) {
+    for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
+      const TracedVoxel& voxel = trace.voxels[i];
+      if (voxel.voxel_class != VoxelClass::kUnknown) continue;
+      covered[voxel.index] = metric == "vuv" ? 1.0 : grid.Entropy(voxel.index);
+      if (metric == "vuv") break;
+    }
+  }
+  return covered;
+}
+
+TEST_F(GreedySetTest, SetCoverIsTheBestSetFoundByBruteForce) {
+  const WorkspaceGrid grid(model_);
+  const int n = int(poses_.size());
+  for (const std::string metric : {"fig", "vuv"}) {
+    std::vector<std::map<std::uint32_t, double>> covered;
+    for (const Pose& pose : poses_) covered.push_back(Covered(grid, sensor_, pose, metric));
+    const auto value_of = [&](const std::vector<std::size_t>& views) {
+      std::map<std::uint32_t, double> all;
+      for (std::size_t view : views) all.insert(covered[view].begin(), covered[view].end());
+      double value = 0;
+      for (const auto& [index, weight] : all) value += weight;
+      return value;
+    };
+    for (const int k : {2, 3}) {
+      // Every k of the 8 candidates, valued as the voxels they see together.
+      double best = 0;
+      for (int mask = 0; mask < (1 << n); ++mask) {
+        if (std::popcount(unsigned(mask)) != k) continue;
+        std::vector<std::size_t> subset;
+        for (int i = 0; i < n; ++i) {
+          if (mask & (1 << i)) subset.push_back(std::size_t(i));
+        }
+        best = std::max(best, value_of(subset));
+      }
+      const PlanResult cover = Plan(poses_, metric, k, Selection::kSetCover);
+      ASSERT_EQ(cover.views.size(), std::size_t(k)) << metric << " k " << k;
+      double sum = 0;
+      std::vector<std::size_t> chosen;
+      for (const ScoredView& view : cover.views) {
+        sum += view.score;
+        chosen.push_back(view.candidate_index);
+        EXPECT_LE(view.score, cover.views.front().score);  // largest marginal gain first
+      }
+      // The scores are the marginal gains of the best set.
+      EXPECT_NEAR(value_of(chosen), best, 1e-9 * best) << metric << " k " << k;
+      EXPECT_NEAR(sum, best, 1e-9 * best) << metric << " k " << k;
+    }
+  }
+  // fig's greedy set has the same objective: the cover is at least as good.
+  double greedy = 0, cover = 0;
+  for (const ScoredView& view : Plan(poses_, "fig", 3, Selection::kGreedySet).views) {
+    greedy += view.score;
+  }
+  for (const ScoredView& view : Plan(poses_, "fig", 3, Selection::kSetCover).views) {
+    cover += view.score;
+  }
+  EXPECT_GE(cover, greedy - 1e-9 * cover);
+}
+
+TEST_F(GreedySetTest, SetCoverTakesOnlyTheCoverageMetrics) {
+  PlanRequest request;
+  request.metric = "sig";
+  request.top_k = 3;
+  request.selection = Selection::kSetCover;
+  FixedPoses synthesis(poses_);
+  std::unique_ptr<Metric> scorer = MakeMetric("sig", {}).value();
+  const Status status =
+      planner_.Plan(model_, sensor_, robot_, request, synthesis, *scorer).status();
+  EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(status.message().find("set_cover"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("'sig'"), std::string::npos) << status.message();
 }
 
 }  // namespace vantage

@@ -262,6 +262,9 @@ Status FromProto(const v1::PlanViewsRequest& proto, EngineKind default_engine, P
     case v1::SELECTION_GREEDY_SET:
       request->selection = Selection::kGreedySet;
       break;
+    case v1::SELECTION_SET_COVER:
+      request->selection = Selection::kSetCover;
+      break;
     default:
       return Status::InvalidArgument("selection " + std::to_string(int(proto.selection())) +
                                      " is not one of the Selection values");
@@ -294,8 +297,16 @@ void ToProto(const PlanRequest& request, const StopCriteria& criteria,
   }
   proto->set_motion_cost_weight(request.motion_cost_weight);
   proto->set_min_overlap(request.min_overlap);
-  proto->set_selection(request.selection == Selection::kGreedySet ? v1::SELECTION_GREEDY_SET
-                                                                  : v1::SELECTION_INDEPENDENT);
+  switch (request.selection) {
+    case Selection::kGreedySet:
+      proto->set_selection(v1::SELECTION_GREEDY_SET);
+      break;
+    case Selection::kSetCover:
+      proto->set_selection(v1::SELECTION_SET_COVER);
+      break;
+    default:
+      proto->set_selection(v1::SELECTION_INDEPENDENT);
+  }
   proto->set_paths(request.paths);
   if (request.unknown_space) proto->set_unknown_space(ToProto(*request.unknown_space));
   proto->set_include_unreachable(request.include_unreachable);

@@ -38,6 +38,11 @@ enum class Selection {
   // for each metric's rule). Lazy greedy: for a submodular metric (fig, vuv) within 1 - 1/e of
   // the best set. The views' scores are then their marginal gains.
   kGreedySet,
+  // The k views that together see the most of what is unknown, as the metric counts it (fig:
+  // the unknown voxels' entropy, each voxel once; vuv: the rays' first unknown voxels): a maximum
+  // coverage problem, solved exactly (GLPK's branch and bound from the greedy solution, within
+  // 2 s; then its best, never below the greedy set's). Only for fig and vuv.
+  kSetCover,
 };
 const char* SelectionName(Selection selection);
 StatusOr<Selection> SelectionFromName(const std::string& name);
