@@ -17,10 +17,10 @@ namespace vantage::sim_client {
 struct SimConfig {
   std::string object = "bunny";
   double size = 0.4;  // longest side of the object (m)
-  std::string synthesis = "view_sphere";
+  std::string synthesis = kDefaultSynthesis;
   ParamMap synthesis_params;
   // A metric name, or "random_views": each next view drawn at random on the view sphere.
-  std::string metric = "fig";
+  std::string metric = kDefaultMetric;
   ParamMap metric_params;
   int max_views = 12;
   std::uint64_t seed = 1;

@@ -171,7 +171,8 @@ TEST_F(PlannerTest, EvaluateScoresGivenViewsLikePlanDoes) {
   for (const ScoredView& view : plan.views) poses.push_back(view.view.sensor_pose);
   poses.push_back(LookAt(Vec3(0.01, 0, 0), Vec3(1, 0, 0)));  // inside the unknown interior
   const Planner::Evaluation evaluation =
-      planner_.Evaluate(model_, sensor_, robot_, poses, "fig", {}, EngineKind::kReference).value();
+      planner_.Evaluate(model_, sensor_, robot_, poses, request.metric, {}, EngineKind::kReference)
+          .value();
   ASSERT_EQ(evaluation.views.size(), 4u);
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(evaluation.views[i].score, plan.views[i].score);

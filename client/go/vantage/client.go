@@ -236,7 +236,7 @@ func (c *Client) IntegrateScan(ctx context.Context, sessionID string, req *vanta
 	return c.planner.IntegrateScan(ctx, req, opts...)
 }
 
-// PlanViews plans the session's next views (it sets req.SessionId; nil: view_sphere, fig, the
+// PlanViews plans the session's next views (it sets req.SessionId; nil: view_sphere, vuv, the
 // 10 best).
 func (c *Client) PlanViews(ctx context.Context, sessionID string, req *vantagepb.PlanViewsRequest,
 	opts ...grpc.CallOption) (*vantagepb.PlanViewsResponse, error) {

@@ -3339,7 +3339,7 @@ type PlanViewsRequest struct {
 	SessionId string `protobuf:"bytes,1,opt,name=session_id,json=sessionId,proto3" json:"session_id,omitempty"`
 	// Default view_sphere with its defaults.
 	Synthesis *Strategy `protobuf:"bytes,2,opt,name=synthesis,proto3" json:"synthesis,omitempty"`
-	// Default fig.
+	// Default vuv (the benchmark's best with view_sphere; see the README's method comparison).
 	Metric *Strategy `protobuf:"bytes,3,opt,name=metric,proto3" json:"metric,omitempty"`
 	// How many views to return, in [1, 10000]. Default 10.
 	TopK   *int32 `protobuf:"varint,4,opt,name=top_k,json=topK,proto3,oneof" json:"top_k,omitempty"`

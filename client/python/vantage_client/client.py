@@ -224,7 +224,7 @@ class VantageClient:
         return response
 
     def plan_views(self, session_id: str, synthesis: str = "view_sphere",
-                   synthesis_params: Params = None, metric: str = "fig",
+                   synthesis_params: Params = None, metric: str = "vuv",
                    metric_params: Params = None, top_k: int = 10,
                    current_robot_pose: Union[PoseTuple, pb.Pose, None] = None,
                    current_robot_state: Optional[Sequence[float]] = None,
@@ -314,7 +314,7 @@ class VantageClient:
                                   metadata=self._meta(session_id)).path
 
     def evaluate_views(self, session_id: str, sensor_poses: Iterable[PoseTuple],
-                       metric: str = "fig", metric_params: Params = None
+                       metric: str = "vuv", metric_params: Params = None
                        ) -> Sequence[pb.ScoredView]:
         """The sensor poses' scores, in the order given (the views of EvaluateViewsResponse;
         named_states(views, names=session.robot_state_names) names their robot states)."""

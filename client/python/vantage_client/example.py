@@ -41,7 +41,7 @@ def sphere_scan(eye, width, height, hfov_deg, vfov_deg, centre=(0.0, 0.0, 0.0), 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--server", default="127.0.0.1:50051", help="HOST:PORT of vantage-server")
-    parser.add_argument("--metric", default="fig")
+    parser.add_argument("--metric", default="vuv")
     parser.add_argument("--top-k", type=int, default=5)
     args = parser.parse_args(argv)
 

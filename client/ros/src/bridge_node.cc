@@ -345,7 +345,7 @@ class Bridge {
       *request.add_sensor_poses() = FromRos(in.poses[i].pose);
     }
     request.mutable_metric()->set_name(
-        in.metric.empty() ? private_.param<std::string>("metric", "fig") : in.metric);
+        in.metric.empty() ? private_.param<std::string>("metric", "vuv") : in.metric);
     try {
       AddParams(in.metric_params, "metric_params", request.mutable_metric());
     } catch (const std::invalid_argument& bad) {

@@ -212,7 +212,7 @@ void ReadStrategies(const ros::NodeHandle& node, const vantage_msgs::PlanViews::
   const std::string synthesis =
       call.synthesis.empty() ? node.param<std::string>("synthesis", "view_sphere") : call.synthesis;
   const std::string metric =
-      call.metric.empty() ? node.param<std::string>("metric", "fig") : call.metric;
+      call.metric.empty() ? node.param<std::string>("metric", "vuv") : call.metric;
   request->mutable_synthesis()->set_name(synthesis);
   request->mutable_metric()->set_name(metric);
   if (call.synthesis.empty()) {

@@ -58,10 +58,15 @@ class PlanMemory {
   virtual std::uint64_t Available() const = 0;
 };
 
+// What a plan without a strategy gets: the pair that needs the fewest views on the benchmark's
+// objects (the README's method comparison).
+inline constexpr char kDefaultSynthesis[] = "view_sphere";
+inline constexpr char kDefaultMetric[] = "vuv";
+
 struct PlanRequest {
-  std::string synthesis = "view_sphere";
+  std::string synthesis = kDefaultSynthesis;
   ParamMap synthesis_params;
-  std::string metric = "fig";
+  std::string metric = kDefaultMetric;
   ParamMap metric_params;
   int top_k = 10;  // in [1, 10000]
   EngineKind engine = EngineKind::kFast;

@@ -55,7 +55,7 @@ Status EvaluateViews(Call& call, const v1::EvaluateViewsRequest& request,
   StatusOr<EngineKind> engine = wire::FromProto(request.engine(), call.limits().default_engine);
   if (!engine.ok()) return engine.status();
   const std::string metric =
-      request.metric().name().empty() ? std::string("fig") : request.metric().name();
+      request.metric().name().empty() ? std::string(kDefaultMetric) : request.metric().name();
   const ParamMap params(request.metric().params().begin(), request.metric().params().end());
   StatusOr<Planner::Evaluation> evaluation =
       call.services().planner.Evaluate(planning->model(), planning->sensor(), planning->robot(),

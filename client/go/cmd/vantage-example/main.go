@@ -29,7 +29,7 @@ func run(ctx context.Context, args []string, out io.Writer) (err error) {
 	server := flags.String("server", "127.0.0.1:50051", "HOST:PORT of vantage-server")
 	token := flags.String("token", "", "bearer token (a server with an auth file)")
 	tlsCA := flags.String("tls-ca", "", "CA (PEM) of the server's certificate: connect over TLS")
-	metric := flags.String("metric", "fig", "the metric that scores the views")
+	metric := flags.String("metric", "vuv", "the metric that scores the views")
 	topK := flags.Int("top-k", 4, "how many views to plan")
 	if err := flags.Parse(args); err != nil {
 		return err
