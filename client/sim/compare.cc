@@ -344,6 +344,32 @@ StatusOr<ComparisonResult> RunComparison(const CompareConfig& config, std::ostre
                                                : ": coverage against views"),
                        plot, k);
   }
+  if (config.objects.size() > 1) {
+    // Every method's curve averaged over all its runs, objects and seeds alike.
+    std::vector<std::pair<std::string, std::vector<double>>> mean;
+    std::vector<int> runs;
+    for (const RunCurves& run : comparison.runs) {
+      const std::string name =
+          run.synthesis == "view_sphere" ? run.metric : run.synthesis + "+" + run.metric;
+      auto it =
+          std::find_if(mean.begin(), mean.end(), [&](const auto& m) { return m.first == name; });
+      if (it == mean.end()) {
+        mean.emplace_back(name, std::vector<double>(std::size_t(k), 0.0));
+        runs.push_back(0);
+        it = mean.end() - 1;
+      }
+      const std::vector<double>& curve = config.oracle ? run.visible_coverage : run.coverage;
+      for (std::size_t i = 0; i < it->second.size(); ++i) it->second[i] += curve[i];
+      ++runs[std::size_t(it - mean.begin())];
+    }
+    for (std::size_t m = 0; m < mean.size(); ++m) {
+      for (double& value : mean[m].second) value /= runs[m];
+    }
+    std::ofstream(config.out_dir + "/comparison_all.svg")
+        << CoverageSvg(std::to_string(config.objects.size()) + " objects: mean coverage" +
+                           (config.oracle ? " of the visible surface" : "") + " against views",
+                       mean, k);
+  }
   std::ofstream md(config.out_dir + "/comparison.md");
   md << MarkdownTable(comparison.rows, k);
   if (config.oracle) md << "\n" << MethodsTable(comparison.runs, k);

@@ -97,6 +97,10 @@ void AddCommonOptions(CLI::App& app, SimConfig& config, std::string& sensor, std
   app.add_option("--region", region,
                  "where scans update the model: workspace (its box and ring) or everywhere")
       ->capture_default_str();
+  app.add_option("--views-per-plan", config.views_per_plan,
+                 "views taken from each plan: a set of K (--set-selection), visited in its order")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   app.add_option_function<std::string>(
          "--set-selection",
          [&config](const std::string& name) {
@@ -200,10 +204,6 @@ int main(int argc, char** argv) {
                  "bunny, armadillo, dragon, sphere, box, torus, cup, or a mesh file")
       ->capture_default_str();
   app.add_option("--metric", config.metric, "metric, or random_views")->capture_default_str();
-  app.add_option("--views-per-plan", config.views_per_plan,
-                 "views taken from each plan: a greedy set of K, visited in its order")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
   app.add_option("--params", params, "k=v,... for the synthesis method and the metric");
   app.add_option("--out", out, "folder for summary.json, coverage.csv, coverage.svg, model.bt")
       ->capture_default_str();
