@@ -338,6 +338,8 @@ int main(int argc, char** argv) {
   // 2. Integration: one 640 x 480 scan from 1 m at 1 cm.
   PartialModelConfig config;
   config.resolution = quick ? 0.02 : 0.01;
+  // OctoMap's update, so that the plain path is insertPointCloud itself.
+  config.surface_update = SurfaceUpdate::kOctomap;
   const Sensor camera(quick ? SensorConfig{64, 48, 58, 45, 0.1, 3.0}
                             : SensorConfig{640, 480, 58, 45, 0.1, 3.0});
   const Pose pose = LookAt(Vec3(1, 0, 0.3).normalized(), Vec3::Zero());
@@ -356,23 +358,29 @@ int main(int argc, char** argv) {
   // default): the loop's integration.
   std::vector<Vec3> misses;
   for (const Vec3& d : simulator.Scan(camera, pose).no_returns) misses.push_back(pose.linear() * d);
-  PartialModelConfig session_model = config;
-  session_model.workspace = Box{Vec3::Constant(-0.25), Vec3::Constant(0.25)};
-  const auto integrate_with_misses = [&] {
-    PartialModel model = PartialModel::Create(session_model).value();
-    IntegrationOptions options;
-    options.pool = &pool;
-    (void)model.Integrate(cloud, misses, pose.translation(), 3.0, options).value();
-    return model;
-  };
-  benchmark::RegisterBenchmark("integrate/clipped_with_misses",
-                               [&integrate_with_misses](benchmark::State& state) {
-                                 for (auto _ : state)
-                                   benchmark::DoNotOptimize(integrate_with_misses());
-                               })
-      ->Unit(benchmark::kMillisecond)
-      ->Iterations(quick ? 1 : 3)
-      ->UseRealTime();
+  // A session's default surface update (keep), and OctoMap's beside it: what keeping costs.
+  for (const SurfaceUpdate update : {SurfaceUpdate::kKeep, SurfaceUpdate::kOctomap}) {
+    PartialModelConfig session_model = config;
+    session_model.workspace = Box{Vec3::Constant(-0.25), Vec3::Constant(0.25)};
+    session_model.surface_update = update;
+    const auto integrate_with_misses = [&, session_model] {
+      PartialModel model = PartialModel::Create(session_model).value();
+      IntegrationOptions options;
+      options.pool = &pool;
+      (void)model.Integrate(cloud, misses, pose.translation(), 3.0, options).value();
+      return model;
+    };
+    benchmark::RegisterBenchmark(update == SurfaceUpdate::kKeep
+                                     ? "integrate/clipped_with_misses"
+                                     : "integrate/clipped_with_misses_octomap_update",
+                                 [integrate_with_misses](benchmark::State& state) {
+                                   for (auto _ : state)
+                                     benchmark::DoNotOptimize(integrate_with_misses());
+                                 })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(quick ? 1 : 3)
+        ->UseRealTime();
+  }
   const PartialModel plain_map = integrate(false);
   const PartialModel dense_map = integrate(true);
   const bool maps_identical = SameLeaves(plain_map, dense_map);
