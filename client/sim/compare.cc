@@ -250,7 +250,30 @@ std::vector<std::pair<std::string, std::string>> Methods(const CompareConfig& co
 
 }  // namespace
 
+namespace {
+
+// Every key of config.params is taken by some pair's synthesis method or metric.
+Status CheckParams(const CompareConfig& config) {
+  std::stringstream stream(config.params);
+  for (std::string pair; std::getline(stream, pair, ',');) {
+    if (pair.empty()) continue;
+    bool taken = false;
+    Status last = Status::Ok();
+    for (const auto& [synthesis, metric] : Methods(config)) {
+      SimConfig run = config.base;
+      run.synthesis = synthesis, run.metric = metric;
+      last = RouteParams(pair, &run);
+      taken = taken || last.ok();
+    }
+    if (!taken) return last;
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 StatusOr<ComparisonResult> RunComparison(const CompareConfig& config, std::ostream& log) {
+  VANTAGE_RETURN_IF_ERROR(CheckParams(config));
   std::error_code error;
   std::filesystem::create_directories(config.out_dir, error);
   if (error) return Status::InvalidArgument("cannot create " + config.out_dir);
@@ -282,6 +305,7 @@ StatusOr<ComparisonResult> RunComparison(const CompareConfig& config, std::ostre
         run.synthesis = synthesis;
         run.metric = metric;
         run.seed = seed;
+        VANTAGE_RETURN_IF_ERROR(RouteParams(config.params, &run, /*skip_undeclared=*/true));
         StatusOr<SimResult> result = RunReconstruction(run, *mesh, *backend);
         if (!result.ok()) return result.status();
         backend->Close();

@@ -27,6 +27,9 @@ struct CompareConfig {
   // (synthesis, metric) pairs to run instead of every synthesis x metric (empty: those).
   std::vector<std::pair<std::string, std::string>> pairs;
   std::vector<std::uint64_t> seeds = {1};
+  // k=v,... for the strategies (RouteParams): each pair takes the keys its strategies declare,
+  // and a key no pair takes is invalid_argument.
+  std::string params;
   SimConfig base;  // everything else (max_views, resolution, sensor, random_start, ...)
   std::string out_dir = "comparison";
   // The free flyer's view space for the coverage of what can be seen at all (empty: none).

@@ -27,50 +27,6 @@ std::vector<std::string> Split(const std::string& text, char separator) {
   return parts;
 }
 
-bool Declares(const std::vector<ParamSpec>& specs, const std::string& key) {
-  for (const ParamSpec& spec : specs) {
-    if (spec.name == key) return true;
-  }
-  return false;
-}
-
-// The parameters a strategy declares (none for an unknown name: the planner reports it).
-template <typename Info>
-std::vector<ParamSpec> SpecsOf(const std::vector<Info>& infos, const std::string& name) {
-  for (const Info& info : infos) {
-    if (info.name == name) return info.params;
-  }
-  return {};
-}
-
-// k=v,... into the synthesis or the metric parameters: "synthesis.k" and "metric.k" say which;
-// a bare key goes to whichever declares it.
-Status RouteParams(const std::string& text, SimConfig* config) {
-  const std::vector<ParamSpec> synthesis = SpecsOf(RegisteredSynthesisMethods(), config->synthesis);
-  const std::vector<ParamSpec> metric = SpecsOf(RegisteredMetrics(), config->metric);
-  for (const std::string& pair : Split(text, ',')) {
-    const auto equals = pair.find('=');
-    if (equals == std::string::npos) {
-      return Status::InvalidArgument("--params: '" + pair + "' is not key=value");
-    }
-    std::string key = pair.substr(0, equals);
-    const std::string value = pair.substr(equals + 1);
-    if (key.rfind("synthesis.", 0) == 0) {
-      config->synthesis_params[key.substr(10)] = value;
-    } else if (key.rfind("metric.", 0) == 0) {
-      config->metric_params[key.substr(7)] = value;
-    } else if (Declares(synthesis, key)) {
-      config->synthesis_params[key] = value;
-    } else if (Declares(metric, key)) {
-      config->metric_params[key] = value;
-    } else {
-      return Status::InvalidArgument("--params: neither synthesis '" + config->synthesis +
-                                     "' nor metric '" + config->metric + "' takes '" + key + "'");
-    }
-  }
-  return Status::Ok();
-}
-
 void AddCommonOptions(CLI::App& app, SimConfig& config, std::string& sensor, std::string& engine,
                       std::string& region) {
   app.add_option("--size", config.size, "longest side of the object (m)")->capture_default_str();
@@ -250,6 +206,9 @@ int main(int argc, char** argv) {
   compare_app->add_option("--seeds", seeds, "comma-separated")->capture_default_str();
   compare_app->add_option("--out", compare.out_dir, "folder for comparison.md/.csv/.svg")
       ->capture_default_str();
+  compare_app->add_option("--params", compare.params,
+                          "k=v,... for the strategies: each pair takes the keys its synthesis "
+                          "method or metric declares (synthesis.k / metric.k to say which)");
   std::string pairs;
   compare_app->add_option("--pairs", pairs,
                           "comma-separated synthesis:metric pairs, run instead of every "

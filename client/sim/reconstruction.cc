@@ -200,7 +200,7 @@ StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& 
   const std::vector<Vec3> samples = CoverageSamples(config, mesh, scene, &result.samples_on_table);
   std::vector<Vec3> visible_samples;
   if (config.oracle_voxels) {
-    visible_samples = SamplesNear(samples, *config.oracle_voxels, tolerance);
+    visible_samples = sim::SamplesNear(samples, *config.oracle_voxels, tolerance);
     result.visible_share = samples.empty() ? 0.0 : double(visible_samples.size()) / samples.size();
   }
   const sim::NoiseConfig noise{config.noise_stddev, config.seed};
@@ -440,6 +440,58 @@ std::string CoverageSvg(const std::string& title,
   }
   svg << "</svg>\n";
   return svg.str();
+}
+
+namespace {
+
+// The parameters a strategy declares (none for an unknown name: the planner reports it).
+bool Declares(const std::vector<ParamSpec>& specs, const std::string& key) {
+  for (const ParamSpec& spec : specs) {
+    if (spec.name == key) return true;
+  }
+  return false;
+}
+
+template <typename Info>
+std::vector<ParamSpec> SpecsOf(const std::vector<Info>& infos, const std::string& name) {
+  for (const Info& info : infos) {
+    if (info.name == name) return info.params;
+  }
+  return {};
+}
+
+}  // namespace
+
+Status RouteParams(const std::string& text, SimConfig* config, bool skip_undeclared) {
+  const std::vector<ParamSpec> synthesis = SpecsOf(RegisteredSynthesisMethods(), config->synthesis);
+  const std::vector<ParamSpec> metric = SpecsOf(RegisteredMetrics(), config->metric);
+  std::stringstream stream(text);
+  for (std::string pair; std::getline(stream, pair, ',');) {
+    if (pair.empty()) continue;
+    const auto equals = pair.find('=');
+    if (equals == std::string::npos) {
+      return Status::InvalidArgument("--params: '" + pair + "' is not key=value");
+    }
+    std::string key = pair.substr(0, equals);
+    const std::string value = pair.substr(equals + 1);
+    if (key.rfind("synthesis.", 0) == 0) {
+      if (skip_undeclared && !Declares(synthesis, key.substr(10))) continue;
+      config->synthesis_params[key.substr(10)] = value;
+    } else if (key.rfind("metric.", 0) == 0) {
+      if (skip_undeclared && !Declares(metric, key.substr(7))) continue;
+      config->metric_params[key.substr(7)] = value;
+    } else if (skip_undeclared && !Declares(synthesis, key) && !Declares(metric, key)) {
+      continue;
+    } else if (Declares(synthesis, key)) {
+      config->synthesis_params[key] = value;
+    } else if (Declares(metric, key)) {
+      config->metric_params[key] = value;
+    } else {
+      return Status::InvalidArgument("--params: neither synthesis '" + config->synthesis +
+                                     "' nor metric '" + config->metric + "' takes '" + key + "'");
+    }
+  }
+  return Status::Ok();
 }
 
 }  // namespace vantage::sim_client

@@ -137,6 +137,11 @@ using ProgressFn = std::function<void(const StepRecord&, const SimConfig&)>;
 StatusOr<SimResult> RunReconstruction(const SimConfig& config, const sim::Mesh& mesh,
                                       Backend& backend, const ProgressFn& progress = {});
 
+// k=v,... into the synthesis or the metric parameters: "synthesis.k" and "metric.k" say which;
+// a bare key goes to whichever declares it. A key neither takes is invalid_argument, unless
+// skip_undeclared (a comparison's pairs: each takes the keys it declares).
+Status RouteParams(const std::string& text, SimConfig* config, bool skip_undeclared = false);
+
 // The line printed per view: "view  3/12  score ...  coverage  71.2 %  plan ...".
 std::string ProgressLine(const StepRecord& step, const SimConfig& config);
 

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <nanoflann.hpp>
 #include <set>
 
 #include "vantage/registry.h"
@@ -34,18 +33,6 @@ std::vector<Vec3> HitVoxelCentres(const sim::RangeSimulator& simulator, const Se
   }
   return centres;
 }
-
-struct PointCloud {
-  const std::vector<Vec3>& points;
-  std::size_t kdtree_get_point_count() const { return points.size(); }
-  double kdtree_get_pt(std::size_t index, std::size_t axis) const { return points[index][axis]; }
-  template <class BoundingBox>
-  bool kdtree_get_bbox(BoundingBox&) const {
-    return false;
-  }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>,
-                                                   PointCloud, 3, std::size_t>;
 
 }  // namespace
 
@@ -128,21 +115,6 @@ StatusOr<std::vector<Vec3>> OracleVisibleVoxels(const SimConfig& config, const s
   const SimScene scene = MakeScene(mesh, config.robot, config.obstacles);
   const sim::RangeSimulator simulator(scene.mesh);
   return HitVoxelCentres(simulator, sensor, views, config.resolution);
-}
-
-std::vector<Vec3> SamplesNear(const std::vector<Vec3>& samples, const std::vector<Vec3>& voxels,
-                              double tolerance) {
-  std::vector<Vec3> near;
-  if (voxels.empty()) return near;
-  const PointCloud cloud{voxels};
-  const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  for (const Vec3& sample : samples) {
-    std::size_t nearest = 0;
-    double distance_squared = 0;
-    tree.knnSearch(sample.data(), 1, &nearest, &distance_squared);
-    if (distance_squared <= tolerance * tolerance) near.push_back(sample);
-  }
-  return near;
 }
 
 }  // namespace vantage::sim_client

@@ -43,8 +43,7 @@ struct OracleConfig {
 StatusOr<std::vector<Vec3>> OracleVisibleVoxels(const SimConfig& config, const sim::Mesh& mesh,
                                                 const OracleConfig& oracle);
 
-// The samples within `tolerance` of one of `voxels`: those some view could cover.
-std::vector<Vec3> SamplesNear(const std::vector<Vec3>& samples, const std::vector<Vec3>& voxels,
-                              double tolerance);
+// The samples some view could cover: sim::SamplesNear(samples, OracleVisibleVoxels(...),
+// tolerance).
 
 }  // namespace vantage::sim_client

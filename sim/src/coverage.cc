@@ -54,20 +54,26 @@ std::vector<Vec3> SampleSurface(const Mesh& mesh, std::size_t count, std::uint64
   return samples;
 }
 
-double Coverage(const std::vector<Vec3>& samples, const std::vector<Vec3>& reconstructed,
-                double tolerance) {
-  if (samples.empty() || reconstructed.empty()) return 0.0;
-  const PointCloud cloud{reconstructed};
+std::vector<Vec3> SamplesNear(const std::vector<Vec3>& samples, const std::vector<Vec3>& points,
+                              double tolerance) {
+  std::vector<Vec3> near;
+  if (samples.empty() || points.empty()) return near;
+  const PointCloud cloud{points};
   const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   const double limit = tolerance * tolerance;
-  std::size_t covered = 0;
   for (const Vec3& sample : samples) {
     std::size_t nearest = 0;
     double distance_squared = 0;
     tree.knnSearch(sample.data(), 1, &nearest, &distance_squared);
-    if (distance_squared <= limit) ++covered;
+    if (distance_squared <= limit) near.push_back(sample);
   }
-  return double(covered) / double(samples.size());
+  return near;
+}
+
+double Coverage(const std::vector<Vec3>& samples, const std::vector<Vec3>& reconstructed,
+                double tolerance) {
+  if (samples.empty()) return 0.0;
+  return double(SamplesNear(samples, reconstructed, tolerance).size()) / double(samples.size());
 }
 
 }  // namespace vantage::sim

@@ -75,6 +75,30 @@ TEST(Compare, EverySideOfASphereIsVisibleAndCoverageOfItIsAtLeastTheAbsolute) {
   std::filesystem::remove_all(config.out_dir);
 }
 
+TEST(Compare, EachPairTakesTheParametersItsStrategiesDeclare) {
+  CompareConfig config;
+  config.objects = {"sphere"};
+  config.pairs = {{"view_sphere", "vuv"}, {"frontier_clusters", "vuv"}};
+  config.base.size = 0.3;
+  config.base.resolution = 0.02;
+  config.base.width = 32;
+  config.base.height = 24;
+  config.base.max_views = 2;
+  config.base.coverage_samples = 500;
+  config.out_dir = (std::filesystem::temp_directory_path() /
+                    ("vantage_compare_params_" + std::to_string(::getpid())))
+                       .string();
+  std::ostringstream log;
+  // sphere_count is frontier_clusters' alone; view_sphere runs without it.
+  config.params = "sphere_count=8,synthesis.count=16";
+  EXPECT_TRUE(RunComparison(config, log).ok()) << log.str();
+  config.params = "no_such_key=1";
+  const Status unknown = RunComparison(config, log).status();
+  EXPECT_EQ(unknown.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(unknown.message(), HasSubstr("no_such_key"));
+  std::filesystem::remove_all(config.out_dir);
+}
+
 TEST(Compare, TheOracleIsTheFreeFlyers) {
   SimConfig config;
   config.robot.kind = RobotKind::kTurntable;

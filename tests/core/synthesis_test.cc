@@ -177,16 +177,20 @@ bool Blocked(const PartialModel& model, const WorkspaceGrid& grid, const Vec3& f
   return false;
 }
 
-TEST(FrontierClusters, AViewLooksIntoAnOpenBoxThroughItsOpening) {
-  const PartialModel model = OpenBoxSeenFromTheSide();
+// frontier_clusters' views of `model` (a free flyer, the default sensor, the centre at 0).
+StatusOr<std::vector<Pose>> FrontierClusterViews(const PartialModel& model,
+                                                 const ParamMap& params) {
   const WorkspaceGrid grid(model);
   const Sensor sensor(SensorConfig{});
   const FreeFlyer robot;
   const SynthesisContext context{model, grid, sensor, robot, Vec3::Zero()};
-  const std::vector<Pose> poses = MakeSynthesisMethod("frontier_clusters", {{"sphere_count", "0"}})
-                                      .value()
-                                      ->Generate(context, {})
-                                      .value();
+  return MakeSynthesisMethod("frontier_clusters", params).value()->Generate(context, {});
+}
+
+TEST(FrontierClusters, AViewLooksIntoAnOpenBoxThroughItsOpening) {
+  const PartialModel model = OpenBoxSeenFromTheSide();
+  const WorkspaceGrid grid(model);
+  const std::vector<Pose> poses = FrontierClusterViews(model, {{"sphere_count", "0"}}).value();
   ASSERT_FALSE(poses.empty());
   int looking_in = 0;
   for (const Pose& pose : poses) {
@@ -211,13 +215,7 @@ TEST(FrontierClusters, AViewSlidesBackWhenItsLineOfSightIsBlocked) {
   // A plate 0.17 m above the opening: every view above the box stands below it.
   const PartialModel model = OpenBoxSeenFromTheSide(0.26);
   const WorkspaceGrid grid(model);
-  const Sensor sensor(SensorConfig{});
-  const FreeFlyer robot;
-  const SynthesisContext context{model, grid, sensor, robot, Vec3::Zero()};
-  const std::vector<Pose> poses = MakeSynthesisMethod("frontier_clusters", {{"sphere_count", "0"}})
-                                      .value()
-                                      ->Generate(context, {})
-                                      .value();
+  const std::vector<Pose> poses = FrontierClusterViews(model, {{"sphere_count", "0"}}).value();
   ASSERT_FALSE(poses.empty());
   int below_the_plate = 0;
   for (const Pose& pose : poses) {
@@ -232,13 +230,7 @@ TEST(FrontierClusters, AViewSlidesBackWhenItsLineOfSightIsBlocked) {
 
 TEST(FrontierClusters, AddsTheSphereAndRefusesAnEmptyRange) {
   const PartialModel model = OpenBoxSeenFromTheSide();
-  const WorkspaceGrid grid(model);
-  const Sensor sensor(SensorConfig{});
-  const FreeFlyer robot;
-  const SynthesisContext context{model, grid, sensor, robot, Vec3::Zero()};
-  const auto generate = [&](const ParamMap& params) {
-    return MakeSynthesisMethod("frontier_clusters", params).value()->Generate(context, {});
-  };
+  const auto generate = [&](const ParamMap& params) { return FrontierClusterViews(model, params); };
   const std::size_t aimed = generate({{"sphere_count", "0"}})->size();
   EXPECT_EQ(generate({{"sphere_count", "10"}})->size(), aimed + 10);
   EXPECT_EQ(generate({{"sphere_count", "10"}, {"max_clusters", "0"}})->size(), 10u);

@@ -230,6 +230,17 @@ double SphereCoverage(const std::vector<Vec3>& eyes) {
   return Coverage(SampleSurface(sphere, 20000, 1), occupied, 0.01);
 }
 
+TEST(Coverage, SamplesNearAPointAreThoseWithinTheTolerance) {
+  const std::vector<Vec3> samples = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 2, 0)};
+  const std::vector<Vec3> points = {Vec3(0, 0, 0.005), Vec3(1, 0.02, 0)};
+  const std::vector<Vec3> near = SamplesNear(samples, points, 0.01);
+  ASSERT_EQ(near.size(), 1u);
+  EXPECT_EQ(near[0], Vec3(0, 0, 0));
+  EXPECT_EQ(SamplesNear(samples, points, 0.03).size(), 2u);
+  EXPECT_TRUE(SamplesNear(samples, {}, 1.0).empty());
+  EXPECT_DOUBLE_EQ(Coverage(samples, points, 0.03), 2.0 / 3.0);
+}
+
 TEST(Coverage, OneViewOfASphereCoversItsVisibleCap) {
   // From distance d a sphere of radius r shows the cap of area fraction (1 - r/d) / 2.
   const double visible = (1.0 - 0.15 / 0.8) / 2.0;
