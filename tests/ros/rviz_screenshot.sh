@@ -20,8 +20,9 @@ xvfb-run -a -s "-screen 0 1280x720x24" bash -c '
     > "$WORK/launch.log" 2>&1 &
   launch=$!
   stop() { kill -INT "$launch" 2>/dev/null; wait "$launch" 2>/dev/null || true; }
-  for _ in $(seq 600); do
-    grep -q "^view  6/6" "$WORK/launch.log" && break
+  # Until the last view is in or the launch ends (its own timeouts end it); ctest bounds the rest.
+  # A fixed wait here failed on a loaded machine.
+  until grep -q "^view  6/6" "$WORK/launch.log"; do
     kill -0 "$launch" 2>/dev/null || break
     sleep 0.2
   done
