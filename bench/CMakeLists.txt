@@ -1,4 +1,4 @@
-add_executable(vantage-bench vantage_bench.cc arm_paths.cc baseline.cc durability.cc heap.cc paths.cc scaling.cc
+add_executable(vantage-bench vantage_bench.cc arm_paths.cc baseline.cc durability.cc heap.cc loop.cc paths.cc scaling.cc
   scenes.cc)
 # The baseline a full run is compared with (bench/baseline.h).
 target_compile_definitions(vantage-bench PRIVATE

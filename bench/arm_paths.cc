@@ -65,6 +65,7 @@ int RunArmPaths(bool quick, const sim::RangeSimulator& simulator) {
   ThreadPool pool(2);
   const Planner planner(pool);
   PlanRequest request;
+  request.metric = "fig";  // as the baseline was measured
   request.synthesis_params = {{"count", quick ? "64" : "320"}, {"radius", "0.5"}};
   request.top_k = 10;
   request.current_state = kStart;

@@ -71,6 +71,7 @@ int RunPaths(bool quick) {
 
   // 1. A plan's costing of every candidate against its evaluation, 320 candidates.
   PlanRequest request;
+  request.metric = "fig";  // as the baseline was measured
   request.synthesis_params = {{"count", quick ? "64" : "320"}, {"radius", "1.0"}};
   request.top_k = 10;
   request.current_state = FreeFlyer::StateOfBodyPose(start);

@@ -135,6 +135,7 @@ PlanningSession ScannedSession(const sim::RangeSimulator& simulator, const Sessi
 
 PlanRequest ViewSphere(int count, double radius) {
   PlanRequest request;
+  request.metric = "fig";  // as the tables and the baseline were measured
   request.synthesis_params = {{"count", std::to_string(count)}, {"radius", Format("%.3f", radius)}};
   request.top_k = 1;
   return request;

@@ -29,6 +29,7 @@
 #include "baseline.h"
 #include "durability.h"
 #include "heap.h"
+#include "loop.h"
 #include "paths.h"
 #include "reconstruction.h"
 #include "scaling.h"
@@ -44,6 +45,8 @@
 namespace {
 
 using namespace vantage;
+using bench::LoopFigures;
+using bench::MeasureLoops;
 using bench::PeakHeap;
 
 struct Scene {
@@ -99,62 +102,6 @@ bool SameLeaves(const PartialModel& a, const PartialModel& b) {
   check(a, b);
   check(b, a);
   return same;
-}
-
-// The loop users wait for: vantage-sim's reconstruction of the bunny in process (view sphere of 64
-// at 1 m, fig, 12 views, misses cleared), per view: the wall time of integration and of planning.
-struct LoopFigures {
-  std::string name;
-  double integrate_ms = 0, plan_ms = 0;  // per view (plans: the 11 that have one)
-  double final_coverage = 0;
-  double loop_ms() const { return integrate_ms + plan_ms; }
-};
-
-LoopFigures MeasureLoop(const sim::Mesh& mesh, sim_client::SimConfig config,
-                        const std::string& name) {
-  LoopFigures figures;
-  figures.name = name;
-  std::unique_ptr<sim_client::Backend> backend = sim_client::MakeInProcessBackend();
-  const sim_client::SimResult result =
-      sim_client::RunReconstruction(config, mesh, *backend).value();
-  int plans = 0;
-  for (const sim_client::StepRecord& step : result.steps) {
-    figures.integrate_ms += step.integrate_ms / double(result.steps.size());
-    if (step.plan_wall_ms > 0) figures.plan_ms += step.plan_wall_ms, ++plans;
-  }
-  if (plans > 0) figures.plan_ms /= plans;
-  figures.final_coverage = result.steps.back().coverage;
-  return figures;
-}
-
-std::vector<LoopFigures> MeasureLoops(const sim::Mesh& mesh, bool quick) {
-  sim_client::SimConfig demo;  // the demo's settings
-  demo.coverage_samples = quick ? 2000 : 20000;
-  if (quick) {
-    demo.max_views = 3;
-    demo.resolution = 0.02;
-    demo.width = 48;
-    demo.height = 36;
-  }
-  std::vector<LoopFigures> loops;
-  sim_client::SimConfig today = demo;  // as the loop ran before: misses as far points, no clip
-  today.misses_as_points = true;
-  today.region = IntegrationRegion::kEverywhere;
-  const std::string settings = quick ? "quick (48x36, 2 cm, 3 views)" : "demo (160x120, 1 cm)";
-  loops.push_back(MeasureLoop(mesh, today, settings + ", as before"));
-  loops.push_back(MeasureLoop(mesh, demo, settings));
-  if (quick) return loops;
-  for (const auto& [width, height, resolution] : std::vector<std::tuple<int, int, double>>{
-           {640, 480, 0.01}, {160, 120, 0.005}, {640, 480, 0.005}}) {
-    sim_client::SimConfig config = demo;
-    config.width = width;
-    config.height = height;
-    config.resolution = resolution;
-    char name[64];
-    std::snprintf(name, sizeof(name), "%dx%d, %g mm", width, height, resolution * 1000);
-    loops.push_back(MeasureLoop(mesh, config, name));
-  }
-  return loops;
 }
 
 struct VoxelStreamFigures {

@@ -248,9 +248,10 @@ std::vector<std::pair<std::string, std::string>> Methods(const CompareConfig& co
   return methods;
 }
 
-}  // namespace
-
-namespace {
+// A method's name in the plots: the metric alone on the view sphere.
+std::string SeriesName(const std::string& synthesis, const std::string& metric) {
+  return synthesis == "view_sphere" ? metric : synthesis + "+" + metric;
+}
 
 // Every key of config.params is taken by some pair's synthesis method or metric.
 Status CheckParams(const CompareConfig& config) {
@@ -359,7 +360,7 @@ StatusOr<ComparisonResult> RunComparison(const CompareConfig& config, std::ostre
           mean_curve[i] += curve[i] / double(runs.size());
         }
       }
-      plot.emplace_back(synthesis == "view_sphere" ? metric : synthesis + "+" + metric, mean_curve);
+      plot.emplace_back(SeriesName(synthesis, metric), mean_curve);
       comparison.rows.push_back(std::move(row));
       for (RunCurves& run : runs) comparison.runs.push_back(std::move(run));
     }
@@ -373,8 +374,7 @@ StatusOr<ComparisonResult> RunComparison(const CompareConfig& config, std::ostre
     std::vector<std::pair<std::string, std::vector<double>>> mean;
     std::vector<int> runs;
     for (const RunCurves& run : comparison.runs) {
-      const std::string name =
-          run.synthesis == "view_sphere" ? run.metric : run.synthesis + "+" + run.metric;
+      const std::string name = SeriesName(run.synthesis, run.metric);
       auto it =
           std::find_if(mean.begin(), mean.end(), [&](const auto& m) { return m.first == name; });
       if (it == mean.end()) {

@@ -444,7 +444,6 @@ std::string CoverageSvg(const std::string& title,
 
 namespace {
 
-// The parameters a strategy declares (none for an unknown name: the planner reports it).
 bool Declares(const std::vector<ParamSpec>& specs, const std::string& key) {
   for (const ParamSpec& spec : specs) {
     if (spec.name == key) return true;
@@ -452,6 +451,7 @@ bool Declares(const std::vector<ParamSpec>& specs, const std::string& key) {
   return false;
 }
 
+// The parameters a strategy declares (none for an unknown name: the planner reports it).
 template <typename Info>
 std::vector<ParamSpec> SpecsOf(const std::vector<Info>& infos, const std::string& name) {
   for (const Info& info : infos) {

@@ -87,28 +87,46 @@ StatusOr<Coverage> BuildCoverage(const WorkspaceGrid& grid, const VisibilityEngi
   return coverage;
 }
 
-// Plain greedy on the groups: the views in the order taken (fewer than k when the gain runs out).
-std::vector<std::uint32_t> GreedyCover(const Coverage& coverage, std::size_t k) {
-  std::vector<bool> covered(coverage.group_weight.size(), false),
-      taken(coverage.groups_of_view.size(), false);
-  std::vector<std::uint32_t> chosen;
-  while (chosen.size() < k) {
-    double best_gain = 0;
-    std::size_t best = taken.size();
-    for (std::size_t view = 0; view < taken.size(); ++view) {
-      if (taken[view]) continue;
-      double gain = 0;
-      for (std::uint32_t group : coverage.groups_of_view[view]) {
-        if (!covered[group]) gain += coverage.group_weight[group];
-      }
-      if (gain > best_gain) best_gain = gain, best = view;
-    }
-    if (best == taken.size()) break;
-    taken[best] = true;
-    chosen.push_back(std::uint32_t(best));
-    for (std::uint32_t group : coverage.groups_of_view[best]) covered[group] = true;
+// What `view` adds to the groups covered so far.
+double Gain(const Coverage& coverage, std::uint32_t view, const std::vector<bool>& covered) {
+  double gain = 0;
+  for (std::uint32_t group : coverage.groups_of_view[view]) {
+    if (!covered[group]) gain += coverage.group_weight[group];
   }
-  return chosen;
+  return gain;
+}
+
+struct Pick {
+  std::uint32_t view;
+  double gain;  // its marginal gain given the picks before it
+};
+
+// Greedy over `candidates`: at most k of them, each the one that adds the most, in the order
+// taken; it ends early where nothing adds anything.
+std::vector<Pick> GreedyOrder(const Coverage& coverage,
+                              const std::vector<std::uint32_t>& candidates, std::size_t k) {
+  std::vector<bool> covered(coverage.group_weight.size(), false), taken(candidates.size(), false);
+  std::vector<Pick> picks;
+  while (picks.size() < k) {
+    Pick best{0, 0.0};
+    std::size_t best_at = candidates.size();
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      if (taken[i]) continue;
+      const double gain = Gain(coverage, candidates[i], covered);
+      if (gain > best.gain) best = {candidates[i], gain}, best_at = i;
+    }
+    if (best_at == candidates.size()) break;
+    taken[best_at] = true;
+    for (std::uint32_t group : coverage.groups_of_view[best.view]) covered[group] = true;
+    picks.push_back(best);
+  }
+  return picks;
+}
+
+std::vector<std::uint32_t> ViewsOf(const std::vector<Pick>& picks) {
+  std::vector<std::uint32_t> views;
+  for (const Pick& pick : picks) views.push_back(pick.view);
+  return views;
 }
 
 double CoverValue(const Coverage& coverage, const std::vector<std::uint32_t>& views) {
@@ -218,7 +236,9 @@ Status SelectSetCover(const WorkspaceGrid& grid, const VisibilityEngine& engine,
   }
   StatusOr<Coverage> coverage = BuildCoverage(grid, engine, first_per_ray, views, stop, scratch);
   if (!coverage.ok()) return coverage.status();
-  const std::vector<std::uint32_t> greedy = GreedyCover(*coverage, k);
+  std::vector<std::uint32_t> all(views.size());
+  std::iota(all.begin(), all.end(), 0u);
+  const std::vector<std::uint32_t> greedy = ViewsOf(GreedyOrder(*coverage, all, k));
   std::vector<std::uint32_t> chosen = greedy;
   if (greedy.size() == k && views.size() > k) {
     std::vector<std::uint32_t> exact =
@@ -229,23 +249,9 @@ Status SelectSetCover(const WorkspaceGrid& grid, const VisibilityEngine& engine,
   // The chosen views, each with its marginal gain given those before it, largest first; a view
   // that adds nothing to the others is left out.
   std::vector<ScoredView> result;
-  std::vector<bool> covered(coverage->group_weight.size(), false), used(chosen.size(), false);
-  for (std::size_t round = 0; round < chosen.size(); ++round) {
-    double best_gain = 0;
-    std::size_t best = chosen.size();
-    for (std::size_t i = 0; i < chosen.size(); ++i) {
-      if (used[i]) continue;
-      double gain = 0;
-      for (std::uint32_t group : coverage->groups_of_view[chosen[i]]) {
-        if (!covered[group]) gain += coverage->group_weight[group];
-      }
-      if (gain > best_gain) best_gain = gain, best = i;
-    }
-    if (best == chosen.size()) break;
-    used[best] = true;
-    for (std::uint32_t group : coverage->groups_of_view[chosen[best]]) covered[group] = true;
-    ScoredView view = std::move(views[chosen[best]]);
-    view.score = best_gain;
+  for (const Pick& pick : GreedyOrder(*coverage, chosen, chosen.size())) {
+    ScoredView view = std::move(views[pick.view]);
+    view.score = pick.gain;
     view.utility = view.score - request.motion_cost_weight * view.motion_cost;
     result.push_back(std::move(view));
   }

@@ -34,8 +34,7 @@ struct Settings {
 
 // The frontier voxels' clusters: 26-connected components, each split by the cells of a grid of
 // `cluster_size`, largest first.
-std::vector<Cluster> FrontierClusters(const WorkspaceGrid& grid, const PartialModel& model,
-                                      double cluster_size) {
+std::vector<Cluster> FrontierClusters(const WorkspaceGrid& grid, double cluster_size) {
   std::vector<std::uint8_t> frontier(grid.size(), 0);
   const std::vector<std::uint32_t> workspace = grid.WorkspaceIndices();
   for (std::uint32_t index : workspace) frontier[index] = grid.IsFrontierUnknown(index) ? 1 : 0;
@@ -50,7 +49,7 @@ std::vector<Cluster> FrontierClusters(const WorkspaceGrid& grid, const PartialMo
     while (!stack.empty()) {
       const std::uint32_t index = stack.back();
       stack.pop_back();
-      const Vec3 centre = model.CenterOf(grid.KeyAt(index));
+      const Vec3 centre = grid.CenterAt(index);
       const std::array<std::int64_t, 3> cell = {
           std::int64_t(std::floor(centre.x() / cluster_size)),
           std::int64_t(std::floor(centre.y() / cluster_size)),
@@ -114,7 +113,7 @@ class FrontierClustersImpl final : public SynthesisMethod {
     }
     const WorkspaceGrid& grid = context.grid;
     const PartialModel& model = context.model;
-    const std::vector<Cluster> clusters = FrontierClusters(grid, model, settings_.cluster_size);
+    const std::vector<Cluster> clusters = FrontierClusters(grid, settings_.cluster_size);
     VANTAGE_RETURN_IF_ERROR(PollStop(stop));
     // A view nearer its target than the sensor's least depth (and a voxel) would see nothing of it.
     const double nearest = context.sensor.config().min_depth + model.resolution();
