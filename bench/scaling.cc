@@ -163,17 +163,25 @@ class Scaling {
 
   Series Rays() {
     Series s{"plan_vs_rays", "Plan time against rays per view (1 cm, 64 candidates, fig)"};
-    s.columns = {"rays", "plan ms", "ns per ray and candidate"};
-    s.x_label = "rays per view", s.y_label = "plan ms";
+    s.columns = {"rays", "plan ms, whole views", "plan ms, chunks",
+                 "ns per ray and candidate, whole", "ns per ray and candidate, chunks"};
+    s.x_label = "rays per view", s.y_label = "plan ms (chunks)";
     const std::vector<std::pair<int, int>> sizes =
         quick_ ? std::vector<std::pair<int, int>>{{80, 60}, {160, 120}}
                : std::vector<std::pair<int, int>>{{80, 60}, {160, 120}, {320, 240}, {640, 480}};
     for (const auto& [width, height] : sizes) {
       const PlanningSession session =
           ScannedSession(simulator_, MakeConfig(0.01, 0.6, width, height), pool_);
+      // Each view's trace held whole before the metric reads it, as before chunks (chunk_rays 0),
+      // and a chunk of rows at a time (the default), in one run.
+      PlanRequest whole = ViewSphere(64, 1.0);
+      whole.chunk_rays = 0;
+      const double whole_ms = PlanMs(session, whole);
       const double ms = PlanMs(session, ViewSphere(64, 1.0));
       const double rays = double(width) * height;
-      s.rows.push_back({std::to_string(width) + "x" + std::to_string(height), Format("%.1f", ms),
+      s.rows.push_back({std::to_string(width) + "x" + std::to_string(height),
+                        Format("%.1f", whole_ms), Format("%.1f", ms),
+                        Format("%.1f", whole_ms * 1e6 / (rays * 64)),
                         Format("%.1f", ms * 1e6 / (rays * 64))});
       s.points.emplace_back(rays, ms);
     }
@@ -253,7 +261,8 @@ class Scaling {
 
   Series Memory() {
     Series s{"memory_vs_resolution", "Memory of a session against resolution (0.6 m, one scan)"};
-    s.columns = {"resolution", "octree MB", "session heap MB", "a plan's peak heap MB"};
+    s.columns = {"resolution", "octree MB", "session heap MB", "a plan's peak heap MB, whole views",
+                 "a plan's peak heap MB, chunks"};
     s.x_label = "voxel edge (mm)", s.y_label = "session heap MB";
     for (const double resolution : quick_ ? std::vector<double>{0.02, 0.01}
                                           : std::vector<double>{0.02, 0.01, 0.005, 0.0025}) {
@@ -262,6 +271,14 @@ class Scaling {
       const long long before = HeapNow();
       session.emplace(ScannedSession(simulator_, config, pool_));
       const long long session_bytes = HeapNow() - before;
+      PlanRequest whole = ViewSphere(64, 1.0);
+      whole.chunk_rays = 0;  // each view's trace held whole, as before chunks
+      planner_.ReleaseScratch();  // what earlier plans kept is not this plan's
+      const long long whole_heap = PeakHeap([&] {
+        (void)planner_.Plan(session->model(), session->sensor(), session->robot(), whole);
+      });
+      // The walk's and the planner's kept buffers go first, so the chunked plan's peak is its own.
+      planner_.ReleaseScratch();
       const long long plan_heap = PeakHeap([&] {
         (void)planner_.Plan(session->model(), session->sensor(), session->robot(),
                             ViewSphere(64, 1.0));
@@ -269,6 +286,7 @@ class Scaling {
       const double tree_mb = double(session->model().Stats().memory_bytes) / 1e6;
       s.rows.push_back({Format("%.1f mm", resolution * 1000), Format("%.1f", tree_mb),
                         Format("%.1f", double(session_bytes) / 1e6),
+                        Format("%.1f", double(whole_heap) / 1e6),
                         Format("%.1f", double(plan_heap) / 1e6)});
       s.points.emplace_back(resolution * 1000, double(session_bytes) / 1e6);
     }

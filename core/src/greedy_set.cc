@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <iterator>
 #include <stdexcept>
 #include <utility>
@@ -18,15 +19,19 @@ Status SelectGreedySet(const WorkspaceGrid& grid, const Sensor& sensor,
   const EvaluationContext context{grid, sensor, grid.model().config().band};
   if (scratch.metric_marks.size() != grid.size()) scratch.metric_marks.Resize(grid.size());
   std::vector<std::uint8_t> seen(grid.size(), 0);
-  auto trace = [&](const ScoredView& view) {
-    engine.Trace(view.view.sensor_pose, &scratch.trace, stop ? &stop : nullptr);
-    return scratch.trace.stopped ? TraceStopStatus(scratch.trace, stop) : Status::Ok();
+  // The view's rays a chunk at a time, each handed to `consume`.
+  auto trace = [&](const ScoredView& view, const std::function<void(ViewTrace&)>& consume) {
+    return engine.TraceInChunks(view.view.sensor_pose, &scratch.trace, stop ? &stop : nullptr,
+                                consume)
+               ? Status::Ok()
+               : TraceStopStatus(scratch.trace, stop);
   };
   auto take = [&](ScoredView view, std::vector<ScoredView>* chosen) {
-    VANTAGE_RETURN_IF_ERROR(trace(view));
-    for (const TracedVoxel& voxel : scratch.trace.voxels) {
-      if (voxel.voxel_class == VoxelClass::kUnknown) seen[voxel.index] = 1;
-    }
+    VANTAGE_RETURN_IF_ERROR(trace(view, [&](ViewTrace& chunk) {
+      for (const TracedVoxel& voxel : chunk.voxels) {
+        if (voxel.voxel_class == VoxelClass::kUnknown) seen[voxel.index] = 1;
+      }
+    }));
     chosen->push_back(std::move(view));
     return Status::Ok();
   };
@@ -64,14 +69,17 @@ Status SelectGreedySet(const WorkspaceGrid& grid, const Sensor& sensor,
     // Its gain given the chosen views: the voxels they see, where unknown, count as known.
     ScoredView& view = rest[best];
     if (!view.overlap_rejected) {
-      VANTAGE_RETURN_IF_ERROR(trace(view));
-      for (TracedVoxel& voxel : scratch.trace.voxels) {
-        if (voxel.voxel_class == VoxelClass::kUnknown && seen[voxel.index] != 0) {
-          voxel.voxel_class = VoxelClass::kFree;
-        }
-      }
+      ScoreSums sums;
       scratch.metric_marks.Reset();
-      view.score = metric.Score(scratch.trace, context, scratch.metric_marks);
+      VANTAGE_RETURN_IF_ERROR(trace(view, [&](ViewTrace& chunk) {
+        for (TracedVoxel& voxel : chunk.voxels) {
+          if (voxel.voxel_class == VoxelClass::kUnknown && seen[voxel.index] != 0) {
+            voxel.voxel_class = VoxelClass::kFree;
+          }
+        }
+        metric.Add(chunk, context, scratch.metric_marks, sums);
+      }));
+      view.score = metric.Total(sums);
       if (!std::isfinite(view.score)) throw std::logic_error("metric returned a non-finite score");
     }
     view.utility = view.score - request.motion_cost_weight * view.motion_cost;

@@ -121,10 +121,12 @@ std::string Mib(std::uint64_t bytes) {
 }
 
 // Sets aside each thread's per-ray buffers and its share of the traces, and returns the voxels a
-// thread's trace (with its walk's buffers) may hold.
+// thread's trace (with its walk's buffers) may hold. A thread holds one chunk of a view's rays at a
+// time (ChunkRows), so both follow the chunk, not the sensor.
 StatusOr<std::size_t> ReserveTraces(PlanMemory& memory, const WorkspaceGrid& grid,
-                                    const Sensor& sensor, std::size_t threads) {
-  const std::uint64_t rays = sensor.rays().size();
+                                    const VisibilityEngine& engine, std::size_t threads) {
+  const std::uint64_t rays =
+      std::uint64_t(engine.chunk_rows()) * std::uint64_t(engine.sensor().config().width);
   // The walk's per-ray buffers (ray spans, lanes, tags and spans, the direct records, the rays
   // that meet the workspace) and the metric's and the stats' marks, a byte a cell each.
   constexpr std::uint64_t kBytesPerRay = 48;
@@ -256,6 +258,7 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
   StatusOr<std::unique_ptr<VisibilityEngine>> engine = MakeEngine(request.engine, grid, sensor);
   if (!engine.ok()) return engine.status();
+  (*engine)->set_chunk_rays(request.chunk_rays);
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
   VANTAGE_RETURN_IF_ERROR(
       metric.Prepare(EvaluationContext{grid, sensor, model.config().band}, stop));
@@ -294,7 +297,7 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   std::size_t max_voxels = 0;  // a thread's trace; 0: no limit
   if (request.memory != nullptr && !scored.empty()) {
     StatusOr<std::size_t> granted =
-        ReserveTraces(*request.memory, grid, sensor, std::min(pool_.slots(), scored.size()));
+        ReserveTraces(*request.memory, grid, **engine, std::min(pool_.slots(), scored.size()));
     if (!granted.ok()) return granted.status();
     max_voxels = *granted;
   }

@@ -47,16 +47,19 @@ StatusOr<Coverage> BuildCoverage(const WorkspaceGrid& grid, const VisibilityEngi
   std::vector<std::uint64_t> signatures;                     // words per touched cell
   std::vector<double> weights;
   for (std::size_t view = 0; view < n; ++view) {
-    engine.Trace(views[view].view.sensor_pose, &scratch.trace, stop ? &stop : nullptr);
-    if (scratch.trace.stopped) return TraceStopStatus(scratch.trace, stop);
-    ForEachElement(scratch.trace, grid, first_per_ray, [&](std::uint32_t index, double weight) {
+    const auto add = [&](std::uint32_t index, double weight) {
       const auto [it, added] = cell_of.try_emplace(index, std::uint32_t(weights.size()));
       if (added) {
         weights.push_back(weight);
         signatures.resize(signatures.size() + words, 0);
       }
       signatures[it->second * words + view / 64] |= std::uint64_t(1) << (view % 64);
-    });
+    };
+    if (!engine.TraceInChunks(
+            views[view].view.sensor_pose, &scratch.trace, stop ? &stop : nullptr,
+            [&](const ViewTrace& chunk) { ForEachElement(chunk, grid, first_per_ray, add); })) {
+      return TraceStopStatus(scratch.trace, stop);
+    }
   }
   // Cells with one signature become one group.
   std::vector<std::uint32_t> cells(weights.size());

@@ -1,5 +1,5 @@
-// Scoring views: each view traced and scored on the pool, and the distinct voxel counts of the
-// views a plan returns.
+// Scoring views: each view traced and scored on the pool a chunk of rays at a time, and the
+// distinct voxel counts of the views a plan returns.
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -14,27 +14,25 @@
 namespace vantage::internal {
 namespace {
 
-// Ray counts of one trace, and with `distinct` the distinct voxels per class (a pass over the
-// trace with marks, so it is left for the views a plan returns).
-ViewStats ComputeStats(const ViewTrace& trace, bool distinct, VoxelMarks& marks) {
-  ViewStats stats;
-  stats.rays = trace.rays.size();
-  stats.voxel_visits = trace.voxels.size();
-  for (const TracedRay& ray : trace.rays) stats.rays_hit_occupied += ray.hit_occupied ? 1 : 0;
-  if (!distinct) return stats;
-  marks.Reset();
+// Adds one chunk's ray counts to `stats`, and with `distinct` its voxels not seen in the view's
+// earlier chunks per class (marks reset once per view: a pass with marks, so it is left for the
+// views a plan returns).
+void AddStats(const ViewTrace& chunk, bool distinct, VoxelMarks& marks, ViewStats* stats) {
+  stats->rays += chunk.rays.size();
+  stats->voxel_visits += chunk.voxels.size();
+  for (const TracedRay& ray : chunk.rays) stats->rays_hit_occupied += ray.hit_occupied ? 1 : 0;
+  if (!distinct) return;
   // Counted without branches: whether a voxel was seen before is a coin toss where rays overlap.
   std::uint64_t free = 0, unknown = 0, occupied = 0;
-  for (const TracedVoxel& voxel : trace.voxels) {
+  for (const TracedVoxel& voxel : chunk.voxels) {
     const std::uint64_t fresh = marks.MarkCount(voxel.index);
     free += fresh & (voxel.voxel_class == VoxelClass::kFree ? 1u : 0u);
     unknown += fresh & (voxel.voxel_class == VoxelClass::kUnknown ? 1u : 0u);
     occupied += fresh & (voxel.voxel_class == VoxelClass::kOccupied ? 1u : 0u);
   }
-  stats.free = free;
-  stats.unknown = unknown;
-  stats.occupied = occupied;
-  return stats;
+  stats->free += free;
+  stats->unknown += unknown;
+  stats->occupied += occupied;
 }
 
 // The first reason a parallel loop stopped, kept once; later items see `stopped()` and skip.
@@ -84,23 +82,28 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
       mine.stats_marks.Resize(grid.size());
     }
     ScoredView& scored = (*views)[i];
-    engine.Trace(scored.view.sensor_pose, &mine.trace, stop ? &stop : nullptr);
-    if (mine.trace.stopped) {
+    // The view's rays a chunk at a time: counted, then scored, while the chunk is in cache.
+    ViewStats stats;
+    ScoreSums sums;
+    mine.metric_marks.Reset();
+    if (distinct_counts) mine.stats_marks.Reset();
+    const bool traced = engine.TraceInChunks(
+        scored.view.sensor_pose, &mine.trace, stop ? &stop : nullptr, [&](const ViewTrace& chunk) {
+          AddStats(chunk, distinct_counts, mine.stats_marks, &stats);
+          metric.Add(chunk, context, mine.metric_marks, sums);
+        });
+    if (!traced) {
       first.Keep(TraceStopStatus(mine.trace, stop));
       return;
     }
-    scored.stats = ComputeStats(mine.trace, distinct_counts, mine.stats_marks);
-    // A large view's scoring takes a while: the stop is polled between its steps too.
-    if (first.Keep(PollStop(stop))) return;
-    const double overlap = scored.stats.rays == 0
-                               ? 0.0
-                               : double(scored.stats.rays_hit_occupied) / double(scored.stats.rays);
+    scored.stats = stats;
+    const double overlap =
+        stats.rays == 0 ? 0.0 : double(stats.rays_hit_occupied) / double(stats.rays);
     if (min_overlap > 0 && overlap < min_overlap) {
       scored.overlap_rejected = true;
       scored.score = 0;
     } else {
-      mine.metric_marks.Reset();
-      scored.score = metric.Score(mine.trace, context, mine.metric_marks);
+      scored.score = metric.Total(sums);
     }
     if (!std::isfinite(scored.score)) {
       throw std::logic_error("metric returned a non-finite score");
@@ -118,12 +121,16 @@ Status CountDistinctVoxels(ThreadPool& pool, const WorkspaceGrid& grid,
     PlanScratch& mine = scratch[slot];
     if (mine.stats_marks.size() != grid.size()) mine.stats_marks.Resize(grid.size());
     ScoredView& view = (*views)[i];
-    engine.Trace(view.view.sensor_pose, &mine.trace, stop ? &stop : nullptr);
-    if (mine.trace.stopped) {
+    ViewStats stats;
+    mine.stats_marks.Reset();
+    if (!engine.TraceInChunks(view.view.sensor_pose, &mine.trace, stop ? &stop : nullptr,
+                              [&](const ViewTrace& chunk) {
+                                AddStats(chunk, /*distinct=*/true, mine.stats_marks, &stats);
+                              })) {
       first.Keep(TraceStopStatus(mine.trace, stop));
       return;
     }
-    view.stats = ComputeStats(mine.trace, /*distinct=*/true, mine.stats_marks);
+    view.stats = stats;
   });
   return first.status();
 }

@@ -1,5 +1,10 @@
 #include "vantage/visibility.h"
 
+#include <algorithm>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
 #include "simd/ray_walker.h"
 
 namespace vantage {
@@ -27,29 +32,73 @@ bool RaySegment(const Vec3& origin, const Vec3& direction, const Box& bounds, do
   return true;
 }
 
-ReferenceEngine::ReferenceEngine(const WorkspaceGrid& grid, const Sensor& sensor)
-    : grid_(grid), sensor_(sensor), workspace_bounds_(grid.model().WorkspaceBounds()) {}
+namespace {
 
-void ReferenceEngine::Trace(const Pose& sensor_pose, ViewTrace* trace,
-                            const StopCheck* stop) const {
+// A band outside the sensor is the caller's bug.
+void CheckBand(const Sensor& sensor, RowBand band) {
+  if (band.first_row < 0 || band.rows < 0 || band.first_row + band.rows > sensor.config().height) {
+    throw std::out_of_range("row band [" + std::to_string(band.first_row) + ", +" +
+                            std::to_string(band.rows) + ") outside the sensor's " +
+                            std::to_string(sensor.config().height) + " rows");
+  }
+}
+
+}  // namespace
+
+int ChunkRows(const Sensor& sensor, int chunk_rays) {
+  if (chunk_rays <= 0) return sensor.config().height;
+  return std::clamp(chunk_rays / sensor.config().width, 1, sensor.config().height);
+}
+
+void VisibilityEngine::Trace(const Pose& sensor_pose, ViewTrace* trace,
+                             const StopCheck* stop) const {
+  TraceRows(sensor_pose, RowBand{0, sensor_.config().height}, trace, stop);
+}
+
+bool VisibilityEngine::TraceInChunks(const Pose& sensor_pose, int rows_per_chunk, ViewTrace* chunk,
+                                     const StopCheck* stop,
+                                     const std::function<void(ViewTrace&)>& consume) const {
+  if (rows_per_chunk < 1) throw std::invalid_argument("TraceInChunks: rows_per_chunk < 1");
+  const int height = sensor_.config().height;
+  for (int row = 0; row < height; row += rows_per_chunk) {
+    if (row > 0 && stop != nullptr && !PollStop(*stop).ok()) {
+      chunk->stopped = true;
+      return false;
+    }
+    TraceRows(sensor_pose, RowBand{row, std::min(rows_per_chunk, height - row)}, chunk, stop);
+    if (chunk->stopped) return false;
+    consume(*chunk);
+  }
+  return true;
+}
+
+ReferenceEngine::ReferenceEngine(const WorkspaceGrid& grid, const Sensor& sensor)
+    : VisibilityEngine(sensor), grid_(grid), workspace_bounds_(grid.model().WorkspaceBounds()) {}
+
+void ReferenceEngine::TraceRows(const Pose& sensor_pose, RowBand band, ViewTrace* trace,
+                                const StopCheck* stop) const {
+  CheckBand(sensor(), band);
   trace->Clear();
   const PartialModel& model = grid_.model();
   const Vec3 origin = sensor_pose.translation();
   std::vector<VoxelKey> keys;
-  trace->rays.reserve(sensor_.rays().size());
-  for (const Vec3& sensor_ray : sensor_.rays()) {
+  const std::size_t width = std::size_t(sensor().config().width);
+  const auto first = sensor().rays().begin() + std::ptrdiff_t(std::size_t(band.first_row) * width);
+  const auto last = first + std::ptrdiff_t(std::size_t(band.rows) * width);
+  trace->rays.reserve(std::size_t(last - first));
+  for (auto sensor_ray = first; sensor_ray != last; ++sensor_ray) {
     if (stop != nullptr && trace->rays.size() % 1024 == 1023 && !PollStop(*stop).ok()) {
       trace->stopped = true;
       return;
     }
     // A vector grows by doubling: half the allowance in use may become all of it.
     if (trace->PassesAllowance(2 * trace->voxels.size())) return;
-    const Vec3 direction = sensor_pose.linear() * sensor_ray;
+    const Vec3 direction = sensor_pose.linear() * *sensor_ray;
     TracedRay ray;
     ray.begin = static_cast<std::uint32_t>(trace->voxels.size());
     Vec3 from, to;
-    if (RaySegment(origin, direction, workspace_bounds_, sensor_.config().min_depth,
-                   sensor_.config().max_depth, model.resolution(), &from, &to) &&
+    if (RaySegment(origin, direction, workspace_bounds_, sensor().config().min_depth,
+                   sensor().config().max_depth, model.resolution(), &from, &to) &&
         model.RayKeys(from, to, &keys)) {
       for (const VoxelKey& key : keys) {
         if (!model.InWorkspace(key)) continue;
@@ -66,7 +115,8 @@ void ReferenceEngine::Trace(const Pose& sensor_pose, ViewTrace* trace,
   }
 }
 
-FastEngine::FastEngine(const WorkspaceGrid& grid, const Sensor& sensor, RayWalk walk) {
+FastEngine::FastEngine(const WorkspaceGrid& grid, const Sensor& sensor, RayWalk walk)
+    : VisibilityEngine(sensor) {
   const internal::RayWalker& walker = internal::WalkerFor(walk);
   walk_ = walker.kind();
   walker_ = walker.ForView(internal::ViewWalkSetUp(grid, sensor));
@@ -74,8 +124,10 @@ FastEngine::FastEngine(const WorkspaceGrid& grid, const Sensor& sensor, RayWalk 
 
 FastEngine::~FastEngine() = default;
 
-void FastEngine::Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const {
-  walker_->Trace(sensor_pose, trace, stop);
+void FastEngine::TraceRows(const Pose& sensor_pose, RowBand band, ViewTrace* trace,
+                           const StopCheck* stop) const {
+  CheckBand(sensor(), band);
+  walker_->Trace(sensor_pose, band, trace, stop);
 }
 
 StatusOr<std::unique_ptr<VisibilityEngine>> MakeEngine(EngineKind kind, const WorkspaceGrid& grid,

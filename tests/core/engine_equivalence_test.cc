@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 #include "scenes.h"
 #include "vantage/planner.h"
@@ -85,6 +86,30 @@ void ExpectSameTraces(const PartialModel& model, const WorkspaceGrid& grid, cons
     totals->hits += a.rays[r].hit_occupied ? 1 : 0;
   }
   ASSERT_EQ(a.voxels, b.voxels);
+  // A band of rows traced alone (as a plan traces a view, a chunk at a time) is the whole trace's
+  // slice, its ray spans counted from the band's first voxel, on every engine and walk.
+  const int width = sensor.config().width;
+  const int height = sensor.config().height;
+  for (const RowBand band : {RowBand{0, 1}, RowBand{height / 3, std::min(7, height - height / 3)},
+                             RowBand{height - 2, 2}}) {
+    for (const VisibilityEngine* engine : {static_cast<const VisibilityEngine*>(&reference),
+                                           static_cast<const VisibilityEngine*>(&fast),
+                                           static_cast<const VisibilityEngine*>(&scalar)}) {
+      ViewTrace part;
+      engine->TraceRows(pose, band, &part, nullptr);
+      ASSERT_EQ(part.rays.size(), std::size_t(band.rows * width));
+      const TracedRay& first = a.rays[std::size_t(band.first_row * width)];
+      for (std::size_t r = 0; r < part.rays.size(); ++r) {
+        const TracedRay& whole = a.rays[std::size_t(band.first_row * width) + r];
+        ASSERT_EQ(part.rays[r].begin, whole.begin - first.begin) << "ray " << r;
+        ASSERT_EQ(part.rays[r].end, whole.end - first.begin) << "ray " << r;
+        ASSERT_EQ(part.rays[r].hit_occupied, whole.hit_occupied) << "ray " << r;
+      }
+      const std::uint32_t last = a.rays[std::size_t((band.first_row + band.rows) * width) - 1].end;
+      ASSERT_EQ(part.voxels,
+                std::vector<TracedVoxel>(a.voxels.begin() + first.begin, a.voxels.begin() + last));
+    }
+  }
   totals->rays += a.rays.size();
   totals->voxels += a.voxels.size();
   const EvaluationContext context{grid, sensor, model.config().band};

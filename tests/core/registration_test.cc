@@ -17,11 +17,11 @@ using ::testing::HasSubstr;
 class WeightedHits final : public Metric {
  public:
   explicit WeightedHits(double weight) : weight_(weight) {}
-  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks&) const override {
-    double hits = 0;
-    for (const TracedRay& ray : trace.rays) hits += ray.hit_occupied ? 1 : 0;
-    return weight_ * hits;
+  void Add(const ViewTrace& chunk, const EvaluationContext&, VoxelMarks&,
+           ScoreSums& sums) const override {
+    for (const TracedRay& ray : chunk.rays) sums.counts[0] += ray.hit_occupied ? 1 : 0;
   }
+  double Total(const ScoreSums& sums) const override { return weight_ * double(sums.counts[0]); }
 
  private:
   double weight_;

@@ -9,6 +9,7 @@
 #include "vantage/planner.h"
 #include "vantage/registry.h"
 #include "vantage/robots.h"
+#include "vantage/visibility.h"
 
 namespace vantage {
 namespace {
@@ -115,6 +116,47 @@ TEST_P(EveryMetric, PlansWithEverySynthesisMethod) {
       }
     }
     EXPECT_GE(planned, 1) << synthesis.name << " planned no view with any robot";
+  }
+}
+
+// A view is scored a band of rows at a time (Metric::Add per chunk, then Total): however the bands
+// are cut, on every engine and walk, the score is the whole trace's, to the last bit.
+TEST_P(EveryMetric, ScoresAViewAlikeHoweverItsRaysAreChunked) {
+  const Sensor sensor(SensorConfig{32, 24, 58, 45, 0.1, 3.0});
+  std::unique_ptr<Metric> metric = MakeMetric(GetParam(), {}).value();
+  for (const Scene& scene : Scenes()) {
+    const WorkspaceGrid grid(scene.model);
+    const EvaluationContext context{grid, sensor, scene.model.config().band};
+    ASSERT_TRUE(metric->Prepare(context, {}).ok());
+    VoxelMarks marks(grid.size());
+    std::vector<std::unique_ptr<VisibilityEngine>> engines;
+    engines.push_back(std::make_unique<ReferenceEngine>(grid, sensor));
+    for (const RayWalk walk : {RayWalk::kScalar, RayWalk::kAvx512}) {
+      if (RayWalkAvailable(walk))
+        engines.push_back(std::make_unique<FastEngine>(grid, sensor, walk));
+    }
+    for (const Pose& pose : Views()) {
+      ViewTrace whole;
+      engines.front()->Trace(pose, &whole);
+      marks.Reset();
+      const double expected = metric->Score(whole, context, marks);
+      for (const auto& engine : engines) {
+        for (const int rows : {1, 2, 7, 24}) {
+          ScoreSums sums;
+          marks.Reset();
+          ViewTrace chunk;
+          std::size_t rays = 0;
+          ASSERT_TRUE(engine->TraceInChunks(pose, rows, &chunk, nullptr, [&](ViewTrace& band) {
+            rays += band.rays.size();
+            metric->Add(band, context, marks, sums);
+          }));
+          EXPECT_EQ(rays, sensor.rays().size());
+          EXPECT_EQ(metric->Total(sums), expected)
+              << scene.name << ", " << rows << " rows a chunk: " << Format(metric->Total(sums))
+              << " against " << Format(expected);
+        }
+      }
+    }
   }
 }
 

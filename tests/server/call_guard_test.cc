@@ -24,7 +24,7 @@ using ::testing::HasSubstr;
 class ThrowingMetric final : public Metric {
  public:
   explicit ThrowingMetric(bool out_of_memory) : out_of_memory_(out_of_memory) {}
-  double Score(const ViewTrace&, const EvaluationContext&, VoxelMarks&) const override {
+  void Add(const ViewTrace&, const EvaluationContext&, VoxelMarks&, ScoreSums&) const override {
     if (out_of_memory_) throw std::bad_alloc();
     throw std::logic_error("the metric's invariant is broken");
   }

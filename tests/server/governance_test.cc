@@ -367,15 +367,15 @@ struct BigSensorPlan {
                                     &scanned)
                     .ok());
   }
-  // The plan's status, and how far the server's peak memory rose above its memory before it.
-  grpc::Status Plan(std::uint64_t* peak_rise) {
+  // The plan's status and response, and how far the server's peak memory rose above its memory
+  // before it.
+  grpc::Status Plan(v1::PlanViewsResponse* response, std::uint64_t* peak_rise) {
     const std::uint64_t before = ProcStatusBytes(server.pid(), "VmRSS");
     grpc::ClientContext context;
     v1::PlanViewsRequest request;
     request.set_session_id(session.session_id());
     (*request.mutable_synthesis()->mutable_params())["count"] = "4";
-    v1::PlanViewsResponse response;
-    const grpc::Status status = stub->PlanViews(&context, request, &response);
+    const grpc::Status status = stub->PlanViews(&context, request, response);
     const std::uint64_t peak = ProcStatusBytes(server.pid(), "VmHWM");
     *peak_rise = peak > before ? peak - before : 0;
     return status;
@@ -386,23 +386,30 @@ struct BigSensorPlan {
   v1::Session session;
 };
 
-TEST(Governance, APlanWhoseBuffersWouldPassTheBudgetIsRefusedBeforeTheyAreAllocated) {
-  // 786 432 rays: 75 MB of per-ray buffers for the 2 threads, and each thread's traces at least
-  // 24 MB (up to 3 rays x 96 cells x 8 bytes each).
-  std::uint64_t rise = 0;
+TEST(Governance, ABigSensorsPlanHoldsAChunkOfRaysAtATimeAndFitsATightBudget) {
+  // 786 432 rays. A whole view's trace held at once took 75 MB of per-ray buffers for the 2 threads
+  // and at least 24 MB of traces each, and a 100 MB budget refused the plan; a chunk of 2 048 rays
+  // needs well under 1 MB a thread, and the plan is the same.
+  std::uint64_t roomy_rise = 0, tight_rise = 0;
+  v1::PlanViewsResponse roomy_plan, tight_plan;
   {
     BigSensorPlan roomy("8000");
-    const grpc::Status status = roomy.Plan(&rise);
+    const grpc::Status status = roomy.Plan(&roomy_plan, &roomy_rise);
     ASSERT_TRUE(status.ok()) << status.error_message();
-    EXPECT_GT(rise, std::uint64_t(100) << 20) << "the measurement would not see the buffers";
   }
   BigSensorPlan tight("100");
-  const grpc::Status status = tight.Plan(&rise);
-  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_THAT(status.error_message(),
-              ::testing::HasSubstr("the plan's traces: each of 2 threads needs at least 24 MiB"));
-  EXPECT_THAT(status.error_message(), ::testing::HasSubstr("--max-memory-mb"));
-  EXPECT_LT(rise, std::uint64_t(32) << 20);
+  const grpc::Status status = tight.Plan(&tight_plan, &tight_rise);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_EQ(tight_plan.views_size(), roomy_plan.views_size());
+  ASSERT_GT(tight_plan.views_size(), 0);
+  for (int i = 0; i < tight_plan.views_size(); ++i) {
+    EXPECT_EQ(tight_plan.views(i).score(), roomy_plan.views(i).score()) << i;
+    EXPECT_EQ(tight_plan.views(i).candidate_index(), roomy_plan.views(i).candidate_index()) << i;
+  }
+  EXPECT_GT(tight_plan.views(0).score(), 0);
+  // Neither plan's peak rose by what one view's whole trace took.
+  EXPECT_LT(roomy_rise, std::uint64_t(32) << 20);
+  EXPECT_LT(tight_rise, std::uint64_t(32) << 20);
   EXPECT_EQ(tight.server.StopWith(SIGTERM), 0);
 }
 

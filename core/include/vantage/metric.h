@@ -1,4 +1,5 @@
-// Evaluation metrics score one candidate view from its trace over a read-only model snapshot.
+// Evaluation metrics score one candidate view from its trace over a read-only model snapshot, a
+// chunk of its rays at a time.
 #pragma once
 
 #include <algorithm>
@@ -56,38 +57,68 @@ struct EvaluationContext {
   const OccupancyBand& band;
 };
 
+// A view's running totals while its rays arrive a chunk at a time (Metric::Add), made into its
+// score by Metric::Total. Which fields a metric uses, and for what, is its own business; they start
+// at zero for every view.
+struct ScoreSums {
+  double chains[4] = {0, 0, 0, 0};  // AddInFourChains' partial sums
+  std::uint64_t terms = 0;          // the terms added to the chains so far
+  double sum = 0;
+  std::uint64_t counts[2] = {0, 0};
+  std::uint64_t rays = 0;
+};
+
 class Metric {
  public:
   virtual ~Metric() = default;
-  // Once per plan request, before any Score: per-model work (a distance transform) goes here.
+  // Once per plan request, before any Add: per-model work (a distance transform) goes here.
   virtual Status Prepare(const EvaluationContext& context, const StopCheck& stop) {
     (void)context, (void)stop;
     return Status::Ok();
   }
-  // The view's score (finite, 0 when it sees nothing). Called concurrently from several
-  // threads; `marks` belongs to the calling thread.
-  virtual double Score(const ViewTrace& trace, const EvaluationContext& context,
-                       VoxelMarks& marks) const = 0;
+  // Adds the rays of `chunk`, the view's next rays in sensor order, to `sums`. A view's chunks come
+  // one after the other on one thread, so that a score never waits for a whole trace in memory;
+  // `marks` is that thread's, reset once per view: a voxel marked in one chunk stays marked in the
+  // next. Called concurrently for different views from several threads.
+  virtual void Add(const ViewTrace& chunk, const EvaluationContext& context, VoxelMarks& marks,
+                   ScoreSums& sums) const = 0;
+  // The view's score from its sums once every chunk is added (finite, 0 when it sees nothing).
+  // By default `sums.sum`.
+  virtual double Total(const ScoreSums& sums) const { return sums.sum; }
+  // The score of a view traced whole: Add once, then Total. Equal to any chunking's, exactly.
+  double Score(const ViewTrace& trace, const EvaluationContext& context, VoxelMarks& marks) const {
+    ScoreSums sums;
+    Add(trace, context, marks, sums);
+    return Total(sums);
+  }
 };
 
-// The sum of term(0) ... term(n - 1), in order, into four partial sums (term i into sum i % 4),
-// added as (s0 + s1) + (s2 + s3): four chains of additions that overlap, where one would wait on
-// each addition's latency. The result depends on the terms and their order alone, so traces that
-// are equal voxel for voxel score alike.
+// Adds term(0) ... term(n - 1), in order, to four partial sums continued across chunks: the
+// view's k-th term goes into chains[k % 4]. Four chains of additions overlap, where one would wait
+// on each addition's latency; FourChainTotal adds them as (c0 + c1) + (c2 + c3). The result
+// depends on the terms and their order alone, not on where the chunks split, so traces that are
+// equal voxel for voxel score alike however they are cut.
 template <typename Term>
-double SumInFourChains(std::size_t n, Term&& term) {
-  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+void AddInFourChains(ScoreSums& sums, std::size_t n, Term&& term) {
+  double s[4] = {sums.chains[0], sums.chains[1], sums.chains[2], sums.chains[3]};
+  const std::size_t offset = std::size_t(sums.terms % 4);
   std::size_t i = 0;
+  for (; i < n && (offset + i) % 4 != 0; ++i) s[(offset + i) % 4] += term(i);
+  double s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3];
   for (; i + 4 <= n; i += 4) {
     s0 += term(i);
     s1 += term(i + 1);
     s2 += term(i + 2);
     s3 += term(i + 3);
   }
-  if (i < n) s0 += term(i++);
-  if (i < n) s1 += term(i++);
-  if (i < n) s2 += term(i++);
-  return (s0 + s1) + (s2 + s3);
+  s[0] = s0, s[1] = s1, s[2] = s2, s[3] = s3;
+  for (; i < n; ++i) s[(offset + i) % 4] += term(i);
+  for (int chain = 0; chain < 4; ++chain) sums.chains[chain] = s[chain];
+  sums.terms += n;
+}
+
+inline double FourChainTotal(const ScoreSums& sums) {
+  return (sums.chains[0] + sums.chains[1]) + (sums.chains[2] + sums.chains[3]);
 }
 
 // Calls fn(voxel, visibility) for the voxels [begin, end) of `trace` in ray order, visibility being
@@ -103,19 +134,21 @@ void ForEachWithVisibility(const ViewTrace& trace, const WorkspaceGrid& grid, st
   }
 }
 
-// The visibility-weighted metrics' sum (Delmerico 2018): over rays, in order, of the sum over the
-// ray's voxels of P_vis(x) * term(x). A sum per ray, so that consecutive rays' chains overlap.
+// The visibility-weighted metrics' sum (Delmerico 2018), into sums.sum: over rays, in order, of
+// the sum over the ray's voxels of P_vis(x) * term(x). A sum per ray, so that consecutive rays'
+// chains overlap; a ray never spans two chunks.
 template <typename Term>
-double VisibilityWeightedSum(const ViewTrace& trace, const WorkspaceGrid& grid, Term&& term) {
-  double sum = 0;
-  for (const TracedRay& ray : trace.rays) {
+void AddVisibilityWeighted(const ViewTrace& chunk, const WorkspaceGrid& grid, ScoreSums& sums,
+                           Term&& term) {
+  double sum = sums.sum;
+  for (const TracedRay& ray : chunk.rays) {
     double ray_sum = 0;
     ForEachWithVisibility(
-        trace, grid, ray.begin, ray.end,
+        chunk, grid, ray.begin, ray.end,
         [&](const TracedVoxel& voxel, double visibility) { ray_sum += visibility * term(voxel); });
     sum += ray_sum;
   }
-  return sum;
+  sums.sum = sum;
 }
 
 // H(p) = -p ln p - (1-p) ln(1-p), 0 at p = 0 and p = 1.

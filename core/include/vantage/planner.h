@@ -79,6 +79,10 @@ struct PlanRequest {
   // The work a plan may take: feasible candidates times the sensor's rays; more is
   // resource_exhausted before any view is traced. 0: no cap.
   std::uint64_t max_traced_rays = 0;
+  // The rays a thread traces and scores at a time (whole image rows; 0: a whole view at once, as
+  // before views were scored in chunks). Any value gives the same plan; only speed and memory
+  // differ. For measurements.
+  int chunk_rays = kChunkRays;
   Selection selection = Selection::kIndependent;
   // Null: no budget. Otherwise the snapshot, the per-ray buffers and the traces are reserved here
   // first, and a view whose trace would pass its share stops the plan (resource_exhausted).

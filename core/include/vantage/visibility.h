@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,17 +56,56 @@ enum class EngineKind { kReference, kFast };
 const char* EngineKindName(EngineKind kind);
 StatusOr<EngineKind> EngineKindFromName(const std::string& name);
 
+// A band of a sensor's image rows: its rays [first_row * width, (first_row + rows) * width).
+struct RowBand {
+  int first_row = 0;
+  int rows = 0;
+};
+
+// The rays a chunk of a view's trace holds by default: about this many, so that a chunk's voxels
+// stay in cache while its consumer reads them and a thread's trace memory does not grow with the
+// sensor.
+inline constexpr int kChunkRays = 2048;
+// The rows of `sensor` a chunk of about `chunk_rays` rays holds: chunk_rays / width, at least 1,
+// at most the sensor's height (chunk_rays <= 0: the whole view).
+int ChunkRows(const Sensor& sensor, int chunk_rays = kChunkRays);
+
 class VisibilityEngine {
  public:
   virtual ~VisibilityEngine() = default;
-  // Fills `trace` (cleared first) with the rays of `sensor` placed at `sensor_pose`.
-  // Safe to call from several threads at once with distinct traces. `stop` (may be null) is
-  // polled every few thousand rays, so that a large sensor's view stops within milliseconds: a
-  // stop leaves the trace partial, `stopped` set.
-  virtual void Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const = 0;
+  // Fills `trace` (cleared first) with the rays of `band` of `sensor` placed at `sensor_pose`,
+  // ray i of the band being trace->rays[i]. Safe to call from several threads at once with
+  // distinct traces. `stop` (may be null) is polled every few thousand rays, so that a large
+  // sensor's view stops within milliseconds: a stop leaves the trace partial, `stopped` set.
+  virtual void TraceRows(const Pose& sensor_pose, RowBand band, ViewTrace* trace,
+                         const StopCheck* stop) const = 0;
+  // Every ray of the view at once.
+  void Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const;
   void Trace(const Pose& sensor_pose, ViewTrace* trace) const {
     Trace(sensor_pose, trace, nullptr);
   }
+  // The view's rays a band of `rows_per_chunk` rows at a time, in sensor order: `chunk` holds each
+  // band in turn (as TraceRows leaves it) when `consume(*chunk)` is called, which may change it.
+  // False when the trace stopped (chunk->stopped; the stop check or the allowance): the view is
+  // partial and what was consumed must be dropped. The stop is polled between chunks too.
+  bool TraceInChunks(const Pose& sensor_pose, int rows_per_chunk, ViewTrace* chunk,
+                     const StopCheck* stop, const std::function<void(ViewTrace&)>& consume) const;
+  // With the engine's own chunk (set_chunk_rays; kChunkRays unless set).
+  bool TraceInChunks(const Pose& sensor_pose, ViewTrace* chunk, const StopCheck* stop,
+                     const std::function<void(ViewTrace&)>& consume) const {
+    return TraceInChunks(sensor_pose, chunk_rows_, chunk, stop, consume);
+  }
+  void set_chunk_rays(int chunk_rays) { chunk_rows_ = ChunkRows(sensor_, chunk_rays); }
+  int chunk_rows() const { return chunk_rows_; }
+  const Sensor& sensor() const { return sensor_; }
+
+ protected:
+  explicit VisibilityEngine(const Sensor& sensor)
+      : sensor_(sensor), chunk_rows_(ChunkRows(sensor)) {}
+
+ private:
+  const Sensor& sensor_;
+  int chunk_rows_;
 };
 
 // The oracle: OctoMap's own ray key computation and a tree search per voxel. Simple and plainly
@@ -73,12 +113,11 @@ class VisibilityEngine {
 class ReferenceEngine final : public VisibilityEngine {
  public:
   ReferenceEngine(const WorkspaceGrid& grid, const Sensor& sensor);
-  using VisibilityEngine::Trace;
-  void Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const override;
+  void TraceRows(const Pose& sensor_pose, RowBand band, ViewTrace* trace,
+                 const StopCheck* stop) const override;
 
  private:
   const WorkspaceGrid& grid_;
-  const Sensor& sensor_;
   Box workspace_bounds_;  // the workspace voxels' outer faces
 };
 
@@ -94,8 +133,8 @@ class FastEngine final : public VisibilityEngine {
   // A walk this build or CPU cannot run falls back to the scalar one.
   FastEngine(const WorkspaceGrid& grid, const Sensor& sensor, RayWalk walk = DefaultRayWalk());
   ~FastEngine() override;
-  using VisibilityEngine::Trace;
-  void Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const override;
+  void TraceRows(const Pose& sensor_pose, RowBand band, ViewTrace* trace,
+                 const StopCheck* stop) const override;
   // The walk that runs.
   RayWalk walk() const { return walk_; }
 

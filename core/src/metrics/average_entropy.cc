@@ -7,11 +7,12 @@ namespace {
 
 class AverageEntropyImpl final : public Metric {
  public:
-  double Score(const ViewTrace& trace, const EvaluationContext& context,
-               VoxelMarks&) const override {
+  // The entropies' sum in sums.sum, their voxels in counts[0].
+  void Add(const ViewTrace& trace, const EvaluationContext& context, VoxelMarks&,
+           ScoreSums& sums) const override {
     const WorkspaceGrid& grid = context.grid;
-    double sum = 0;
-    std::uint64_t voxels = 0;
+    double sum = sums.sum;
+    std::uint64_t voxels = sums.counts[0];
     for (const TracedRay& ray : trace.rays) {
       if (!ray.hit_occupied) continue;
       for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
@@ -19,7 +20,11 @@ class AverageEntropyImpl final : public Metric {
       }
       voxels += ray.end - ray.begin;
     }
-    return voxels == 0 ? 0.0 : sum / double(voxels);
+    sums.sum = sum;
+    sums.counts[0] = voxels;
+  }
+  double Total(const ScoreSums& sums) const override {
+    return sums.counts[0] == 0 ? 0.0 : sums.sum / double(sums.counts[0]);
   }
 };
 

@@ -6,11 +6,11 @@ namespace {
 
 class OcclusionAwareImpl final : public Metric {
  public:
-  double Score(const ViewTrace& trace, const EvaluationContext& context,
-               VoxelMarks&) const override {
+  void Add(const ViewTrace& trace, const EvaluationContext& context, VoxelMarks&,
+           ScoreSums& sums) const override {
     const WorkspaceGrid& grid = context.grid;
-    return VisibilityWeightedSum(
-        trace, grid, [&](const TracedVoxel& voxel) { return grid.Entropy(voxel.index); });
+    AddVisibilityWeighted(trace, grid, sums,
+                          [&](const TracedVoxel& voxel) { return grid.Entropy(voxel.index); });
   }
 };
 

@@ -51,10 +51,10 @@ class ProximityCountImpl final : public Metric {
     return Status::Ok();
   }
 
-  double Score(const ViewTrace& trace, const EvaluationContext& context,
-               VoxelMarks&) const override {
+  void Add(const ViewTrace& trace, const EvaluationContext& context, VoxelMarks&,
+           ScoreSums& sums) const override {
     // Without a branch on the class.
-    return VisibilityWeightedSum(trace, context.grid, [&](const TracedVoxel& voxel) {
+    AddVisibilityWeighted(trace, context.grid, sums, [&](const TracedVoxel& voxel) {
       return proximity_[voxel.index] * (voxel.voxel_class == VoxelClass::kUnknown ? 1.0 : 0.0);
     });
   }

@@ -7,10 +7,10 @@ namespace {
 
 class RearSideEntropyImpl final : public Metric {
  public:
-  double Score(const ViewTrace& trace, const EvaluationContext& context,
-               VoxelMarks&) const override {
+  void Add(const ViewTrace& trace, const EvaluationContext& context, VoxelMarks&,
+           ScoreSums& sums) const override {
     const WorkspaceGrid& grid = context.grid;
-    double sum = 0;
+    double sum = sums.sum;
     for (const TracedRay& ray : trace.rays) {
       if (!ray.hit_occupied) continue;
       double run = 0;  // restarts at every known voxel
@@ -25,7 +25,7 @@ class RearSideEntropyImpl final : public Metric {
                             });
       sum += run;
     }
-    return sum;
+    sums.sum = sum;
   }
 };
 

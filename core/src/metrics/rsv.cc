@@ -6,15 +6,16 @@ namespace {
 
 class RsvMetricImpl final : public Metric {
  public:
-  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks&) const override {
-    double count = 0;
+  void Add(const ViewTrace& trace, const EvaluationContext&, VoxelMarks&,
+           ScoreSums& sums) const override {
+    double count = sums.sum;
     for (const TracedRay& ray : trace.rays) {
       if (ray.hit_occupied && ray.end - ray.begin >= 2 &&
           trace.voxels[ray.end - 2].voxel_class == VoxelClass::kUnknown) {
         count += 1;
       }
     }
-    return count;
+    sums.sum = count;
   }
 };
 

@@ -7,16 +7,17 @@ namespace {
 
 class SigMetricImpl final : public Metric {
  public:
-  double Score(const ViewTrace& trace, const EvaluationContext& context,
-               VoxelMarks&) const override {
+  void Add(const ViewTrace& trace, const EvaluationContext& context, VoxelMarks&,
+           ScoreSums& sums) const override {
     const WorkspaceGrid& grid = context.grid;
     // Every voxel adds its entropy times 0 or 1: no branch to mispredict.
     const TracedVoxel* voxels = trace.voxels.data();
-    return SumInFourChains(trace.voxels.size(), [&](std::size_t i) {
+    AddInFourChains(sums, trace.voxels.size(), [&](std::size_t i) {
       const TracedVoxel& voxel = voxels[i];
       return grid.Entropy(voxel.index) * (voxel.voxel_class == VoxelClass::kUnknown ? 1.0 : 0.0);
     });
   }
+  double Total(const ScoreSums& sums) const override { return FourChainTotal(sums); }
 };
 
 }  // namespace

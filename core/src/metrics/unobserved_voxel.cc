@@ -6,10 +6,10 @@ namespace {
 
 class UnobservedVoxelImpl final : public Metric {
  public:
-  double Score(const ViewTrace& trace, const EvaluationContext& context,
-               VoxelMarks&) const override {
+  void Add(const ViewTrace& trace, const EvaluationContext& context, VoxelMarks&,
+           ScoreSums& sums) const override {
     // Without a branch on the class.
-    return VisibilityWeightedSum(trace, context.grid, [](const TracedVoxel& voxel) {
+    AddVisibilityWeighted(trace, context.grid, sums, [](const TracedVoxel& voxel) {
       return voxel.voxel_class == VoxelClass::kUnknown ? 1.0 : 0.0;
     });
   }

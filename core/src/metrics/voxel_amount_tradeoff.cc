@@ -17,11 +17,11 @@ class VoxelAmountTradeoffImpl final : public Metric {
   VoxelAmountTradeoffImpl(double alpha_occupied, double alpha_unknown)
       : alpha_occupied_(alpha_occupied), alpha_unknown_(alpha_unknown) {}
 
-  double Score(const ViewTrace& trace, const EvaluationContext& context,
-               VoxelMarks&) const override {
-    if (trace.rays.empty()) return 0;
-    double occupied = 0;
-    double occplane = 0;
+  // Rays meeting occupied surface first in counts[0], the occlusion plane in counts[1].
+  void Add(const ViewTrace& trace, const EvaluationContext& context, VoxelMarks&,
+           ScoreSums& sums) const override {
+    std::uint64_t occupied = sums.counts[0];
+    std::uint64_t occplane = sums.counts[1];
     for (const TracedRay& ray : trace.rays) {
       for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
         const TracedVoxel& voxel = trace.voxels[i];
@@ -35,9 +35,15 @@ class VoxelAmountTradeoffImpl final : public Metric {
         break;
       }
     }
-    const double rays = double(trace.rays.size());
-    return AreaFactor(occupied / rays, alpha_occupied_) +
-           AreaFactor(occplane / rays, alpha_unknown_);
+    sums.counts[0] = occupied;
+    sums.counts[1] = occplane;
+    sums.rays += trace.rays.size();
+  }
+  double Total(const ScoreSums& sums) const override {
+    if (sums.rays == 0) return 0;
+    const double rays = double(sums.rays);
+    return AreaFactor(double(sums.counts[0]) / rays, alpha_occupied_) +
+           AreaFactor(double(sums.counts[1]) / rays, alpha_unknown_);
   }
 
  private:

@@ -6,8 +6,9 @@ namespace {
 
 class VuvMetricImpl final : public Metric {
  public:
-  double Score(const ViewTrace& trace, const EvaluationContext&, VoxelMarks& marks) const override {
-    double count = 0;
+  void Add(const ViewTrace& trace, const EvaluationContext&, VoxelMarks& marks,
+           ScoreSums& sums) const override {
+    double count = sums.sum;
     for (const TracedRay& ray : trace.rays) {
       for (std::uint32_t i = ray.begin; i < ray.end; ++i) {
         const TracedVoxel& voxel = trace.voxels[i];
@@ -16,7 +17,7 @@ class VuvMetricImpl final : public Metric {
         break;
       }
     }
-    return count;
+    sums.sum = count;
   }
 };
 

@@ -35,11 +35,12 @@ struct TraceScratch {
   std::vector<std::uint32_t> candidate_rays;  // the rays that may meet the workspace
 };
 
-// The rays of `sensor` at `pose` whose pixels may see the box `bounds`: those of the bounding
-// rectangle of its corners' projections, a pixel wider on each side. A ray outside it cannot meet
-// the box (in front of the camera, the box projects to the convex hull of its corners), so it
-// traces nothing. With a corner not in front of the camera, every ray.
-void CandidateRays(const Sensor& sensor, const Pose& pose, const Box& bounds,
+// The rays of `band` of `sensor` at `pose` whose pixels may see the box `bounds`, numbered from
+// the band's first: those of the bounding rectangle of its corners' projections, a pixel wider on
+// each side. A ray outside it cannot meet the box (in front of the camera, the box projects to the
+// convex hull of its corners), so it traces nothing. With a corner not in front of the camera,
+// every ray of the band.
+void CandidateRays(const Sensor& sensor, const Pose& pose, const Box& bounds, RowBand band,
                    std::vector<std::uint32_t>* rays) {
   const int width = sensor.config().width, height = sensor.config().height;
   int u0 = 0, u1 = width - 1, v0 = 0, v1 = height - 1;
@@ -67,9 +68,13 @@ void CandidateRays(const Sensor& sensor, const Pose& pose, const Box& bounds,
     v0 = int(std::max(0.0, std::floor(v_lo) - 1)),
     v1 = int(std::min(height - 1.0, std::ceil(v_hi) + 1));
   }
+  v0 = std::max(v0, band.first_row);
+  v1 = std::min(v1, band.first_row + band.rows - 1);
   rays->clear();
   for (int v = v0; v <= v1; ++v) {
-    for (int u = u0; u <= u1; ++u) rays->push_back(std::uint32_t(v * width + u));
+    for (int u = u0; u <= u1; ++u) {
+      rays->push_back(std::uint32_t((v - band.first_row) * width + u));
+    }
   }
 }
 
@@ -106,13 +111,15 @@ struct WideGrid {
 // leaves the vector loop for a ray's bookkeeping.
 class WideViewTracer {
  public:
-  WideViewTracer(const WideGrid& grid, const Pose& sensor_pose, TraceScratch* scratch,
+  WideViewTracer(const WideGrid& grid, const Pose& sensor_pose, RowBand band, TraceScratch* scratch,
                  ViewTrace* trace, const StopCheck* stop)
       : stop_(stop),
         grid_(grid),
         rotation_(sensor_pose.linear()),
         origin_(sensor_pose.translation()),
-        rays_(grid.set_up.sensor.rays()),
+        rays_(grid.set_up.sensor.rays().data() +
+              std::size_t(band.first_row) * std::size_t(grid.set_up.sensor.config().width)),
+        ray_count_(std::size_t(band.rows) * std::size_t(grid.set_up.sensor.config().width)),
         scratch_(scratch),
         trace_(trace) {
     trace->stopped = false;
@@ -124,10 +131,10 @@ class WideViewTracer {
     trace->rays.clear();
     scratch->ray_lane.clear();
     std::vector<TracedVoxel>& direct = scratch->lane_records[TraceScratch::kDirect];
-    if (!GrowPolled(&trace->rays, rays_.size(), TracedRay{}) ||
-        !GrowPolled(&scratch->ray_lane, rays_.size(), std::uint8_t(TraceScratch::kDirect)) ||
-        !GrowPolled(&scratch->finished_rays, 2 * (rays_.size() + 8), std::uint64_t(0)) ||
-        !GrowPolled(&direct, std::max(direct.size(), rays_.size()), TracedVoxel{})) {
+    if (!GrowPolled(&trace->rays, ray_count_, TracedRay{}) ||
+        !GrowPolled(&scratch->ray_lane, ray_count_, std::uint8_t(TraceScratch::kDirect)) ||
+        !GrowPolled(&scratch->finished_rays, 2 * (ray_count_ + 8), std::uint64_t(0)) ||
+        !GrowPolled(&direct, std::max(direct.size(), ray_count_), TracedVoxel{})) {
       trace->stopped = true;
       scratch->candidate_rays.clear();
       return;
@@ -136,7 +143,8 @@ class WideViewTracer {
       std::vector<TracedVoxel>& records = scratch->lane_records[lane];
       if (records.size() < 4 * grid.max_ray_voxels) records.resize(4 * grid.max_ray_voxels);
     }
-    CandidateRays(grid.set_up.sensor, sensor_pose, grid.set_up.bounds, &scratch->candidate_rays);
+    CandidateRays(grid.set_up.sensor, sensor_pose, grid.set_up.bounds, band,
+                  &scratch->candidate_rays);
   }
 
   // Walks the view's rays; then logged() rays are in finished_rays: their tags (the ray in the
@@ -192,7 +200,8 @@ class WideViewTracer {
   const WideGrid& grid_;
   const Eigen::Matrix3d rotation_;
   const Vec3 origin_;
-  const std::vector<Vec3>& rays_;
+  const Vec3* rays_;       // the band's first ray
+  std::size_t ray_count_;  // the band's rays
   TraceScratch* scratch_;
   ViewTrace* trace_;
   const std::vector<std::uint32_t>* candidates_;  // the rays set up, in sensor order
@@ -367,7 +376,7 @@ void WideViewTracer::Run() {
   const std::uint8_t* classes = grid_.classes.data();
   WalkingRays& w = walking_;
   std::uint64_t* tags = scratch_->finished_rays.data();
-  std::uint64_t* spans = tags + rays_.size() + 8;
+  std::uint64_t* spans = tags + ray_count_ + 8;
   __mmask8 fresh = 0, need = 0xFF, pending_hit = 0;
   for (;;) {
     if (need != 0) {
@@ -526,9 +535,10 @@ class Avx512ViewWalker final : public ViewWalker {
     }
   }
 
-  void Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const override {
+  void Trace(const Pose& sensor_pose, RowBand band, ViewTrace* trace,
+             const StopCheck* stop) const override {
     std::unique_ptr<TraceScratch> scratch = TakeScratch();
-    WideViewTracer tracer(grid_, sensor_pose, scratch.get(), trace, stop);
+    WideViewTracer tracer(grid_, sensor_pose, band, scratch.get(), trace, stop);
     tracer.Run();
     if (!trace->stopped) tracer.Layout();
     GiveBack(std::move(scratch));

@@ -35,8 +35,9 @@ struct ViewWalkSetUp {
 class ViewWalker {
  public:
   virtual ~ViewWalker() = default;
-  // `stop` as VisibilityEngine::Trace's (may be null).
-  virtual void Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const = 0;
+  // The rays of `band` (valid for the sensor), as VisibilityEngine::TraceRows; `stop` may be null.
+  virtual void Trace(const Pose& sensor_pose, RowBand band, ViewTrace* trace,
+                     const StopCheck* stop) const = 0;
 };
 
 // A byte map over a box of keys, x fastest: cell of key k is sum of (k[i] - lo[i]) * stride[i].

@@ -12,10 +12,14 @@ class ScalarViewWalker final : public ViewWalker {
  public:
   explicit ScalarViewWalker(const ViewWalkSetUp& set_up) : set_up_(set_up) {}
 
-  void Trace(const Pose& sensor_pose, ViewTrace* trace, const StopCheck* stop) const override {
+  void Trace(const Pose& sensor_pose, RowBand band, ViewTrace* trace,
+             const StopCheck* stop) const override {
     const ViewWalkSetUp& s = set_up_;
     trace->Clear();
-    trace->rays.reserve(s.sensor.rays().size());
+    const std::size_t width = std::size_t(s.sensor.config().width);
+    const Vec3* first = s.sensor.rays().data() + std::size_t(band.first_row) * width;
+    const Vec3* last = first + std::size_t(band.rows) * width;
+    trace->rays.reserve(std::size_t(last - first));
     const Vec3 origin = sensor_pose.translation();
     const int min_x = s.workspace_min[0], min_y = s.workspace_min[1], min_z = s.workspace_min[2];
     const unsigned span_x = unsigned(s.workspace_max[0] - min_x);
@@ -24,14 +28,14 @@ class ScalarViewWalker final : public ViewWalker {
     const VoxelClass* classes = &s.grid.ClassData();
     std::vector<TracedVoxel>& voxels = trace->voxels;
 
-    for (const Vec3& sensor_ray : s.sensor.rays()) {
+    for (const Vec3* sensor_ray = first; sensor_ray != last; ++sensor_ray) {
       if (stop != nullptr && trace->rays.size() % 4096 == 4095 && !PollStop(*stop).ok()) {
         trace->stopped = true;
         return;
       }
       // A vector grows by doubling: half the allowance in use may become all of it.
       if (trace->PassesAllowance(2 * voxels.size())) return;
-      const Vec3 direction = sensor_pose.linear() * sensor_ray;
+      const Vec3 direction = sensor_pose.linear() * *sensor_ray;
       TracedRay ray;
       ray.begin = static_cast<std::uint32_t>(voxels.size());
       Vec3 from_d, to_d;

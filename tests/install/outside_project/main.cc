@@ -10,11 +10,9 @@ namespace {
 // Rays that end on an occupied voxel.
 class Hits final : public vantage::Metric {
  public:
-  double Score(const vantage::ViewTrace& trace, const vantage::EvaluationContext&,
-               vantage::VoxelMarks&) const override {
-    double hits = 0;
-    for (const vantage::TracedRay& ray : trace.rays) hits += ray.hit_occupied ? 1 : 0;
-    return hits;
+  void Add(const vantage::ViewTrace& chunk, const vantage::EvaluationContext&, vantage::VoxelMarks&,
+           vantage::ScoreSums& sums) const override {
+    for (const vantage::TracedRay& ray : chunk.rays) sums.sum += ray.hit_occupied ? 1 : 0;
   }
 };
 
