@@ -1,5 +1,5 @@
-add_executable(vantage-bench vantage_bench.cc arm_paths.cc baseline.cc durability.cc heap.cc loop.cc paths.cc scaling.cc
-  scenes.cc)
+add_executable(vantage-bench vantage_bench.cc arm_paths.cc baseline.cc durability.cc heap.cc loop.cc paths.cc ray_stride.cc
+  scaling.cc scenes.cc)
 # The baseline a full run is compared with (bench/baseline.h).
 target_compile_definitions(vantage-bench PRIVATE
   VANTAGE_BENCH_BASELINE="${CMAKE_CURRENT_SOURCE_DIR}/baseline.json")
@@ -16,6 +16,8 @@ if(VANTAGE_BUILD_TESTS)
   set_tests_properties(vantage_bench_scaling_quick PROPERTIES TIMEOUT 300)
   add_test(NAME vantage_bench_durability_quick COMMAND vantage-bench --durability --quick)
   add_test(NAME vantage_bench_paths_quick COMMAND vantage-bench --paths --quick)
+  add_test(NAME vantage_bench_ray_stride_quick COMMAND vantage-bench --ray-stride --quick)
+  set_tests_properties(vantage_bench_ray_stride_quick PROPERTIES TIMEOUT 300)
   set_tests_properties(vantage_bench_paths_quick PROPERTIES TIMEOUT 300)
   set_tests_properties(vantage_bench_durability_quick PROPERTIES TIMEOUT 300)
 endif()

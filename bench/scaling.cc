@@ -136,6 +136,7 @@ PlanningSession ScannedSession(const sim::RangeSimulator& simulator, const Sessi
 PlanRequest ViewSphere(int count, double radius) {
   PlanRequest request;
   request.metric = "fig";  // as the tables and the baseline were measured
+  request.ray_stride = 1;  // every ray: the tables measure what the rays cost
   request.synthesis_params = {{"count", std::to_string(count)}, {"radius", Format("%.3f", radius)}};
   request.top_k = 1;
   return request;
@@ -272,7 +273,7 @@ class Scaling {
       session.emplace(ScannedSession(simulator_, config, pool_));
       const long long session_bytes = HeapNow() - before;
       PlanRequest whole = ViewSphere(64, 1.0);
-      whole.chunk_rays = 0;  // each view's trace held whole, as before chunks
+      whole.chunk_rays = 0;       // each view's trace held whole, as before chunks
       planner_.ReleaseScratch();  // what earlier plans kept is not this plan's
       const long long whole_heap = PeakHeap([&] {
         (void)planner_.Plan(session->model(), session->sensor(), session->robot(), whole);

@@ -5,8 +5,8 @@
 // per voxel visit (tracing with either engine, each metric's pass). The last line is one JSON
 // object with plan_speedup_min, integrate_speedup, scores_identical and maps_identical.
 //
-// --scaling, --durability and --paths run those benches instead (scaling.h, durability.h,
-// paths.h).
+// --scaling, --durability, --paths and --ray-stride run those benches instead (scaling.h,
+// durability.h, paths.h, ray_stride.h).
 // --quick shrinks everything (the ctest smoke run checks the equalities, not the speed);
 // --metrics=a,b keeps those metrics; VANTAGE_BENCH_PHASES=1 prints each plan's phase timings.
 #include <benchmark/benchmark.h>
@@ -31,6 +31,7 @@
 #include "heap.h"
 #include "loop.h"
 #include "paths.h"
+#include "ray_stride.h"
 #include "reconstruction.h"
 #include "scaling.h"
 #include "server.h"
@@ -169,6 +170,7 @@ int main(int argc, char** argv) {
   bool scaling = false;
   bool durability = false;
   bool paths = false;
+  bool ray_stride = false;
   bool server_overhead = false;
   std::string scaling_out = "bench-scaling";
   std::string scaling_only;  // --only=a,b: those scaling series
@@ -185,6 +187,8 @@ int main(int argc, char** argv) {
       durability = true;
     } else if (std::strcmp(argv[i], "--paths") == 0) {
       paths = true;
+    } else if (std::strcmp(argv[i], "--ray-stride") == 0) {
+      ray_stride = true;
     } else if (std::strcmp(argv[i], "--server-overhead") == 0) {
       server_overhead = true;
     } else if (std::strncmp(argv[i], "--out=", 6) == 0) {
@@ -208,6 +212,7 @@ int main(int argc, char** argv) {
   if (scaling) return bench::RunScaling({scaling_out, quick, scaling_only});
   if (durability) return bench::RunDurability(quick);
   if (paths) return bench::RunPaths(quick);
+  if (ray_stride) return bench::RunRayStride(quick);
   if (server_overhead) {  // --server-overhead: only the demo's plan in process and through it
     const bench::ServerOverhead overhead = bench::MeasureServerOverhead(quick ? 2 : 9);
     std::printf("plan of the demo: in process %.1f ms, through the server %.1f ms\n",

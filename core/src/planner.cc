@@ -95,6 +95,24 @@ void Planner::GiveBack(std::unique_ptr<Scratch> scratch) const {
   free_scratch_.push_back(std::move(scratch));
 }
 
+int PlanRayStride(const SensorConfig& sensor, int ray_stride) {
+  if (ray_stride > 0) return ray_stride;
+  const auto rays = [&](int stride) {
+    const SensorConfig thinned = SubsampledSensor(sensor, stride);
+    return std::uint64_t(thinned.width) * std::uint64_t(thinned.height);
+  };
+  int stride = 1;
+  while (rays(stride) > kAutoPlanRays && stride < kMaxRayStride) ++stride;
+  return stride;
+}
+
+SensorConfig SubsampledSensor(const SensorConfig& sensor, int stride) {
+  SensorConfig thinned = sensor;
+  thinned.width = (sensor.width + stride - 1) / stride;
+  thinned.height = (sensor.height + stride - 1) / stride;
+  return thinned;
+}
+
 bool IsFeasibleView(const PartialModel& model, const Robot& robot, const View& view) {
   if (!robot.IsFeasible(view.state)) return false;
   const std::optional<VoxelKey> key = model.KeyOf(view.sensor_pose.translation());
@@ -161,6 +179,10 @@ StatusOr<std::size_t> ReserveTraces(PlanMemory& memory, const WorkspaceGrid& gri
 }
 
 Status ValidatePlanRequest(const PlanRequest& request, const Robot& robot) {
+  if (request.ray_stride < 0 || request.ray_stride > kMaxRayStride) {
+    return Status::InvalidArgument("ray_stride must be in [0, " + std::to_string(kMaxRayStride) +
+                                   "] (0: automatic), got " + std::to_string(request.ray_stride));
+  }
   if (request.top_k < 1 || request.top_k > 10000) {
     return Status::InvalidArgument("top_k must be in [1, 10000], got " +
                                    std::to_string(request.top_k));
@@ -236,6 +258,15 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
                                    const StopCheck& stop) const {
   const Clock::time_point start = Clock::now();
   VANTAGE_RETURN_IF_ERROR(ValidatePlanRequest(request, robot));
+  // A thinned sensor is planned as a sensor of its own, stride 1.
+  if (const int stride = PlanRayStride(sensor.config(), request.ray_stride); stride > 1) {
+    const Sensor thinned(SubsampledSensor(sensor.config(), stride));
+    PlanRequest every_ray = request;
+    every_ray.ray_stride = 1;
+    StatusOr<PlanResult> result = Plan(model, thinned, robot, every_ray, synthesis, metric, stop);
+    if (result.ok()) result->ray_stride = stride;
+    return result;
+  }
   if (!model.WorkspaceReached()) {
     return Status::FailedPrecondition(
         std::to_string(model.scans_integrated()) +
@@ -248,6 +279,7 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   }
 
   PlanResult result;
+  result.rays_per_view = sensor.rays().size();
   Clock::time_point phase = Clock::now();
   if (request.memory != nullptr) {
     const std::uint64_t bytes = SnapshotBytes(model);

@@ -216,6 +216,61 @@ TEST_F(PlannerTest, BadRequestsNameTheField) {
   request = request_;
   request.synthesis_params["count"] = "-3";
   expect_invalid(request, "'count'");
+  request = request_;
+  request.ray_stride = 65;
+  expect_invalid(request, "ray_stride must be in [0, 64]");
+  request.ray_stride = -1;
+  expect_invalid(request, "ray_stride");
+}
+
+TEST(RayStride, AutomaticThinsOnlyPastTheDefaultSensorsRays) {
+  const auto config = [](int width, int height) {
+    return SensorConfig{width, height, 58, 45, 0.1, 3.0};
+  };
+  EXPECT_EQ(PlanRayStride(config(160, 120), 0), 1);
+  EXPECT_EQ(PlanRayStride(config(32, 24), 0), 1);
+  EXPECT_EQ(PlanRayStride(config(320, 240), 0), 1);
+  EXPECT_EQ(PlanRayStride(config(321, 240), 0), 2);    // 161 x 120
+  EXPECT_EQ(PlanRayStride(config(640, 480), 0), 2);    // 320 x 240
+  EXPECT_EQ(PlanRayStride(config(1280, 720), 0), 4);   // 320 x 180; 3 gives 427 x 240
+  EXPECT_EQ(PlanRayStride(config(1920, 1080), 0), 6);  // 320 x 180; 5 gives 384 x 216
+  EXPECT_EQ(PlanRayStride(config(640, 480), 1), 1);    // asked for
+  EXPECT_EQ(PlanRayStride(config(32, 24), 3), 3);
+  const SensorConfig thinned = SubsampledSensor(config(1280, 720), 3);
+  EXPECT_EQ(thinned.width, 427);
+  EXPECT_EQ(thinned.height, 240);
+  EXPECT_EQ(thinned.horizontal_fov_deg, 58);
+  EXPECT_EQ(thinned.vertical_fov_deg, 45);
+  EXPECT_EQ(thinned.max_depth, 3.0);
+}
+
+// A plan with a ray stride is, view for view, the plan of the thinned sensor with every ray, and
+// says which stride it traced with.
+TEST_F(PlannerTest, AThinnedPlanIsThePlanOfTheThinnedSensor) {
+  const Sensor large(SensorConfig{96, 72, 58, 45, 0.1, 3.0});
+  const Sensor thinned(SubsampledSensor(large.config(), 3));  // 32 x 24
+  PlanRequest request = request_;
+  request.ray_stride = 3;
+  const PlanResult strided = planner_.Plan(model_, large, robot_, request).value();
+  request.ray_stride = 1;
+  const PlanResult direct = planner_.Plan(model_, thinned, robot_, request).value();
+  EXPECT_EQ(strided.ray_stride, 3);
+  EXPECT_EQ(strided.rays_per_view, 32u * 24u);
+  EXPECT_EQ(direct.ray_stride, 1);
+  ASSERT_EQ(strided.views.size(), direct.views.size());
+  for (std::size_t i = 0; i < strided.views.size(); ++i) {
+    EXPECT_EQ(strided.views[i].candidate_index, direct.views[i].candidate_index) << i;
+    EXPECT_EQ(strided.views[i].score, direct.views[i].score) << i;
+    EXPECT_EQ(strided.views[i].stats.rays, 32u * 24u);
+  }
+  EXPECT_LT(strided.views.front().view.sensor_pose.translation().x(), 0);  // the far side
+  // Every ray of the large sensor: 9x the rays.
+  const PlanResult every_ray = planner_.Plan(model_, large, robot_, request).value();
+  EXPECT_EQ(every_ray.rays_per_view, 96u * 72u);
+  EXPECT_EQ(every_ray.views.front().stats.rays, 96u * 72u);
+  // The default (0) thins nothing this small.
+  request.ray_stride = 0;
+  EXPECT_EQ(planner_.Plan(model_, large, robot_, request).value().ray_stride, 1);
 }
 
 // A budget that grants what it is asked while it has room, and keeps account.

@@ -292,6 +292,7 @@ TEST(Governance, APlanStopsSoonAfterItsDeadline) {
   v1::PlanViewsRequest request;
   request.set_session_id(id);
   (*request.mutable_synthesis()->mutable_params())["count"] = "16";
+  request.set_ray_stride(1);  // every one of the 16 M rays: the deadline has to stop it
   v1::PlanViewsResponse response;
   std::thread scan([&] {
     std::this_thread::sleep_until(deadline - std::chrono::milliseconds(500));
@@ -375,6 +376,7 @@ struct BigSensorPlan {
     v1::PlanViewsRequest request;
     request.set_session_id(session.session_id());
     (*request.mutable_synthesis()->mutable_params())["count"] = "4";
+    request.set_ray_stride(1);  // every ray: the point is the buffers of a large sensor's view
     const grpc::Status status = stub->PlanViews(&context, request, response);
     const std::uint64_t peak = ProcStatusBytes(server.pid(), "VmHWM");
     *peak_rise = peak > before ? peak - before : 0;

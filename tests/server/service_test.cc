@@ -70,6 +70,8 @@ TEST_F(ServiceTest, IntegrateThenPlanTowardTheUnseenSide) {
   EXPECT_GT(best.score(), 0);
   EXPECT_TRUE(best.feasible());
   EXPECT_EQ(best.stats().rays(), 32u * 24u);
+  EXPECT_EQ(response.ray_stride(), 1u);  // a small sensor is traced whole
+  EXPECT_EQ(response.rays_per_view(), 32u * 24u);
   // The robot pose and the sensor pose agree through the mount.
   Pose sensor, body;
   ASSERT_TRUE(FromProto(best.sensor_pose(), "s", &sensor).ok());
@@ -485,6 +487,11 @@ TEST_F(ServiceTest, BadPlanRequestsNameTheField) {
   request = PlanRequest(id);
   request.set_engine(static_cast<v1::Engine>(9));
   expect(request, grpc::StatusCode::INVALID_ARGUMENT, "engine");
+  request = PlanRequest(id);
+  request.set_ray_stride(65);
+  expect(request, grpc::StatusCode::INVALID_ARGUMENT, "ray_stride must be in [0, 64]");
+  request.set_ray_stride(4000000000u);
+  expect(request, grpc::StatusCode::INVALID_ARGUMENT, "ray_stride");
   request = PlanRequest("missing");
   expect(request, grpc::StatusCode::NOT_FOUND, "session_id 'missing'");
 }

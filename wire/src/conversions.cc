@@ -1,5 +1,6 @@
 #include "vantage/wire/conversions.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -275,6 +276,11 @@ Status FromProto(const v1::PlanViewsRequest& proto, EngineKind default_engine, P
   request->unknown_space = *unknown;
   request->include_unreachable = proto.include_unreachable();
   request->visiting_paths = proto.visiting_paths();
+  if (proto.ray_stride() > std::uint32_t(kMaxRayStride)) {
+    return Status::InvalidArgument("ray_stride must be in [0, " + std::to_string(kMaxRayStride) +
+                                   "] (0: automatic), got " + std::to_string(proto.ray_stride()));
+  }
+  request->ray_stride = int(proto.ray_stride());
   StatusOr<PathPlanner> planner = FromProto(proto.path_planner(), "path_planner");
   if (!planner.ok()) return planner.status();
   request->path_planner = *planner;
@@ -311,6 +317,7 @@ void ToProto(const PlanRequest& request, const StopCriteria& criteria,
   if (request.unknown_space) proto->set_unknown_space(ToProto(*request.unknown_space));
   proto->set_include_unreachable(request.include_unreachable);
   proto->set_visiting_paths(request.visiting_paths);
+  proto->set_ray_stride(std::uint32_t(request.ray_stride));
   proto->set_path_planner(ToProto(request.path_planner));
   v1::StopCriteria* stop = proto->mutable_stop_criteria();
   stop->set_max_scans(std::uint32_t(criteria.max_scans));
@@ -332,6 +339,8 @@ void ToProto(const PlannedViews& planned, RobotKind robot, v1::PlanViewsResponse
   proto->set_navigation_revision(plan.navigation_revision);
   for (const Path& path : plan.visiting_paths) ToProto(path, proto->add_visiting_paths());
   proto->set_visiting_paths_error(plan.visiting_paths_error);
+  proto->set_ray_stride(std::uint32_t(plan.ray_stride));
+  proto->set_rays_per_view(plan.rays_per_view);
   ToProto(plan.timings, proto->mutable_timings());
   v1::StopSuggestion* stop = proto->mutable_stop();
   stop->set_stop(planned.stop.stop());
@@ -369,6 +378,8 @@ Status FromProto(const v1::PlanViewsResponse& proto, PlannedViews* planned) {
                                       &plan.visiting_paths.emplace_back()));
   }
   plan.visiting_paths_error = proto.visiting_paths_error();
+  plan.ray_stride = int(std::min<std::uint32_t>(proto.ray_stride(), std::uint32_t(kMaxRayStride)));
+  plan.rays_per_view = proto.rays_per_view();
   FromProto(proto.timings(), &plan.timings);
   planned->stop.reason = FromProto(proto.stop().reason());
   planned->stop.detail = proto.stop().detail();

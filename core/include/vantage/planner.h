@@ -83,6 +83,11 @@ struct PlanRequest {
   // before views were scored in chunks). Any value gives the same plan; only speed and memory
   // differ. For measurements.
   int chunk_rays = kChunkRays;
+  // Plan on every ray_stride-th pixel of each image row and column: the same field of view with
+  // fewer rays, so a large sensor ranks its candidates at a fraction of the cost (scores are those
+  // of the rays traced). 1: every ray. 0: automatic, 1 up to kAutoPlanRays rays a view and past
+  // them the least stride that brings a view within them. In [0, kMaxRayStride].
+  int ray_stride = 0;
   Selection selection = Selection::kIndependent;
   // Null: no budget. Otherwise the snapshot, the per-ray buffers and the traces are reserved here
   // first, and a view whose trace would pass its share stops the plan (resource_exhausted).
@@ -130,10 +135,26 @@ struct PlanTimings {
 // The most views a plan orders for visiting (PlanResult::visiting_order).
 inline constexpr std::size_t kMaxVisitingOrderViews = 200;
 
+// The rays a view may have before an automatic ray stride (PlanRequest::ray_stride 0) thins them:
+// 320x240. vantage-bench --ray-stride measured the bunny's rankings at 640x480: stride 2 kept the
+// full ranking's best view in 6 of 6 plans at 1 cm and 96 % of the best gain on average at 5 mm;
+// stride 4 (a 160x120 limit) kept 79 % there.
+inline constexpr std::uint64_t kAutoPlanRays = 320 * 240;
+inline constexpr int kMaxRayStride = 64;
+
+// The stride a plan with `ray_stride` (PlanRequest's) traces `sensor` with: ray_stride itself, or
+// for 0 the least stride whose sensor (SubsampledSensor) has at most kAutoPlanRays rays.
+int PlanRayStride(const SensorConfig& sensor, int ray_stride);
+// The sensor of every stride-th pixel of `sensor`'s rows and columns: the same field of view and
+// depths, ceil(width / stride) x ceil(height / stride) rays.
+SensorConfig SubsampledSensor(const SensorConfig& sensor, int stride);
+
 struct PlanResult {
-  std::vector<ScoredView> views;  // best first: utility desc, then candidate index asc
-  std::uint32_t candidates = 0;   // synthesised
-  std::uint32_t feasible = 0;     // after the feasibility filter
+  std::vector<ScoredView> views;    // best first: utility desc, then candidate index asc
+  int ray_stride = 1;               // of the rays traced (PlanRequest::ray_stride)
+  std::uint64_t rays_per_view = 0;  // the rays traced per view
+  std::uint32_t candidates = 0;     // synthesised
+  std::uint32_t feasible = 0;       // after the feasibility filter
   std::uint64_t voxel_visits = 0;
   PlanTimings timings;
   // The views in an order to visit them that keeps the robot's motion cost low: indices into
