@@ -10,6 +10,11 @@ add_test(NAME vantage_sim_end_to_end
           $<TARGET_FILE:vantage-sim>)
 set_tests_properties(vantage_sim_end_to_end PROPERTIES TIMEOUT 300)
 
+# The big-object case (a 5 m dragon at 4 cm): it runs in the quick suite too.
+add_test(NAME vantage_sim_big_object
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/big_object.sh $<TARGET_FILE:vantage-sim>)
+set_tests_properties(vantage_sim_big_object PROPERTIES TIMEOUT 300)
+
 add_test(NAME load_16_clients_30s
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/load_test.sh $<TARGET_FILE:vantage-server>
           $<TARGET_FILE:vantage-load>)
