@@ -125,12 +125,13 @@ bool IsFeasibleView(const PartialModel& model, const Robot& robot, const View& v
 namespace {
 
 // The request's own fields; the strategies are checked where they are made.
-// The bytes of a plan's snapshot of the workspace (WorkspaceGrid: 5 bytes a cell, ring included).
+// The bytes of a plan's snapshot of the workspace (WorkspaceGrid: 5 bytes a cell, ring included),
+// and the fast engine's copy of its classes (a byte a cell).
 std::uint64_t SnapshotBytes(const PartialModel& model) {
   const KeyBox& box = model.workspace_keys();
   std::uint64_t cells = 1;
   for (int axis = 0; axis < 3; ++axis) cells *= std::uint64_t(box.max[axis] - box.min[axis]) + 3;
-  return 5 * cells;
+  return 6 * cells;
 }
 
 std::string Mib(std::uint64_t bytes) {

@@ -305,7 +305,8 @@ TEST_F(PlannerTest, APlanReservesItsBuffersFirstAndItsTracesStayWithinTheirAllow
   }
   ASSERT_EQ(plenty.asked.size(), 3u);
   EXPECT_THAT(plenty.asked[0].first, HasSubstr("snapshot of the workspace"));
-  EXPECT_EQ(plenty.asked[0].second, 5u * 32 * 32 * 32);  // 30 voxels a side and the ring
+  // 30 voxels a side and the ring: 5 bytes a cell, and the fast engine's class byte.
+  EXPECT_EQ(plenty.asked[0].second, 6u * 32 * 32 * 32);
   EXPECT_THAT(plenty.asked[1].first, HasSubstr("per-ray buffers (768 rays x 3 threads"));
   EXPECT_THAT(plenty.asked[2].first, HasSubstr("the plan's traces"));
   const std::uint64_t snapshot = plenty.asked[0].second;
