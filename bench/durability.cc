@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -146,11 +147,8 @@ Latency MeasureLatency(const std::string& name, const std::string& fsync, const 
 
 int RunDurability(bool quick) {
   spdlog::set_level(spdlog::level::warn);
-  StatusOr<sim::Mesh> mesh = sim::LoadObject(quick ? "torus" : "bunny", 0.4);
-  if (!mesh.ok()) {
-    std::fprintf(stderr, "vantage-bench: %s\n", mesh.status().message().c_str());
-    return 1;
-  }
+  const std::optional<sim::Mesh> mesh = BenchMesh(quick);
+  if (!mesh) return 1;
   const sim::RangeSimulator simulator(*mesh);
   std::printf("state directory on %s\n", fs::temp_directory_path().c_str());
 

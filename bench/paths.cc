@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -52,11 +53,8 @@ void PrintFigures(const char* name, const PlannerFigures& f) {
 }  // namespace
 
 int RunPaths(bool quick) {
-  StatusOr<sim::Mesh> mesh = sim::LoadObject(quick ? "torus" : "bunny", 0.4);
-  if (!mesh.ok()) {
-    std::fprintf(stderr, "vantage-bench: %s\n", mesh.status().message().c_str());
-    return 1;
-  }
+  const std::optional<sim::Mesh> mesh = BenchMesh(quick);
+  if (!mesh) return 1;
   const sim::RangeSimulator simulator(*mesh);
   const PlanningSession session = ScannedSession(simulator, quick ? 3 : 6, 160, 120);
   ThreadPool pool(2);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,11 +38,8 @@ PlanRequest Ranking(int stride) {
 
 int RunRayStride(bool quick) {
   spdlog::set_level(spdlog::level::warn);
-  StatusOr<sim::Mesh> mesh = sim::LoadObject(quick ? "torus" : "bunny", 0.4);
-  if (!mesh.ok()) {
-    std::fprintf(stderr, "vantage-bench: %s\n", mesh.status().message().c_str());
-    return 1;
-  }
+  const std::optional<sim::Mesh> mesh = BenchMesh(quick);
+  if (!mesh) return 1;
   const sim::RangeSimulator simulator(*mesh);
   ThreadPool pool;
   const Planner planner(pool);

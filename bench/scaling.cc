@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -460,11 +461,8 @@ ServerOverhead MeasureServerOverhead(int runs) {
 
 int RunScaling(const ScalingOptions& options) {
   spdlog::set_level(spdlog::level::warn);  // the servers' call lines would drown the tables
-  StatusOr<sim::Mesh> mesh = sim::LoadObject(options.quick ? "torus" : "bunny", 0.4);
-  if (!mesh.ok()) {
-    std::fprintf(stderr, "vantage-bench: %s\n", mesh.status().message().c_str());
-    return 1;
-  }
+  const std::optional<sim::Mesh> mesh = BenchMesh(options.quick);
+  if (!mesh) return 1;
   const sim::RangeSimulator simulator(*mesh);
   Scaling scaling(simulator, options.quick);
   std::error_code error;

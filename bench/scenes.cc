@@ -1,9 +1,22 @@
 #include "scenes.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <utility>
 #include <vector>
 
+#include "vantage/sim/objects.h"
+
 namespace vantage::bench {
+
+std::optional<sim::Mesh> BenchMesh(bool quick) {
+  StatusOr<sim::Mesh> mesh = sim::LoadObject(quick ? "torus" : "bunny", 0.4);
+  if (!mesh.ok()) {
+    std::fprintf(stderr, "vantage-bench: %s\n", mesh.status().message().c_str());
+    return std::nullopt;
+  }
+  return std::move(*mesh);
+}
 
 double MillisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();

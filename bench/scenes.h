@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "vantage/session.h"
@@ -23,6 +24,9 @@ double MedianMs(int runs, const std::function<void()>& work);
 SessionConfig MakeConfig(double resolution, double edge, int width, int height);
 // The simulated scan from `pose`, its rays without a return as misses.
 Scan BunnyScan(const sim::RangeSimulator& simulator, const SessionConfig& config, const Pose& pose);
+// The benches' object, 0.4 m: the torus with --quick, else the bunny; none (the error printed)
+// when it cannot be loaded.
+std::optional<sim::Mesh> BenchMesh(bool quick);
 // The first view of the benches: 1 m out on +x, a little above, looking at the origin.
 extern const Pose kFirstView;
 

@@ -21,6 +21,7 @@
 #include <map>
 #include <memory>
 #include <new>
+#include <optional>
 #include <set>
 #include <string>
 #include <tuple>
@@ -34,6 +35,7 @@
 #include "ray_stride.h"
 #include "reconstruction.h"
 #include "scaling.h"
+#include "scenes.h"
 #include "server.h"
 #include "vantage/planner.h"
 #include "vantage/registry.h"
@@ -220,11 +222,8 @@ int main(int argc, char** argv) {
     return std::isnan(overhead.through_server_ms) ? 1 : 0;
   }
 
-  StatusOr<sim::Mesh> mesh = sim::LoadObject(quick ? "torus" : "bunny", 0.4);
-  if (!mesh.ok()) {
-    std::fprintf(stderr, "vantage-bench: %s\n", mesh.status().message().c_str());
-    return 1;
-  }
+  const std::optional<sim::Mesh> mesh = bench::BenchMesh(quick);
+  if (!mesh) return 1;
   const sim::RangeSimulator simulator(*mesh);
   ThreadPool pool;
   const Planner planner(pool);
