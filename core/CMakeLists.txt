@@ -64,7 +64,8 @@ set_target_properties(vantage_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPOR
 # The AVX-512 walk exists for x86-64 only; robot computers are often ARM boards, where the scalar
 # walk runs alone. VANTAGE_AVX512_WALK=OFF leaves it out on x86-64 too (the portable build's test).
 if(VANTAGE_AVX512_WALK AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  target_sources(vantage_core PRIVATE src/simd/avx512_view_walk.cc src/simd/avx512_walk.cc)
+  target_sources(vantage_core PRIVATE src/simd/avx512_view_walk.cc src/simd/avx512_walk.cc
+    src/simd/candidate_rays.cc)
   target_compile_definitions(vantage_core PRIVATE VANTAGE_HAS_AVX512_WALK=1)
 else()
   target_compile_definitions(vantage_core PRIVATE VANTAGE_HAS_AVX512_WALK=0)
