@@ -24,6 +24,7 @@
 #include "vantage/sim/range_simulator.h"
 #include "vantage/v1/planner.grpc.pb.h"
 #include "vantage/wire/conversions.h"
+#include "vantage/workspace_grid.h"
 
 namespace vantage::bench {
 namespace {
@@ -192,7 +193,7 @@ class Scaling {
 
   Series Resolution() {
     Series s{"plan_vs_resolution", "Plan time against resolution (0.6 m workspace, 160x120, 64)"};
-    s.columns = {"resolution", "workspace voxels", "plan ms", "snapshot ms"};
+    s.columns = {"resolution", "workspace voxels", "plan ms", "snapshot ms", "rebuilt ms"};
     s.x_label = "voxel edge (mm)", s.y_label = "plan ms";
     for (const double resolution : quick_ ? std::vector<double>{0.02, 0.01}
                                           : std::vector<double>{0.02, 0.01, 0.0075, 0.005}) {
@@ -202,7 +203,8 @@ class Scaling {
       const double ms = PlanMs(session, ViewSphere(64, 1.0), &snapshot);
       s.rows.push_back({Format("%.1f mm", resolution * 1000),
                         Format("%.0f", std::pow(std::round(0.6 / resolution), 3)),
-                        Format("%.1f", ms), Format("%.1f", snapshot)});
+                        Format("%.1f", ms), Format("%.1f", snapshot),
+                        Format("%.1f", RebuildMs(session.model()))});
       s.points.emplace_back(resolution * 1000, ms);
     }
     return s;
@@ -210,18 +212,24 @@ class Scaling {
 
   Series Edge() {
     Series s{"plan_vs_workspace", "Plan time against workspace edge (1 cm, 160x120, 64)"};
-    s.columns = {"edge", "workspace voxels", "plan ms", "snapshot ms"};
+    s.columns = {"edge",    "workspace voxels", "voxel visits", "ns a visit",
+                 "plan ms", "snapshot ms",      "rebuilt ms"};
     s.x_label = "workspace edge (m)", s.y_label = "plan ms";
     for (const double edge :
          quick_ ? std::vector<double>{0.6, 1.2} : std::vector<double>{0.6, 1.2, 1.8, 2.55}) {
       const PlanningSession session =
           ScannedSession(simulator_, MakeConfig(0.01, edge, 160, 120), pool_);
       double snapshot = 0;
+      std::uint64_t visits = 0;
       // The candidates stay outside the box (inside, unknown space makes them infeasible).
-      const double ms = PlanMs(session, ViewSphere(64, std::max(1.0, 0.9 * edge)), &snapshot);
+      const double ms =
+          PlanMs(session, ViewSphere(64, std::max(1.0, 0.9 * edge)), &snapshot, &visits);
       s.rows.push_back({Format("%.2f m", edge),
-                        Format("%.0f", std::pow(std::round(edge / 0.01), 3)), Format("%.1f", ms),
-                        Format("%.1f", snapshot)});
+                        Format("%.0f", std::pow(std::round(edge / 0.01), 3)),
+                        Format("%.1fM", double(visits) / 1e6),
+                        Format("%.1f", ms * 1e6 / double(std::max<std::uint64_t>(visits, 1))),
+                        Format("%.1f", ms), Format("%.1f", snapshot),
+                        Format("%.1f", RebuildMs(session.model()))});
       s.points.emplace_back(edge, ms);
     }
     return s;
@@ -229,7 +237,7 @@ class Scaling {
 
   Series IntegrationPoints() {
     Series s{"integrate_vs_rays", "Integration time against rays per scan (1 cm, with misses)"};
-    s.columns = {"rays", "points", "misses", "integrate ms"};
+    s.columns = {"rays", "points", "misses", "integrate ms", "without snapshot ms"};
     s.x_label = "rays per scan", s.y_label = "integrate ms";
     const std::vector<std::pair<int, int>> sizes =
         quick_ ? std::vector<std::pair<int, int>>{{80, 60}, {160, 120}}
@@ -237,10 +245,11 @@ class Scaling {
     for (const auto& [width, height] : sizes) {
       const SessionConfig config = MakeConfig(0.01, 0.6, width, height);
       const Scan scan = BunnyScan(simulator_, config, kFirstView);
-      const double ms = IntegrateMs(config, scan);
+      const double ms = IntegrateMs(config, scan, /*keep_snapshot=*/true);
       s.rows.push_back({std::to_string(width) + "x" + std::to_string(height),
                         std::to_string(scan.points.size()), std::to_string(scan.misses.size()),
-                        Format("%.2f", ms)});
+                        Format("%.2f", ms),
+                        Format("%.2f", IntegrateMs(config, scan, /*keep_snapshot=*/false))});
       s.points.emplace_back(double(width) * height, ms);
     }
     return s;
@@ -248,14 +257,16 @@ class Scaling {
 
   Series IntegrationResolution() {
     Series s{"integrate_vs_resolution", "Integration time against resolution (640x480, misses)"};
-    s.columns = {"resolution", "integrate ms"};
+    s.columns = {"resolution", "integrate ms", "without snapshot ms"};
     s.x_label = "voxel edge (mm)", s.y_label = "integrate ms";
     for (const double resolution : quick_ ? std::vector<double>{0.02, 0.01}
                                           : std::vector<double>{0.02, 0.01, 0.0075, 0.005}) {
       const SessionConfig config =
           MakeConfig(resolution, 0.6, quick_ ? 160 : 640, quick_ ? 120 : 480);
-      const double ms = IntegrateMs(config, BunnyScan(simulator_, config, kFirstView));
-      s.rows.push_back({Format("%.1f mm", resolution * 1000), Format("%.2f", ms)});
+      const Scan scan = BunnyScan(simulator_, config, kFirstView);
+      const double ms = IntegrateMs(config, scan, /*keep_snapshot=*/true);
+      s.rows.push_back({Format("%.1f mm", resolution * 1000), Format("%.2f", ms),
+                        Format("%.2f", IntegrateMs(config, scan, /*keep_snapshot=*/false))});
       s.points.emplace_back(resolution * 1000, ms);
     }
     return s;
@@ -367,26 +378,40 @@ class Scaling {
 
  private:
   double PlanMs(const PlanningSession& session, const PlanRequest& request,
-                double* snapshot_ms = nullptr) {
+                double* snapshot_ms = nullptr, std::uint64_t* voxel_visits = nullptr) {
     double snapshot = 0;
+    std::uint64_t visits = 0;
     const double ms = MedianMs(quick_ ? 1 : 3, [&] {
       const PlanResult result =
           planner_.Plan(session.model(), session.sensor(), session.robot(), request).value();
       snapshot = result.timings.snapshot_ms;
+      visits = result.voxel_visits;
     });
     if (snapshot_ms) *snapshot_ms = snapshot;
+    if (voxel_visits) *voxel_visits = visits;
     return ms;
   }
 
-  // The median time of integrating `scan` into a new session.
-  double IntegrateMs(const SessionConfig& config, const Scan& scan) {
+  // What a plan's snapshot cost when it was made from the tree for every plan.
+  double RebuildMs(const PartialModel& model) {
+    return MedianMs(quick_ ? 1 : 3, [&] { const WorkspaceCells cells(model); });
+  }
+
+  // The median time of integrating `scan` into a new model (as a session's: keeping its snapshot
+  // up to date, or not).
+  double IntegrateMs(const SessionConfig& config, const Scan& scan, bool keep_snapshot) {
+    const PlanningSession session = PlanningSession::Create(config).value();
+    const PreparedScan prepared = session.Prepare(scan).value();
     std::vector<double> times;
     for (int run = 0; run < (quick_ ? 1 : 5); ++run) {
-      PlanningSession session = PlanningSession::Create(config).value();
+      PartialModel model = PartialModel::Create(config.model).value();
+      if (keep_snapshot) model.KeepSnapshot();
       IntegrationOptions options;
       options.pool = &pool_;
       const Clock::time_point start = Clock::now();
-      (void)session.Integrate(scan, options).value();
+      (void)model
+          .Integrate(prepared.points, prepared.misses, prepared.origin, prepared.max_range, options)
+          .value();
       times.push_back(MillisecondsSince(start));
     }
     std::sort(times.begin(), times.end());

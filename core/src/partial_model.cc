@@ -5,6 +5,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -52,7 +53,8 @@ PartialModel::PartialModel(const PartialModel& other)
       tree_(std::make_unique<octomap::OcTree>(*other.tree_)),
       workspace_keys_(other.workspace_keys_),
       scans_(other.scans_),
-      workspace_reached_(other.workspace_reached_) {}
+      workspace_reached_(other.workspace_reached_),
+      snapshot_(other.snapshot_) {}
 
 PartialModel& PartialModel::operator=(const PartialModel& other) {
   if (this != &other) *this = PartialModel(other);
@@ -77,7 +79,9 @@ Status PartialModel::SetProbability(const VoxelKey& key, double probability) {
     return Status::InvalidArgument("probability must be in (0, 1), got " + Describe(probability));
   }
   const double clamped = std::clamp(probability, config_.clamp_min, config_.clamp_max);
-  tree_->setNodeValue(ToOctomap(key), float(octomap::logodds(clamped)), /*lazy_eval=*/false);
+  const octomap::OcTreeNode* node =
+      tree_->setNodeValue(ToOctomap(key), float(octomap::logodds(clamped)), /*lazy_eval=*/false);
+  if (WorkspaceCells* cells = WritableSnapshot()) cells->Set(key, node->getLogOdds());
   return Status::Ok();
 }
 
@@ -204,6 +208,41 @@ void PartialModel::ForEachLeaf(const KeyBox& box,
     }
     if (overlaps) fn(extent, it->getLogOdds());
   }
+}
+
+void PartialModel::KeepSnapshot() {
+  if (snapshot_ == nullptr) snapshot_ = std::make_shared<WorkspaceCells>(*this);
+}
+
+std::shared_ptr<const WorkspaceCells> PartialModel::SnapshotCells() const {
+  if (snapshot_ != nullptr) return snapshot_;
+  return std::make_shared<const WorkspaceCells>(*this);
+}
+
+WorkspaceCells* PartialModel::WritableSnapshot() {
+  if (snapshot_ == nullptr) return nullptr;
+  // Only this model holds the cells when the count is 1, and no snapshot can be taken while a
+  // scan runs (Integrate is not const).
+  if (snapshot_.use_count() > 1) snapshot_ = std::make_shared<WorkspaceCells>(*snapshot_);
+  return snapshot_.get();
+}
+
+std::uint64_t PartialModel::KeptSnapshotBytes() const {
+  return snapshot_ == nullptr ? 0 : snapshot_->bytes();
+}
+
+std::uint64_t PartialModel::SnapshotBytesFor(const PartialModelConfig& config) {
+  // The workspace's keys as ApplyConfigToTree finds them (OctoMap's coordToKey).
+  const double factor = 1.0 / config.resolution;
+  const double half = 0.5 * config.resolution;
+  KeyBox box;
+  for (int axis = 0; axis < 3; ++axis) {
+    box.min[axis] =
+        std::uint16_t(int(std::floor(factor * (config.workspace.min[axis] + half))) + 32768);
+    box.max[axis] =
+        std::uint16_t(int(std::floor(factor * (config.workspace.max[axis] - half))) + 32768);
+  }
+  return WorkspaceCells::BytesFor(box);
 }
 
 ModelStats PartialModel::Stats() const {

@@ -124,16 +124,6 @@ bool IsFeasibleView(const PartialModel& model, const Robot& robot, const View& v
 
 namespace {
 
-// The request's own fields; the strategies are checked where they are made.
-// The bytes of a plan's snapshot of the workspace (WorkspaceGrid: 5 bytes a cell, ring included),
-// and the fast engine's copy of its classes (a byte a cell).
-std::uint64_t SnapshotBytes(const PartialModel& model) {
-  const KeyBox& box = model.workspace_keys();
-  std::uint64_t cells = 1;
-  for (int axis = 0; axis < 3; ++axis) cells *= std::uint64_t(box.max[axis] - box.min[axis]) + 3;
-  return 6 * cells;
-}
-
 std::string Mib(std::uint64_t bytes) {
   if (bytes < (std::uint64_t(1) << 20)) return std::to_string((bytes + 1023) >> 10) + " KiB";
   return std::to_string(bytes >> 20) + " MiB";
@@ -179,6 +169,7 @@ StatusOr<std::size_t> ReserveTraces(PlanMemory& memory, const WorkspaceGrid& gri
   return std::size_t(grant);
 }
 
+// The request's own fields; the strategies are checked where they are made.
 Status ValidatePlanRequest(const PlanRequest& request, const Robot& robot) {
   if (request.ray_stride < 0 || request.ray_stride > kMaxRayStride) {
     return Status::InvalidArgument("ray_stride must be in [0, " + std::to_string(kMaxRayStride) +
@@ -282,8 +273,9 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   PlanResult result;
   result.rays_per_view = sensor.rays().size();
   Clock::time_point phase = Clock::now();
-  if (request.memory != nullptr) {
-    const std::uint64_t bytes = SnapshotBytes(model);
+  // A model that keeps its snapshot has it counted with its session; else this plan makes one.
+  if (request.memory != nullptr && !model.KeepsSnapshot()) {
+    const std::uint64_t bytes = PartialModel::SnapshotBytesFor(model.config());
     VANTAGE_RETURN_IF_ERROR(request.memory->Reserve(
         bytes, "the plan's snapshot of the workspace (" + Mib(bytes) + ")"));
   }

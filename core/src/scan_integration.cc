@@ -19,6 +19,7 @@
 #include "simd/ray_walker.h"
 #include "vantage/partial_model.h"
 #include "vantage/thread_pool.h"
+#include "vantage/workspace_grid.h"
 
 namespace vantage {
 
@@ -34,11 +35,12 @@ namespace {
 // add, then clamp); anything else (a voxel not in the tree, or inside a pruned node) goes through
 // updateNode. updateNode's early abort (a voxel clamped where the update pushes it) is kept, so
 // the tree comes out leaf for leaf the same, at one descent a voxel where updateNode took two and
-// the surface rule's look a third.
+// the surface rule's look a third. A model's kept snapshot (`cells`, or null) gets each new value.
 class CellUpdate {
  public:
-  CellUpdate(octomap::OcTree* tree, const PartialModelConfig& config)
+  CellUpdate(octomap::OcTree* tree, const PartialModelConfig& config, WorkspaceCells* cells)
       : tree_(tree),
+        cells_(cells),
         keep_surfaces_(config.surface_update == SurfaceUpdate::kKeep),
         occupied_above_(float(octomap::logodds(config.band.unknown_max))),
         hit_(tree->getProbHitLog()),
@@ -62,6 +64,7 @@ class CellUpdate {
   }
 
   bool keeps_surfaces() const { return keep_surfaces_; }
+  bool keeps_cells() const { return cells_ != nullptr; }
 
  private:
   // What OcTree::search(key) finds (the leaf, a pruned node holding it, or none), and whether it is
@@ -97,13 +100,17 @@ class CellUpdate {
         } else if (next > clamp_max_) {
           found.node->setLogOdds(clamp_max_);
         }
+        if (cells_ != nullptr) cells_->Set(FromOctomap(key), found.node->getLogOdds());
         return;
       }
     }
-    tree_->updateNode(key, update, /*lazy_eval=*/true);
+    // Lazily: the leaf is returned, not a node pruned above it.
+    const octomap::OcTreeNode* leaf = tree_->updateNode(key, update, /*lazy_eval=*/true);
+    if (cells_ != nullptr) cells_->Set(FromOctomap(key), leaf->getLogOdds());
   }
 
   octomap::OcTree* tree_;
+  WorkspaceCells* cells_;
   bool keep_surfaces_;
   float occupied_above_;  // log-odds of the band's top: above it a voxel is occupied
   float hit_, miss_;
@@ -334,7 +341,7 @@ void IntegratePlain(octomap::OcTree* tree, const CellUpdate& update,
                     const octomap::Pointcloud& cloud,
                     const std::vector<octomap::point3d>& miss_ends, const octomap::point3d& origin,
                     double octomap_range) {
-  if (miss_ends.empty() && !update.keeps_surfaces()) {
+  if (miss_ends.empty() && !update.keeps_surfaces() && !update.keeps_cells()) {
     tree->insertPointCloud(cloud, origin, octomap_range, /*lazy_eval=*/false,
                            /*discretize=*/false);
     return;
@@ -472,7 +479,7 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
   } else {
     workspace_reached_ = true;
   }
-  const CellUpdate update(tree_.get(), config_);
+  const CellUpdate update(tree_.get(), config_, WritableSnapshot());
   stats.dense = options.dense && IntegrateDense(tree_.get(), update, rays, options, clip_to);
   stats.clipped = stats.dense && clip_to.has_value();
   if (!stats.dense) IntegratePlain(tree_.get(), update, cloud, miss_ends, origin, octomap_range);

@@ -62,7 +62,10 @@ PlanningSession::PlanningSession(SessionConfig config, PartialModel model,
       model_(std::move(model)),
       navigation_(std::move(navigation)),
       sensor_(config_.sensor),
-      robot_(std::move(robot)) {}
+      robot_(std::move(robot)) {
+  // Plans, stats and listings read the snapshot, and each scan updates it.
+  model_.KeepSnapshot();
+}
 
 StatusOr<PlanningSession> PlanningSession::Restore(SessionConfig config, PartialModel model,
                                                    std::map<std::string, double> first_best_scores,
@@ -92,7 +95,8 @@ StatusOr<PlanningSession> PlanningSession::Restore(SessionConfig config, Partial
 }
 
 std::size_t PlanningSession::MemoryBytes() const {
-  return model_.MemoryBytes() + (navigation_ ? navigation_->MemoryBytes() : 0);
+  return model_.MemoryBytes() + model_.KeptSnapshotBytes() +
+         (navigation_ ? navigation_->MemoryBytes() : 0);
 }
 
 StatusOr<PreparedScan> PlanningSession::Prepare(const Scan& scan) const {

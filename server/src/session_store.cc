@@ -127,7 +127,9 @@ StatusOr<std::shared_ptr<Session>> SessionStore::Create(const SessionConfig& con
   VANTAGE_RETURN_IF_ERROR(ValidateSessionConfig(config));
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    VANTAGE_RETURN_IF_ERROR(CheckRoom(tenant, Session::FixedBytes(config)));
+    // The model's snapshot is made with the session: refused before it is.
+    VANTAGE_RETURN_IF_ERROR(CheckRoom(
+        tenant, Session::FixedBytes(config) + PartialModel::SnapshotBytesFor(config.model)));
   }
   StatusOr<PlanningSession> planning = PlanningSession::Create(config);
   if (!planning.ok()) return planning.status();

@@ -8,6 +8,7 @@ add_executable(vantage_core_tests
   navigation_test.cc
   parameters_test.cc
   partial_model_test.cc
+  kept_snapshot_test.cc
   plan_paths_test.cc
   planner_test.cc
   reconstructor_test.cc

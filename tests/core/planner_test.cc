@@ -305,8 +305,9 @@ TEST_F(PlannerTest, APlanReservesItsBuffersFirstAndItsTracesStayWithinTheirAllow
   }
   ASSERT_EQ(plenty.asked.size(), 3u);
   EXPECT_THAT(plenty.asked[0].first, HasSubstr("snapshot of the workspace"));
-  // 30 voxels a side and the ring: 5 bytes a cell, and the fast engine's class byte.
-  EXPECT_EQ(plenty.asked[0].second, 6u * 32 * 32 * 32);
+  // 30 voxels a side and the ring: 5 bytes a cell, and the fast engine's class byte (with the 8
+  // bytes of tail it may read).
+  EXPECT_EQ(plenty.asked[0].second, 6u * 32 * 32 * 32 + 8);
   EXPECT_THAT(plenty.asked[1].first, HasSubstr("per-ray buffers (768 rays x 3 threads"));
   EXPECT_THAT(plenty.asked[2].first, HasSubstr("the plan's traces"));
   const std::uint64_t snapshot = plenty.asked[0].second;
@@ -318,6 +319,14 @@ TEST_F(PlannerTest, APlanReservesItsBuffersFirstAndItsTracesStayWithinTheirAllow
   EXPECT_EQ(status.code(), StatusCode::kResourceExhausted);
   EXPECT_THAT(status.message(), HasSubstr("snapshot of the workspace"));
   EXPECT_TRUE(small.asked.empty());
+  // A model that keeps its snapshot has it counted already (its session's memory): not again.
+  PartialModel keeping = model_;
+  keeping.KeepSnapshot();
+  CountedMemory kept(std::uint64_t(1) << 32);
+  request.memory = &kept;
+  ASSERT_TRUE(planner_.Plan(keeping, sensor_, robot_, request).ok());
+  ASSERT_EQ(kept.asked.size(), 2u);
+  EXPECT_THAT(kept.asked[0].first, HasSubstr("per-ray buffers"));
 
   // A sensor of 128 x 96 rays: a view traces far more voxels than a thread's least allowance,
   // max(4 rays, 512 x (32 + 32 + 32)) voxels of 8 bytes.

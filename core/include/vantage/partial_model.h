@@ -143,6 +143,7 @@ struct IntegrationStats {
 };
 
 class ThreadPool;
+class WorkspaceCells;
 
 struct IntegrationOptions {
   // The dense path: the rays' voxel keys are computed in parallel (OctoMap's computeRayKeys'
@@ -292,15 +293,31 @@ class PartialModel {
 
   Status Save(std::ostream& out, ModelFormat format) const;
 
+  // The workspace's flat snapshot (workspace_grid.h). A model that keeps it builds it once and then
+  // updates it with every scan and SetProbability, voxel by voxel, so that a plan finds it ready
+  // rather than making a pass over the tree. A snapshot taken meanwhile does not change: cells a
+  // snapshot shares are copied before a scan writes to them.
+  void KeepSnapshot();
+  bool KeepsSnapshot() const { return snapshot_ != nullptr; }
+  // The kept cells, or fresh ones (a pass over the tree) when none are kept.
+  std::shared_ptr<const WorkspaceCells> SnapshotCells() const;
+  // The kept cells' bytes (0 when none are kept), and what the cells of a configuration take.
+  std::uint64_t KeptSnapshotBytes() const;
+  static std::uint64_t SnapshotBytesFor(const PartialModelConfig& config);
+
  private:
   PartialModel(PartialModelConfig config, std::unique_ptr<octomap::OcTree> tree);
   void ApplyConfigToTree();
+  // The kept cells, ready for a scan to write (copied first if a snapshot shares them); null when
+  // none are kept.
+  WorkspaceCells* WritableSnapshot();
 
   PartialModelConfig config_;
   std::unique_ptr<octomap::OcTree> tree_;
   KeyBox workspace_keys_;
   std::uint64_t scans_ = 0;
   bool workspace_reached_ = false;
+  std::shared_ptr<WorkspaceCells> snapshot_;
 };
 
 }  // namespace vantage

@@ -91,7 +91,7 @@ class PlanningSession {
   const PartialModel& model() const { return model_; }
   // The navigation map, when the configuration enables one.
   const PartialModel* navigation_map() const { return navigation_ ? &*navigation_ : nullptr; }
-  // The octrees' memory: the model's and the navigation map's.
+  // The model's memory (its octree and its kept snapshot) and the navigation map's.
   std::size_t MemoryBytes() const;
   const Sensor& sensor() const { return sensor_; }
   const Robot& robot() const { return *robot_; }

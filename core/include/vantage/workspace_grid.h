@@ -1,24 +1,69 @@
 // A flat, read-only snapshot of the workspace box, with a one-voxel ring around it so neighbour
-// lookups need no bounds checks. Taken once per plan request; evaluation and derived classes read
-// it instead of descending the tree. A map holds few distinct log-odds values (sums of the hit
-// and miss updates, clamped), so each voxel stores a class byte and an index into a palette of
-// the distinct values with their probability and entropy computed once: 5 bytes a voxel.
+// lookups need no bounds checks; evaluation and derived classes read it instead of descending the
+// tree. A map holds few distinct log-odds values (sums of the hit and miss updates, clamped), so
+// each voxel stores a class byte and an index into a palette of the distinct values with their
+// probability and entropy computed once, and the fast engine's class byte (the ring marked):
+// 6 bytes a voxel.
+//
+// The cells (WorkspaceCells) can be kept by their model and updated by its scans, voxel by voxel:
+// then a plan takes them as they are instead of a pass over the tree. They are shared while a
+// snapshot (WorkspaceGrid) holds them and copied before a scan writes to them, so a snapshot
+// never changes under its reader.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "vantage/partial_model.h"
 
 namespace vantage {
 
+// The fast engine's class of a ring cell (and of the 8 bytes of tail it may read past the end).
+inline constexpr std::uint8_t kRingWalkClass = 0xFF;
+
+class WorkspaceCells {
+ public:
+  // Every voxel of the box and its ring, read from the tree (one pass over its leaves).
+  explicit WorkspaceCells(const PartialModel& model);
+
+  // The bytes the cells of a workspace key box take.
+  static std::uint64_t BytesFor(const KeyBox& workspace);
+  std::uint64_t bytes() const;
+
+  // The voxel at `key` now holds `log_odds`; a key outside the box and its ring is ignored.
+  void Set(const VoxelKey& key, float log_odds);
+
+ private:
+  friend class WorkspaceGrid;
+  std::uint32_t PaletteEntry(float log_odds);
+
+  OccupancyBand band_;
+  VoxelKey origin_key_;
+  int dims_[3];
+  std::int64_t strides_[3];
+  std::vector<std::uint32_t> palette_index_;
+  std::vector<VoxelClass> class_;
+  std::vector<std::uint8_t> walk_class_;  // class_, with the ring (and a tail) kRingWalkClass
+  std::vector<float> palette_log_odds_;
+  std::vector<double> palette_probability_;
+  std::vector<double> palette_entropy_;
+  std::vector<VoxelClass> palette_class_;
+  std::unordered_map<float, std::uint32_t> palette_of_;
+  // The entry Set found last: a scan's updates are mostly the same few values.
+  float last_log_odds_ = 0.0f;
+  std::uint32_t last_entry_ = 0;
+};
+
 class WorkspaceGrid {
  public:
+  // The model's kept cells if it keeps them (PartialModel::KeepSnapshot), else fresh ones.
   explicit WorkspaceGrid(const PartialModel& model);
 
   // Cells of the padded grid (box plus the ring).
-  std::uint32_t size() const { return static_cast<std::uint32_t>(class_.size()); }
+  std::uint32_t size() const { return size_; }
   int dim(int axis) const { return dims_[axis]; }
   // The padded grid covers keys [origin_key, origin_key + dim - 1] on each axis.
   std::uint32_t Index(const VoxelKey& key) const;  // key must be contained
@@ -34,8 +79,10 @@ class WorkspaceGrid {
   // H(p) of the voxel, as Entropy(Probability(index)).
   double Entropy(std::uint32_t index) const { return palette_entropy_[palette_index_[index]]; }
   VoxelClass Class(std::uint32_t index) const { return class_[index]; }
-  // The class array, for the fast engine's inner loop.
-  const VoxelClass& ClassData() const { return class_.front(); }
+  // The class array, for the scalar walk's inner loop.
+  const VoxelClass& ClassData() const { return *class_; }
+  // The class bytes with the ring kRingWalkClass and 8 bytes of tail, for the AVX-512 walk.
+  const std::uint8_t* WalkClassData() const { return cells_->walk_class_.data(); }
 
   bool IsVisibleUnknown(std::uint32_t index) const;
   bool IsFrontierUnknown(std::uint32_t index) const;
@@ -52,14 +99,17 @@ class WorkspaceGrid {
  private:
   const PartialModel* model_;
   double resolution_;
+  std::shared_ptr<const WorkspaceCells> cells_;
   VoxelKey origin_key_;
   int dims_[3];
   std::int64_t strides_[3];
-  std::vector<std::uint32_t> palette_index_;
-  std::vector<VoxelClass> class_;
-  std::vector<float> palette_log_odds_;
-  std::vector<double> palette_probability_;
-  std::vector<double> palette_entropy_;
+  // The cells' arrays, read on every traced voxel without going through cells_.
+  std::uint32_t size_;
+  const std::uint32_t* palette_index_;
+  const VoxelClass* class_;
+  const float* palette_log_odds_;
+  const double* palette_probability_;
+  const double* palette_entropy_;
 };
 
 }  // namespace vantage

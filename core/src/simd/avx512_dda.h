@@ -14,11 +14,12 @@
 #include <limits>
 
 #include "simd/dda.h"
+#include "vantage/workspace_grid.h"
 
 namespace vantage::internal {
 
 // The fast engine's class for the grid's ring: walked over, recorded, then trimmed from the trace.
-constexpr std::uint8_t kNoClass = 0xFF;
+constexpr std::uint8_t kNoClass = kRingWalkClass;
 
 #define VANTAGE_AVX512_TARGET __attribute__((target("avx512f,avx512dq,avx512vl"), always_inline))
 

@@ -58,7 +58,7 @@ struct WalkingRays {
 // on one ray's records.
 struct WideGrid {
   const ViewWalkSetUp& set_up;
-  const std::vector<std::uint8_t>& classes;
+  const std::uint8_t* classes;  // the grid's WalkClassData
   std::uint32_t max_ray_voxels;
 };
 
@@ -331,7 +331,7 @@ void WideViewTracer::Run() {
   const __m512i lane_tags = _mm512_set_epi64(7ll << 32, 6ll << 32, 5ll << 32, 4ll << 32, 3ll << 32,
                                              2ll << 32, 1ll << 32, 0);
   const __m512i hit_tag = _mm512_set1_epi64(1ll << 40);
-  const std::uint8_t* classes = grid_.classes.data();
+  const std::uint8_t* classes = grid_.classes;
   WalkingRays& w = walking_;
   std::uint64_t* tags = scratch_->finished_rays.data();
   std::uint64_t* spans = tags + ray_count_ + 8;
@@ -476,20 +476,13 @@ void WideViewTracer::Layout() {
 class Avx512ViewWalker final : public ViewWalker {
  public:
   explicit Avx512ViewWalker(const ViewWalkSetUp& set_up)
-      : set_up_(set_up), grid_{set_up_, classes_, 0} {
+      : set_up_(set_up), grid_{set_up_, set_up.grid.WalkClassData(), 0} {
     // A ray steps one axis at a time and never back: it records at most the sum of the padded
     // grid's spans plus one cells, and the end voxel and a late hit's extra cell may come on top.
     grid_.max_ray_voxels = 3;
     for (int axis = 0; axis < 3; ++axis) {
       grid_.max_ray_voxels +=
           std::uint32_t(set_up.workspace_max[axis] - set_up.workspace_min[axis] + 3);
-    }
-    // The walker's class array: the ring's cells are marked, to be trimmed from the records; 8
-    // bytes of tail because it reads 8 at a time.
-    const WorkspaceGrid& grid = set_up.grid;
-    classes_.assign(grid.size() + 8, kNoClass);
-    for (const std::uint32_t index : grid.WorkspaceIndices()) {
-      classes_[index] = std::uint8_t(grid.Class(index));
     }
   }
 
@@ -549,7 +542,6 @@ class Avx512ViewWalker final : public ViewWalker {
   }
 
   ViewWalkSetUp set_up_;
-  std::vector<std::uint8_t> classes_;
   WideGrid grid_;
 };
 

@@ -1,0 +1,184 @@
+// The snapshot a model keeps (PartialModel::KeepSnapshot): updated by each scan, voxel by voxel,
+// it must equal the tree everywhere after every kind of scan, and a snapshot taken before a scan
+// must not change under its reader.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "scenes.h"
+#include "vantage/planner.h"
+#include "vantage/registry.h"
+#include "vantage/robot.h"
+#include "vantage/thread_pool.h"
+#include "vantage/workspace_grid.h"
+
+namespace vantage {
+namespace {
+
+const Box kWorkspace{Vec3(-0.3, -0.3, -0.3), Vec3(0.3, 0.3, 0.3)};
+
+// Every cell of the grid, ring included, against a tree search: log-odds, class and the fast
+// engine's class byte (the ring marked).
+void ExpectGridIsTheTree(const WorkspaceGrid& grid, const PartialModel& model) {
+  for (std::uint32_t index = 0; index < grid.size(); ++index) {
+    const VoxelKey key = grid.KeyAt(index);
+    ASSERT_EQ(grid.LogOdds(index), model.LogOdds(key)) << index;
+    ASSERT_EQ(grid.Class(index), model.Classify(key)) << index;
+    const std::uint8_t walk_class =
+        grid.InWorkspace(index) ? std::uint8_t(model.Classify(key)) : kRingWalkClass;
+    ASSERT_EQ(grid.WalkClassData()[index], walk_class) << index;
+  }
+  for (std::uint32_t tail = 0; tail < 8; ++tail) {
+    ASSERT_EQ(grid.WalkClassData()[grid.size() + tail], kRingWalkClass);
+  }
+}
+
+std::vector<float> LogOddsOf(const WorkspaceGrid& grid) {
+  std::vector<float> values(grid.size());
+  for (std::uint32_t index = 0; index < grid.size(); ++index) values[index] = grid.LogOdds(index);
+  return values;
+}
+
+// The directions of a sensor's rays from `pose` that miss the sphere: rays without a return.
+std::vector<Vec3> MissesOf(const Sensor& sensor, const Pose& pose, double radius) {
+  std::vector<Vec3> misses;
+  for (const Vec3& ray : sensor.rays()) {
+    const Vec3 direction = pose.linear() * ray;
+    if (!test::RaySphere(pose.translation(), direction, Vec3::Zero(), radius)) {
+      misses.push_back(direction);
+    }
+  }
+  return misses;
+}
+
+class KeptSnapshot : public ::testing::TestWithParam<SurfaceUpdate> {};
+
+TEST_P(KeptSnapshot, EqualsTheTreeAfterEveryKindOfScan) {
+  PartialModel model = test::MakeModel(0.02, kWorkspace, GetParam());
+  model.KeepSnapshot();
+  ASSERT_TRUE(model.KeepsSnapshot());
+  ExpectGridIsTheTree(WorkspaceGrid(model), model);
+  const Sensor sensor(SensorConfig{48, 36, 60, 45, 0.05, 2.0});
+  struct Step {
+    Vec3 eye;
+    bool dense;
+    IntegrationRegion region;
+    bool misses;
+  };
+  // Dense and plain (OctoMap's own) paths, clipped and not, with rays without a return, and the
+  // same view again so that voxels clamp.
+  const Step steps[] = {{Vec3(0.9, 0, 0.2), true, IntegrationRegion::kWorkspace, false},
+                        {Vec3(-0.4, 0.8, -0.1), true, IntegrationRegion::kEverywhere, true},
+                        {Vec3(0, -0.7, 0.6), false, IntegrationRegion::kEverywhere, false},
+                        {Vec3(0.2, 0.3, -0.9), false, IntegrationRegion::kEverywhere, true},
+                        {Vec3(0.9, 0, 0.2), true, IntegrationRegion::kWorkspace, true},
+                        {Vec3(0.9, 0, 0.2), true, IntegrationRegion::kWorkspace, true},
+                        {Vec3(0.9, 0, 0.2), true, IntegrationRegion::kWorkspace, true}};
+  for (const Step& step : steps) {
+    const Pose pose = LookAt(step.eye, Vec3::Zero());
+    const test::WorldScan scan = test::ScanSphere(sensor, pose, Vec3::Zero(), 0.15);
+    IntegrationOptions options;
+    options.dense = step.dense;
+    options.region = step.region;
+    const std::vector<Vec3> misses =
+        step.misses ? MissesOf(sensor, pose, 0.15) : std::vector<Vec3>{};
+    ASSERT_TRUE(model.Integrate(scan.points, misses, scan.origin, 2.0, options).ok());
+    ExpectGridIsTheTree(WorkspaceGrid(model), model);
+  }
+  // Set by hand, in the workspace and in its ring.
+  ASSERT_TRUE(model.SetProbability(test::KeyAt(model, Vec3(0.01, 0.01, 0.01)), 0.9).ok());
+  ASSERT_TRUE(model.SetProbability(test::KeyAt(model, Vec3(0.31, 0.01, 0.01)), 0.2).ok());
+  ExpectGridIsTheTree(WorkspaceGrid(model), model);
+  const ModelStats stats = model.Stats();
+  EXPECT_GT(stats.occupied, 100u);
+  EXPECT_GT(stats.free, 1000u);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothSurfaceRules, KeptSnapshot,
+                         ::testing::Values(SurfaceUpdate::kKeep, SurfaceUpdate::kOctomap));
+
+TEST(KeptSnapshotVersions, ASnapshotTakenBeforeAScanDoesNotChange) {
+  PartialModel model = test::MakeModel(0.02, kWorkspace);
+  model.KeepSnapshot();
+  const Sensor sensor(SensorConfig{48, 36, 60, 45, 0.05, 2.0});
+  const test::WorldScan first =
+      test::ScanSphere(sensor, LookAt(Vec3(0.9, 0, 0.2), Vec3::Zero()), Vec3::Zero(), 0.15);
+  ASSERT_TRUE(model.Integrate(first.points, first.origin, 2.0).ok());
+  const WorkspaceGrid before(model);
+  const std::vector<float> values = LogOddsOf(before);
+  // Taken while nothing changes, a second snapshot shares the cells.
+  EXPECT_EQ(LogOddsOf(WorkspaceGrid(model)), values);
+
+  const test::WorldScan second =
+      test::ScanSphere(sensor, LookAt(Vec3(-0.9, 0, -0.2), Vec3::Zero()), Vec3::Zero(), 0.15);
+  ASSERT_TRUE(model.Integrate(second.points, second.origin, 2.0).ok());
+  EXPECT_EQ(LogOddsOf(before), values);  // the reader's version
+  const WorkspaceGrid after(model);
+  ExpectGridIsTheTree(after, model);
+  std::size_t changed = 0;
+  for (std::uint32_t index = 0; index < after.size(); ++index) {
+    changed += after.LogOdds(index) != values[index] ? 1 : 0;
+  }
+  EXPECT_GT(changed, 500u);
+
+  // A copy of the model shares the cells; a scan into the copy leaves the original's alone.
+  PartialModel copy = model;
+  const std::vector<float> original = LogOddsOf(after);
+  ASSERT_TRUE(copy.Integrate(first.points, first.origin, 2.0).ok());
+  ExpectGridIsTheTree(WorkspaceGrid(copy), copy);
+  EXPECT_EQ(LogOddsOf(WorkspaceGrid(model)), original);
+}
+
+TEST(KeptSnapshotVersions, AScanThatIsRefusedLeavesTheCellsAsTheyWere) {
+  PartialModel model = test::MakeModel(0.02, kWorkspace);
+  model.KeepSnapshot();
+  const Sensor sensor(SensorConfig{48, 36, 60, 45, 0.05, 2.0});
+  const test::WorldScan scan =
+      test::ScanSphere(sensor, LookAt(Vec3(0.9, 0, 0.2), Vec3::Zero()), Vec3::Zero(), 0.15);
+  ASSERT_TRUE(model.Integrate(scan.points, scan.origin, 2.0).ok());
+  const std::vector<float> values = LogOddsOf(WorkspaceGrid(model));
+  std::vector<Vec3> bad = scan.points;
+  bad.push_back(Vec3(std::nan(""), 0, 0));
+  EXPECT_FALSE(model.Integrate(bad, scan.origin, 2.0).ok());
+  EXPECT_EQ(LogOddsOf(WorkspaceGrid(model)), values);
+  ExpectGridIsTheTree(WorkspaceGrid(model), model);
+}
+
+TEST(KeptSnapshotPlans, APlanOnTheKeptSnapshotIsThePlanOnAFreshOne) {
+  PartialModel kept = test::MakeModel(0.02, kWorkspace);
+  kept.KeepSnapshot();
+  PartialModel fresh = test::MakeModel(0.02, kWorkspace);
+  const Sensor sensor(SensorConfig{48, 36, 60, 45, 0.05, 2.0});
+  for (const Vec3& eye : {Vec3(0.9, 0, 0.2), Vec3(-0.4, 0.8, -0.1)}) {
+    const test::WorldScan scan =
+        test::ScanSphere(sensor, LookAt(eye, Vec3::Zero()), Vec3::Zero(), 0.15);
+    ASSERT_TRUE(kept.Integrate(scan.points, scan.origin, 2.0).ok());
+    ASSERT_TRUE(fresh.Integrate(scan.points, scan.origin, 2.0).ok());
+  }
+  ASSERT_FALSE(fresh.KeepsSnapshot());
+  const FreeFlyer robot;
+  ThreadPool pool(2);
+  Planner planner(pool);
+  PlanRequest request;
+  request.metric = "fig";
+  request.synthesis = "view_sphere";
+  request.synthesis_params = {{"count", "32"}, {"radius", "0.9"}};
+  request.top_k = 32;
+  const PlanResult on_fresh = planner.Plan(fresh, sensor, robot, request).value();
+  const PlanResult on_kept = planner.Plan(kept, sensor, robot, request).value();
+  ASSERT_EQ(on_kept.views.size(), on_fresh.views.size());
+  ASSERT_GT(on_kept.views.size(), 10u);
+  for (std::size_t i = 0; i < on_kept.views.size(); ++i) {
+    EXPECT_EQ(on_kept.views[i].candidate_index, on_fresh.views[i].candidate_index) << i;
+    EXPECT_EQ(on_kept.views[i].score, on_fresh.views[i].score) << i;
+  }
+  EXPECT_EQ(kept.Stats().unknown, fresh.Stats().unknown);
+  // The cells, and a palette of a few dozen values.
+  EXPECT_GE(kept.KeptSnapshotBytes(), PartialModel::SnapshotBytesFor(kept.config()));
+  EXPECT_LT(kept.KeptSnapshotBytes(), PartialModel::SnapshotBytesFor(kept.config()) + 4096);
+  EXPECT_EQ(fresh.KeptSnapshotBytes(), 0u);
+}
+
+}  // namespace
+}  // namespace vantage
