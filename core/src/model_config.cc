@@ -66,14 +66,44 @@ Status ValidateModelConfig(const PartialModelConfig& config) {
     return Status::InvalidArgument("model.workspace must be at least one voxel (" +
                                    Describe(config.resolution) + " m) on each side");
   }
-  const Vec3 size = config.workspace.Size() / config.resolution;
-  const double voxels = (size.array() + 1.0).prod();
-  if (voxels > 256.0 * 256.0 * 256.0) {
-    return Status::InvalidArgument("model.workspace holds " + Describe(voxels) +
-                                   " voxels at this resolution; at most 256^3 are allowed");
+  const KeyBox keys = internal::WorkspaceKeys(config);
+  if (internal::SnapshotCells(keys) > internal::kMaxSnapshotCells) {
+    return Status::InvalidArgument(
+        "model.workspace holds " + std::to_string(keys.VoxelCount()) +
+        " voxels at this resolution; with its one-voxel ring a workspace may hold at most " +
+        std::to_string(internal::kMaxSnapshotCells) +
+        " (about 1625^3: its snapshot's cells are indexed by 32 bits); use a coarser "
+        "model.resolution or a smaller model.workspace");
   }
   return Status::Ok();
 }
+
+namespace internal {
+
+KeyBox WorkspaceKeys(const PartialModelConfig& config) {
+  // OctoMap's coordToKey: floor(coordinate / resolution) from the middle of the key range.
+  const double factor = 1.0 / config.resolution;
+  const double half = 0.5 * config.resolution;
+  const auto key = [&](double coordinate) {
+    return static_cast<std::uint16_t>(int(std::floor(factor * coordinate)) + 32768);
+  };
+  KeyBox box;
+  for (int axis = 0; axis < 3; ++axis) {
+    box.min[axis] = key(config.workspace.min[axis] + half);
+    box.max[axis] = key(config.workspace.max[axis] - half);
+  }
+  return box;
+}
+
+std::uint64_t SnapshotCells(const KeyBox& workspace) {
+  std::uint64_t cells = 1;
+  for (int axis = 0; axis < 3; ++axis) {
+    cells *= std::uint64_t(workspace.max[axis] - workspace.min[axis]) + 3;
+  }
+  return cells;
+}
+
+}  // namespace internal
 
 const char* SurfaceUpdateName(SurfaceUpdate update) {
   return update == SurfaceUpdate::kOctomap ? "octomap" : "keep";

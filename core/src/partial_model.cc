@@ -148,9 +148,9 @@ namespace {
 template <typename Predicate>
 std::vector<VoxelKey> WorkspaceKeysWhere(const WorkspaceGrid& grid, const Predicate& keep) {
   std::vector<VoxelKey> keys;
-  for (std::uint32_t index : grid.WorkspaceIndices()) {
+  grid.ForEachWorkspaceIndex([&](std::uint32_t index) {
     if (keep(index)) keys.push_back(grid.KeyAt(index));
-  }
+  });
   return keys;
 }
 
@@ -232,38 +232,18 @@ std::uint64_t PartialModel::KeptSnapshotBytes() const {
 }
 
 std::uint64_t PartialModel::SnapshotBytesFor(const PartialModelConfig& config) {
-  // The workspace's keys as ApplyConfigToTree finds them (OctoMap's coordToKey).
-  const double factor = 1.0 / config.resolution;
-  const double half = 0.5 * config.resolution;
-  KeyBox box;
-  for (int axis = 0; axis < 3; ++axis) {
-    box.min[axis] =
-        std::uint16_t(int(std::floor(factor * (config.workspace.min[axis] + half))) + 32768);
-    box.max[axis] =
-        std::uint16_t(int(std::floor(factor * (config.workspace.max[axis] - half))) + 32768);
-  }
-  return WorkspaceCells::BytesFor(box);
+  return WorkspaceCells::BytesFor(internal::WorkspaceKeys(config));
 }
 
 ModelStats PartialModel::Stats() const {
   ModelStats stats;
-  const WorkspaceGrid grid(*this);
-  for (std::uint32_t index : grid.WorkspaceIndices()) {
-    ++stats.workspace_voxels;
-    switch (grid.Class(index)) {
-      case VoxelClass::kOccupied:
-        ++stats.occupied;
-        break;
-      case VoxelClass::kFree:
-        ++stats.free;
-        break;
-      case VoxelClass::kUnknown:
-        ++stats.unknown;
-        if (grid.IsVisibleUnknown(index)) ++stats.visible_unknown;
-        if (grid.IsFrontierUnknown(index)) ++stats.frontier_unknown;
-        break;
-    }
-  }
+  const WorkspaceCells::ClassCounts counts = SnapshotCells()->Counts();
+  stats.occupied = counts.occupied;
+  stats.free = counts.free;
+  stats.unknown = counts.unknown;
+  stats.visible_unknown = counts.visible_unknown;
+  stats.frontier_unknown = counts.frontier_unknown;
+  stats.workspace_voxels = workspace_keys_.VoxelCount();
   stats.tree_nodes = tree_->size();
   stats.tree_leaves = tree_->getNumLeafNodes();
   stats.memory_bytes = tree_->memoryUsage();

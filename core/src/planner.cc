@@ -281,6 +281,17 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   }
   const WorkspaceGrid grid(model);
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
+  if (request.memory != nullptr) {
+    // What the metric's preparation, the synthesis and a greedy set hold per workspace voxel.
+    const std::uint64_t bytes =
+        metric.WorkspaceBytes(grid) + synthesis.WorkspaceBytes(grid) +
+        (request.selection == Selection::kGreedySet ? std::uint64_t(grid.size()) : 0);
+    if (bytes > 0) {
+      VANTAGE_RETURN_IF_ERROR(request.memory->Reserve(
+          bytes,
+          "the plan's metric, synthesis and selection over the workspace (" + Mib(bytes) + ")"));
+    }
+  }
   StatusOr<std::unique_ptr<VisibilityEngine>> engine = MakeEngine(request.engine, grid, sensor);
   if (!engine.ok()) return engine.status();
   (*engine)->set_chunk_rays(request.chunk_rays);

@@ -2,6 +2,9 @@
 
 #include <octomap/octomap_utils.h>
 
+#include <algorithm>
+
+#include "model_internal.h"
 #include "neighbourhood.h"
 #include "vantage/metric.h"
 
@@ -25,7 +28,23 @@ WorkspaceCells::WorkspaceCells(const PartialModel& model) : band_(model.config()
   PaletteEntry(0.0f);
   palette_index_.assign(cells, 0);
   class_.assign(cells, palette_class_[0]);
+  // A block that no leaf comes within a voxel of is unknown throughout, its neighbours too: it is
+  // counted without a look; the others are counted when first asked for.
+  for (int axis = 0; axis < 3; ++axis) {
+    blocks_[axis] = (dims_[axis] - 2 + kBlockEdge - 1) / kBlockEdge;
+  }
+  block_counts_.resize(std::size_t(blocks_[0]) * blocks_[1] * blocks_[2]);
+  for (int bz = 0; bz < blocks_[2]; ++bz) {
+    for (int by = 0; by < blocks_[1]; ++by) {
+      for (int bx = 0; bx < blocks_[0]; ++bx) {
+        block_counts_[BlockOf(bx, by, bz)].unknown =
+            std::uint64_t(BlockSpan(bx, 0)) * BlockSpan(by, 1) * BlockSpan(bz, 2);
+      }
+    }
+  }
+  block_stale_.assign(block_counts_.size(), 0);
   model.ForEachLeaf(padded, [&](const KeyBox& extent, float log_odds) {
+    MarkStale(extent);
     const std::uint32_t palette = PaletteEntry(log_odds);
     const VoxelClass voxel_class = palette_class_[palette];
     for (int z = extent.min[2]; z <= extent.max[2]; ++z) {
@@ -52,11 +71,9 @@ WorkspaceCells::WorkspaceCells(const PartialModel& model) : band_(model.config()
 }
 
 std::uint64_t WorkspaceCells::BytesFor(const KeyBox& workspace) {
-  std::uint64_t cells = 1;
-  for (int axis = 0; axis < 3; ++axis) {
-    cells *= std::uint64_t(workspace.max[axis] - workspace.min[axis]) + 3;
-  }
-  return cells * (sizeof(std::uint32_t) + sizeof(VoxelClass) + sizeof(std::uint8_t)) + 8;
+  return internal::SnapshotCells(workspace) *
+             (sizeof(std::uint32_t) + sizeof(VoxelClass) + sizeof(std::uint8_t)) +
+         8;
 }
 
 std::uint64_t WorkspaceCells::bytes() const {
@@ -82,17 +99,126 @@ std::uint32_t WorkspaceCells::PaletteEntry(float log_odds) {
 
 void WorkspaceCells::Set(const VoxelKey& key, float log_odds) {
   std::int64_t index = 0;
+  int cell[3];
   for (int axis = 0; axis < 3; ++axis) {
-    const int offset = int(key[axis]) - int(origin_key_[axis]);
-    if (offset < 0 || offset >= dims_[axis]) return;
-    index += offset * strides_[axis];
+    cell[axis] = int(key[axis]) - int(origin_key_[axis]);
+    if (cell[axis] < 0 || cell[axis] >= dims_[axis]) return;
+    index += cell[axis] * strides_[axis];
   }
   const std::uint32_t entry = PaletteEntry(log_odds);
   palette_index_[std::size_t(index)] = entry;
   const VoxelClass voxel_class = palette_class_[entry];
+  if (class_[std::size_t(index)] == voxel_class) return;
   class_[std::size_t(index)] = voxel_class;
   std::uint8_t& walk_class = walk_class_[std::size_t(index)];
   if (walk_class != kRingWalkClass) walk_class = std::uint8_t(voxel_class);
+  MarkChanged(cell);
+}
+
+std::size_t WorkspaceCells::BlockOf(int bx, int by, int bz) const {
+  return std::size_t(bx) +
+         std::size_t(blocks_[0]) * (std::size_t(by) + std::size_t(blocks_[1]) * std::size_t(bz));
+}
+
+int WorkspaceCells::BlockSpan(int block, int axis) const {
+  const int lo = 1 + block * kBlockEdge;
+  return std::min(lo + kBlockEdge, dims_[axis] - 1) - lo;
+}
+
+void WorkspaceCells::MarkStale(const KeyBox& extent) {
+  // The extent's cells and their face-neighbours, within the workspace.
+  int lo[3], hi[3];
+  for (int axis = 0; axis < 3; ++axis) {
+    lo[axis] = std::max(1, int(extent.min[axis]) - int(origin_key_[axis]) - 1);
+    hi[axis] = std::min(dims_[axis] - 2, int(extent.max[axis]) - int(origin_key_[axis]) + 1);
+    if (lo[axis] > hi[axis]) return;
+  }
+  for (int bz = (lo[2] - 1) / kBlockEdge; bz <= (hi[2] - 1) / kBlockEdge; ++bz) {
+    for (int by = (lo[1] - 1) / kBlockEdge; by <= (hi[1] - 1) / kBlockEdge; ++by) {
+      for (int bx = (lo[0] - 1) / kBlockEdge; bx <= (hi[0] - 1) / kBlockEdge; ++bx) {
+        block_stale_[BlockOf(bx, by, bz)] = 1;
+      }
+    }
+  }
+}
+
+void WorkspaceCells::MarkChanged(const int cell[3]) {
+  // Workspace voxel v (padded cell v + 1) is in block v / kBlockEdge on each axis.
+  const auto stale = [&](int x, int y, int z) {
+    if (x < 1 || y < 1 || z < 1 || x > dims_[0] - 2 || y > dims_[1] - 2 || z > dims_[2] - 2) return;
+    block_stale_[BlockOf((x - 1) / kBlockEdge, (y - 1) / kBlockEdge, (z - 1) / kBlockEdge)] = 1;
+  };
+  stale(cell[0], cell[1], cell[2]);
+  bool inside_its_block = true;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int local = (cell[axis] - 1) % kBlockEdge;
+    inside_its_block = inside_its_block && cell[axis] >= 1 && local != 0 &&
+                       local != kBlockEdge - 1 && cell[axis] < dims_[axis] - 2;
+  }
+  if (inside_its_block) return;  // its neighbours share its block
+  for (const auto& offset : internal::kFaceOffsets) {
+    stale(cell[0] + offset[0], cell[1] + offset[1], cell[2] + offset[2]);
+  }
+}
+
+void WorkspaceCells::CountBlock(std::size_t block, ClassCounts* counts) const {
+  const int bx = int(block % std::size_t(blocks_[0]));
+  const int by = int(block / std::size_t(blocks_[0]) % std::size_t(blocks_[1]));
+  const int bz = int(block / (std::size_t(blocks_[0]) * std::size_t(blocks_[1])));
+  const int lo[3] = {1 + bx * kBlockEdge, 1 + by * kBlockEdge, 1 + bz * kBlockEdge};
+  int hi[3];
+  for (int axis = 0; axis < 3; ++axis) hi[axis] = std::min(lo[axis] + kBlockEdge, dims_[axis] - 1);
+  *counts = ClassCounts{};
+  for (int z = lo[2]; z < hi[2]; ++z) {
+    for (int y = lo[1]; y < hi[1]; ++y) {
+      std::int64_t index = lo[0] + y * strides_[1] + z * strides_[2];
+      for (int x = lo[0]; x < hi[0]; ++x, ++index) {
+        switch (class_[std::size_t(index)]) {
+          case VoxelClass::kOccupied:
+            ++counts->occupied;
+            break;
+          case VoxelClass::kFree:
+            ++counts->free;
+            break;
+          case VoxelClass::kUnknown: {
+            ++counts->unknown;
+            const auto neighbour = [&](int face) {
+              std::int64_t offset = 0;
+              for (int axis = 0; axis < 3; ++axis) {
+                offset += internal::kFaceOffsets[face][axis] * strides_[axis];
+              }
+              return class_[std::size_t(index + offset)];
+            };
+            if (internal::IsVisibleUnknown(VoxelClass::kUnknown, neighbour)) {
+              ++counts->visible_unknown;
+              if (internal::HasFaceNeighbour(neighbour, VoxelClass::kOccupied)) {
+                ++counts->frontier_unknown;
+              }
+            }
+            break;
+          }
+        }
+      }
+    }
+  }
+}
+
+WorkspaceCells::ClassCounts WorkspaceCells::Counts() const {
+  const std::lock_guard<std::mutex> lock(counts_mutex_.mutex);
+  ClassCounts total;
+  for (std::size_t block = 0; block < block_counts_.size(); ++block) {
+    if (block_stale_[block] != 0) {
+      CountBlock(block, &block_counts_[block]);
+      block_stale_[block] = 0;
+    }
+    const ClassCounts& counts = block_counts_[block];
+    total.occupied += counts.occupied;
+    total.free += counts.free;
+    total.unknown += counts.unknown;
+    total.visible_unknown += counts.visible_unknown;
+    total.frontier_unknown += counts.frontier_unknown;
+  }
+  return total;
 }
 
 WorkspaceGrid::WorkspaceGrid(const PartialModel& model)
@@ -172,19 +298,6 @@ bool WorkspaceGrid::IsFrontierUnknown(std::uint32_t index) const {
 std::optional<Vec3> WorkspaceGrid::Normal(std::uint32_t index) const {
   if (!InWorkspace(index)) return std::nullopt;
   return internal::FreeSpaceNormal(class_[index], GridNeighbourClass(*this, index));
-}
-
-std::vector<std::uint32_t> WorkspaceGrid::WorkspaceIndices() const {
-  std::vector<std::uint32_t> indices;
-  indices.reserve(std::size_t(dims_[0] - 2) * (dims_[1] - 2) * (dims_[2] - 2));
-  for (int z = 1; z < dims_[2] - 1; ++z) {
-    for (int y = 1; y < dims_[1] - 1; ++y) {
-      for (int x = 1; x < dims_[0] - 1; ++x) {
-        indices.push_back(static_cast<std::uint32_t>(x + y * strides_[1] + z * strides_[2]));
-      }
-    }
-  }
-  return indices;
 }
 
 }  // namespace vantage

@@ -34,6 +34,35 @@ void ExpectGridIsTheTree(const WorkspaceGrid& grid, const PartialModel& model) {
   }
 }
 
+// The model's stats (from the kept cells' block counts) against a count from scratch: fresh cells
+// made from the tree, and, with `by_tree`, a tree search per voxel and neighbour.
+void ExpectStatsAreCountedAfresh(const PartialModel& model, bool by_tree = false) {
+  const ModelStats stats = model.Stats();
+  const WorkspaceCells::ClassCounts fresh = WorkspaceCells(model).Counts();
+  EXPECT_EQ(stats.occupied, fresh.occupied);
+  EXPECT_EQ(stats.free, fresh.free);
+  EXPECT_EQ(stats.unknown, fresh.unknown);
+  EXPECT_EQ(stats.visible_unknown, fresh.visible_unknown);
+  EXPECT_EQ(stats.frontier_unknown, fresh.frontier_unknown);
+  EXPECT_EQ(stats.occupied + stats.free + stats.unknown, stats.workspace_voxels);
+  if (!by_tree) return;
+  std::uint64_t occupied = 0, visible = 0, frontier = 0;
+  const KeyBox& box = model.workspace_keys();
+  for (int z = box.min[2]; z <= box.max[2]; ++z) {
+    for (int y = box.min[1]; y <= box.max[1]; ++y) {
+      for (int x = box.min[0]; x <= box.max[0]; ++x) {
+        const VoxelKey key{std::uint16_t(x), std::uint16_t(y), std::uint16_t(z)};
+        occupied += model.Classify(key) == VoxelClass::kOccupied ? 1 : 0;
+        visible += model.IsVisibleUnknown(key) ? 1 : 0;
+        frontier += model.IsFrontierUnknown(key) ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_EQ(stats.occupied, occupied);
+  EXPECT_EQ(stats.visible_unknown, visible);
+  EXPECT_EQ(stats.frontier_unknown, frontier);
+}
+
 std::vector<float> LogOddsOf(const WorkspaceGrid& grid) {
   std::vector<float> values(grid.size());
   for (std::uint32_t index = 0; index < grid.size(); ++index) values[index] = grid.LogOdds(index);
@@ -85,18 +114,58 @@ TEST_P(KeptSnapshot, EqualsTheTreeAfterEveryKindOfScan) {
         step.misses ? MissesOf(sensor, pose, 0.15) : std::vector<Vec3>{};
     ASSERT_TRUE(model.Integrate(scan.points, misses, scan.origin, 2.0, options).ok());
     ExpectGridIsTheTree(WorkspaceGrid(model), model);
+    ExpectStatsAreCountedAfresh(model);
   }
   // Set by hand, in the workspace and in its ring.
   ASSERT_TRUE(model.SetProbability(test::KeyAt(model, Vec3(0.01, 0.01, 0.01)), 0.9).ok());
   ASSERT_TRUE(model.SetProbability(test::KeyAt(model, Vec3(0.31, 0.01, 0.01)), 0.2).ok());
   ExpectGridIsTheTree(WorkspaceGrid(model), model);
+  ExpectStatsAreCountedAfresh(model, /*by_tree=*/true);
   const ModelStats stats = model.Stats();
   EXPECT_GT(stats.occupied, 100u);
   EXPECT_GT(stats.free, 1000u);
 }
 
+TEST(KeptSnapshotCounts, FollowEachScanBlockByBlock) {
+  // 1 cm: 60 voxels a side, 4 blocks of 16 (the last one short) on each axis.
+  PartialModel model = test::MakeModel(0.01, kWorkspace);
+  model.KeepSnapshot();
+  ExpectStatsAreCountedAfresh(model);
+  const Sensor sensor(SensorConfig{64, 48, 60, 45, 0.05, 2.0});
+  for (const Vec3& eye :
+       {Vec3(0.9, 0, 0.2), Vec3(-0.4, 0.8, -0.1), Vec3(0, -0.7, 0.6), Vec3(0.2, 0.3, -0.9)}) {
+    const test::WorldScan scan =
+        test::ScanSphere(sensor, LookAt(eye, Vec3::Zero()), Vec3::Zero(), 0.15);
+    ASSERT_TRUE(model.Integrate(scan.points, scan.origin, 2.0).ok());
+    ExpectStatsAreCountedAfresh(model);
+  }
+  // Single voxels on block faces, edges and corners, and in the ring, each counted once.
+  for (const Vec3& point :
+       {Vec3(-0.295, -0.295, -0.295), Vec3(-0.135, 0.025, -0.135), Vec3(-0.145, -0.145, -0.145),
+        Vec3(0.305, 0.0, 0.0), Vec3(0.175, 0.175, 0.295)}) {
+    ASSERT_TRUE(model.SetProbability(test::KeyAt(model, point), 0.97).ok());
+    ExpectStatsAreCountedAfresh(model);
+    ASSERT_TRUE(model.SetProbability(test::KeyAt(model, point), 0.12).ok());
+    ExpectStatsAreCountedAfresh(model);
+  }
+  ExpectStatsAreCountedAfresh(model, /*by_tree=*/true);
+}
+
 INSTANTIATE_TEST_SUITE_P(BothSurfaceRules, KeptSnapshot,
                          ::testing::Values(SurfaceUpdate::kKeep, SurfaceUpdate::kOctomap));
+
+TEST(KeptSnapshotCounts, ASnapshotFirstKeptAfterScansCountsWhatTheyMeasured) {
+  // Cells made from a tree count only the blocks its leaves come near: the rest must be unknown.
+  PartialModel model = test::MakeModel(0.02, kWorkspace);
+  const Sensor sensor(SensorConfig{48, 36, 60, 45, 0.05, 2.0});
+  const test::WorldScan scan =
+      test::ScanSphere(sensor, LookAt(Vec3(0.9, 0, 0.2), Vec3::Zero()), Vec3::Zero(), 0.15);
+  ASSERT_TRUE(model.Integrate(scan.points, scan.origin, 2.0).ok());
+  ASSERT_TRUE(model.SetProbability(test::KeyAt(model, Vec3(-0.29, -0.29, -0.29)), 0.2).ok());
+  model.KeepSnapshot();
+  ExpectStatsAreCountedAfresh(model, /*by_tree=*/true);
+  EXPECT_GT(model.Stats().frontier_unknown, 0u);
+}
 
 TEST(KeptSnapshotVersions, ASnapshotTakenBeforeAScanDoesNotChange) {
   PartialModel model = test::MakeModel(0.02, kWorkspace);

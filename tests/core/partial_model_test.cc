@@ -58,6 +58,41 @@ TEST(PartialModelConfig, EachBadFieldIsNamed) {
   config = {};
   config.workspace = Box{Vec3(-100, -100, -100), Vec3(100, 100, 100)};
   expect_rejected(config, "model.workspace");
+  // 1700^3 voxels: past what the snapshot's 32-bit index holds.
+  config = {};
+  config.resolution = 0.01;
+  config.workspace = Box{Vec3(-8.5, -8.5, -8.5), Vec3(8.5, 8.5, 8.5)};
+  expect_rejected(config, "model.workspace");
+}
+
+TEST(PartialModelConfig, WorkspacesPast256CubedAreValidUpToTheSnapshotsIndex) {
+  // A 5 m object at 1 cm (500^3), and 1600^3: the memory budgets, not the configuration, decide.
+  PartialModelConfig config;
+  config.resolution = 0.01;
+  config.workspace = Box{Vec3(-2.5, -2.5, -2.5), Vec3(2.5, 2.5, 2.5)};
+  EXPECT_TRUE(ValidateModelConfig(config).ok());
+  EXPECT_EQ(PartialModel::SnapshotBytesFor(config), 502ull * 502 * 502 * 6 + 8);
+  config.workspace = Box{Vec3(-8, -8, -8), Vec3(8, 8, 8)};
+  EXPECT_TRUE(ValidateModelConfig(config).ok());
+}
+
+TEST(PartialModelConfig, TheSnapshotsKeysAreTheTreesWhereverTheBoxLies) {
+  // SnapshotBytesFor finds the workspace's keys without a tree: they must be the tree's.
+  for (const double resolution : {0.1, 0.02, 0.013, 0.0075}) {
+    for (const Box& box : {Box{Vec3(-0.3, -0.3, -0.3), Vec3(0.3, 0.3, 0.3)},
+                           Box{Vec3(0.011, -1.37, 2.5), Vec3(0.47, -0.2, 2.93)},
+                           Box{Vec3(-3.001, 0.0, -0.999), Vec3(-2.0, 0.25, 1.0)}}) {
+      PartialModelConfig config;
+      config.resolution = resolution;
+      config.workspace = box;
+      const PartialModel model = PartialModel::Create(config).value();
+      const KeyBox& keys = model.workspace_keys();
+      std::uint64_t cells = 1;
+      for (int axis = 0; axis < 3; ++axis)
+        cells *= std::uint64_t(keys.max[axis] - keys.min[axis]) + 3;
+      EXPECT_EQ(PartialModel::SnapshotBytesFor(config), 6 * cells + 8) << resolution;
+    }
+  }
 }
 
 TEST(PartialModel, UnmeasuredVoxelsInTheBoxAreUnknownAtOneHalf) {

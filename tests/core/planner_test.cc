@@ -365,6 +365,38 @@ TEST_F(PlannerTest, APlanReservesItsBuffersFirstAndItsTracesStayWithinTheirAllow
   EXPECT_EQ(after_large->views.front().score, unbounded.views.front().score);
 }
 
+TEST_F(PlannerTest, WhatAStrategyHoldsPerWorkspaceVoxelIsReservedBeforeItRuns) {
+  // proximity_count's closeness and distance transform, 33 bytes a cell of 32^3; frontier_clusters'
+  // marks, a byte; a greedy set's seen voxels, a byte.
+  PlanRequest request = request_;
+  request.metric = "proximity_count";
+  request.synthesis = "frontier_clusters";
+  request.synthesis_params = {};
+  request.selection = Selection::kGreedySet;
+  request.top_k = 3;
+  CountedMemory plenty(std::uint64_t(1) << 32);
+  request.memory = &plenty;
+  ASSERT_TRUE(planner_.Plan(model_, sensor_, robot_, request).ok());
+  ASSERT_GE(plenty.asked.size(), 2u);
+  EXPECT_THAT(plenty.asked[1].first,
+              HasSubstr("metric, synthesis and selection over the workspace"));
+  EXPECT_EQ(plenty.asked[1].second, (33u + 1u + 1u) * 32 * 32 * 32);
+  // Without the room for it: refused before the metric or the synthesis runs.
+  CountedMemory short_of_it(plenty.asked[0].second + plenty.asked[1].second - 1);
+  request.memory = &short_of_it;
+  const Status status = planner_.Plan(model_, sensor_, robot_, request).status();
+  EXPECT_EQ(status.code(), StatusCode::kResourceExhausted);
+  EXPECT_THAT(status.message(), HasSubstr("metric, synthesis and selection over the workspace"));
+  // fig, view_sphere and the best views hold nothing of the kind: nothing is asked.
+  CountedMemory plain(std::uint64_t(1) << 32);
+  PlanRequest best = request_;
+  best.memory = &plain;
+  ASSERT_TRUE(planner_.Plan(model_, sensor_, robot_, best).ok());
+  for (const auto& [what, bytes] : plain.asked) {
+    EXPECT_THAT(what, ::testing::Not(HasSubstr("over the workspace")));
+  }
+}
+
 TEST_F(PlannerTest, StopCheckCancelsOrTimesOut) {
   Status status =
       planner_.Plan(model_, sensor_, robot_, request_, [] { return Status::Cancelled("client"); })

@@ -116,6 +116,36 @@ TEST(Governance, TheMemoryBudgetRefusesASessionUpFront) {
   EXPECT_LT(server.server().sessions().MemoryInUse(), std::uint64_t(1) << 20);
 }
 
+TEST(Governance, AWorkspacePast256CubedIsASessionWhenTheBudgetHoldsItsSnapshot) {
+  // 320^3 voxels at 5 mm: a snapshot of 322^3 cells at 6 bytes, about 200 MB, made with the
+  // session.
+  v1::SessionConfig big = SmallConfig();
+  big.mutable_model()->set_resolution(0.005);
+  v1::Box* box = big.mutable_model()->mutable_workspace();
+  box->mutable_min()->set_x(-0.8), box->mutable_min()->set_y(-0.8), box->mutable_min()->set_z(-0.8);
+  box->mutable_max()->set_x(0.8), box->mutable_max()->set_y(0.8), box->mutable_max()->set_z(0.8);
+  {
+    ServerOptions options = Options();
+    options.max_memory_mb = 64;
+    Governed server(options);
+    const grpc::Status refused = server.Create(big);
+    EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_THAT(refused.error_message(), HasSubstr("--max-memory-mb"));
+    EXPECT_EQ(server.server().sessions().size(), 0u);
+  }
+  ServerOptions options = Options();
+  options.max_memory_mb = 1024;
+  Governed server(options);
+  std::string id;
+  ASSERT_TRUE(server.Create(big, &id).ok());
+  EXPECT_GE(server.server().sessions().MemoryInUse(), 322ull * 322 * 322 * 6);
+  ASSERT_TRUE(server.Integrate(SphereScan(id, Vec3(0.6, 0, 0.2))).ok());
+  const std::shared_ptr<Session> session = server.server().sessions().Get(id).value();
+  const ModelStats stats = session->Read()->model().Stats();
+  EXPECT_EQ(stats.workspace_voxels, 320ull * 320 * 320);
+  EXPECT_GT(stats.occupied, 100u);
+}
+
 TEST(Governance, AScanThatCouldPassTheSessionLimitChangesNothing) {
   ServerOptions options = Options();
   options.max_session_mb = 1;

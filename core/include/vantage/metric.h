@@ -76,6 +76,12 @@ class Metric {
     (void)context, (void)stop;
     return Status::Ok();
   }
+  // What Prepare allocates in proportion to the workspace, reserved in the plan's memory budget
+  // before it runs; 0 when it allocates nothing of the kind.
+  virtual std::uint64_t WorkspaceBytes(const WorkspaceGrid& grid) const {
+    (void)grid;
+    return 0;
+  }
   // Adds the rays of `chunk`, the view's next rays in sensor order, to `sums`. A view's chunks come
   // one after the other on one thread, so that a score never waits for a whole trace in memory;
   // `marks` is that thread's, reset once per view: a voxel marked in one chunk stays marked in the

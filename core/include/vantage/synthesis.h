@@ -29,6 +29,12 @@ class SynthesisMethod {
   // kinematics); a method that samples robot states gives them, so none is solved again.
   virtual StatusOr<std::vector<View>> GenerateViews(const SynthesisContext& context,
                                                     const StopCheck& stop) const;
+  // What Generate allocates in proportion to the workspace (a byte a voxel, say), reserved in the
+  // plan's memory budget before it runs; 0 when it allocates nothing of the kind.
+  virtual std::uint64_t WorkspaceBytes(const WorkspaceGrid& grid) const {
+    (void)grid;
+    return 0;
+  }
 };
 
 inline StatusOr<std::vector<View>> SynthesisMethod::GenerateViews(const SynthesisContext& context,

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <unordered_map>
 #include <vector>
@@ -36,9 +37,35 @@ class WorkspaceCells {
   // The voxel at `key` now holds `log_odds`; a key outside the box and its ring is ignored.
   void Set(const VoxelKey& key, float log_odds);
 
+  // The workspace voxels by class, and the visible and frontier unknown ones (ModelStats' five
+  // counts). Kept per block of 16^3 voxels: only the blocks a class change touched since the last
+  // call are counted again, so a scan's stats follow the voxels it changed. Safe to call from
+  // several threads at once.
+  struct ClassCounts {
+    std::uint64_t occupied = 0, free = 0, unknown = 0, visible_unknown = 0, frontier_unknown = 0;
+  };
+  ClassCounts Counts() const;
+
  private:
   friend class WorkspaceGrid;
   std::uint32_t PaletteEntry(float log_odds);
+  // Marks the blocks whose counts a class change at padded cell `cell` can change: its own and
+  // those of its face-neighbours (their visible and frontier flags).
+  void MarkChanged(const int cell[3]);
+  // Marks the blocks an extent of measured voxels (keys) makes worth counting.
+  void MarkStale(const KeyBox& extent);
+  std::size_t BlockOf(int bx, int by, int bz) const;
+  int BlockSpan(int block, int axis) const;  // the workspace voxels of a block on an axis
+  void CountBlock(std::size_t block, ClassCounts* counts) const;
+
+  static constexpr int kBlockEdge = 16;
+  // A mutex that a copy of the cells does not share.
+  struct CountsMutex {
+    CountsMutex() = default;
+    CountsMutex(const CountsMutex&) {}
+    CountsMutex& operator=(const CountsMutex&) { return *this; }
+    std::mutex mutex;
+  };
 
   OccupancyBand band_;
   VoxelKey origin_key_;
@@ -55,6 +82,12 @@ class WorkspaceCells {
   // The entry Set found last: a scan's updates are mostly the same few values.
   float last_log_odds_ = 0.0f;
   std::uint32_t last_entry_ = 0;
+  // The blocks of the workspace (its voxels, x-fastest from the box's low corner), their counts
+  // and whether a change since they were counted makes them stale.
+  int blocks_[3];
+  mutable CountsMutex counts_mutex_;
+  mutable std::vector<ClassCounts> block_counts_;
+  mutable std::vector<std::uint8_t> block_stale_;
 };
 
 class WorkspaceGrid {
@@ -90,8 +123,16 @@ class WorkspaceGrid {
   // Index offset of the face-neighbour in direction axis (0..2), sign (+1/-1).
   std::int64_t Stride(int axis) const { return strides_[axis]; }
 
-  // Indices of the workspace voxels (ring excluded), in x-fastest order.
-  std::vector<std::uint32_t> WorkspaceIndices() const;
+  // fn(index) for the indices of the workspace voxels (ring excluded), in x-fastest order.
+  template <typename Fn>
+  void ForEachWorkspaceIndex(Fn&& fn) const {
+    for (int z = 1; z < dims_[2] - 1; ++z) {
+      for (int y = 1; y < dims_[1] - 1; ++y) {
+        auto index = static_cast<std::uint32_t>(1 + y * strides_[1] + z * strides_[2]);
+        for (int x = 1; x < dims_[0] - 1; ++x, ++index) fn(index);
+      }
+    }
+  }
 
   // The model the snapshot was taken of; it must outlive the calls of this.
   const PartialModel& model() const { return *model_; }

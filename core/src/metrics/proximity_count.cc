@@ -13,6 +13,12 @@ class ProximityCountImpl final : public Metric {
  public:
   explicit ProximityCountImpl(double max_distance) : max_distance_(max_distance) {}
 
+  // The closeness per cell (a double), and the distance transform's cell (24 bytes) and map (a
+  // bool) while it runs.
+  std::uint64_t WorkspaceBytes(const WorkspaceGrid& grid) const override {
+    return std::uint64_t(grid.size()) * (sizeof(double) + 24 + 1);
+  }
+
   // d_occ for every grid cell at once, by a distance transform of the snapshot's occupied cells.
   Status Prepare(const EvaluationContext& context, const StopCheck& stop) override {
     const WorkspaceGrid& grid = context.grid;

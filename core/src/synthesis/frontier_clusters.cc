@@ -36,12 +36,12 @@ struct Settings {
 // `cluster_size`, largest first.
 std::vector<Cluster> FrontierClusters(const WorkspaceGrid& grid, double cluster_size) {
   std::vector<std::uint8_t> frontier(grid.size(), 0);
-  const std::vector<std::uint32_t> workspace = grid.WorkspaceIndices();
-  for (std::uint32_t index : workspace) frontier[index] = grid.IsFrontierUnknown(index) ? 1 : 0;
+  grid.ForEachWorkspaceIndex(
+      [&](std::uint32_t index) { frontier[index] = grid.IsFrontierUnknown(index) ? 1 : 0; });
   std::vector<Cluster> clusters;
   std::vector<std::uint32_t> stack;
-  for (std::uint32_t seed : workspace) {
-    if (frontier[seed] != 1) continue;
+  grid.ForEachWorkspaceIndex([&](std::uint32_t seed) {
+    if (frontier[seed] != 1) return;
     // One component, flood-filled; its voxels grouped by grid cell.
     std::map<std::array<std::int64_t, 3>, Cluster> cells;  // ordered: deterministic output
     frontier[seed] = 2;
@@ -76,7 +76,7 @@ std::vector<Cluster> FrontierClusters(const WorkspaceGrid& grid, double cluster_
       }
     }
     for (auto& [cell, cluster] : cells) clusters.push_back(cluster);
-  }
+  });
   std::sort(clusters.begin(), clusters.end(), [](const Cluster& a, const Cluster& b) {
     if (a.voxels != b.voxels) return a.voxels > b.voxels;
     return a.first_index < b.first_index;
@@ -103,6 +103,9 @@ double ClearDistance(const WorkspaceGrid& grid, const PartialModel& model, const
 class FrontierClustersImpl final : public SynthesisMethod {
  public:
   explicit FrontierClustersImpl(const Settings& settings) : settings_(settings) {}
+
+  // The frontier marks, a byte a cell.
+  std::uint64_t WorkspaceBytes(const WorkspaceGrid& grid) const override { return grid.size(); }
 
   StatusOr<std::vector<Pose>> Generate(const SynthesisContext& context,
                                        const StopCheck& stop) const override {

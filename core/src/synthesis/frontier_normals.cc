@@ -24,14 +24,14 @@ class FrontierNormalsImpl final : public SynthesisMethod {
     std::vector<Target> targets;
     std::map<std::array<std::int64_t, 3>, Target> clusters;  // ordered: deterministic output
     const WorkspaceGrid& grid = context.grid;
-    for (std::uint32_t index : grid.WorkspaceIndices()) {
-      if (!grid.IsFrontierUnknown(index)) continue;
+    grid.ForEachWorkspaceIndex([&](std::uint32_t index) {
+      if (!grid.IsFrontierUnknown(index)) return;
       const std::optional<Vec3> normal = grid.Normal(index);
-      if (!normal) continue;
+      if (!normal) return;
       const Vec3 centre = context.model.CenterOf(grid.KeyAt(index));
       if (cluster_size_ <= 0) {
         targets.push_back({centre, *normal, 1});
-        continue;
+        return;
       }
       const std::array<std::int64_t, 3> cell = {
           std::int64_t(std::floor(centre.x() / cluster_size_)),
@@ -41,7 +41,7 @@ class FrontierNormalsImpl final : public SynthesisMethod {
       cluster.position += centre;
       cluster.normal += *normal;
       cluster.weight += 1;
-    }
+    });
     VANTAGE_RETURN_IF_ERROR(PollStop(stop));
     for (auto& [cell, cluster] : clusters) {
       if (cluster.normal.squaredNorm() < 1e-12) continue;  // opposing normals cancel
