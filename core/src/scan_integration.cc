@@ -325,7 +325,9 @@ void ApplyMarks(const CellUpdate& update, const DenseBox& box, const internal::K
 bool IntegrateDense(octomap::OcTree* tree, const CellUpdate& update, const ScanRays& scan,
                     const IntegrationOptions& options, const std::optional<KeyBox>& clip_to) {
   const DenseBox box = DenseBoxOf(*tree, scan, clip_to);
-  if (box.cells > options.max_dense_voxels) return false;
+  // Clipped, the map is the workspace's and its ring's (a byte a voxel, a sixth of the snapshot a
+  // session keeps): never too large for the plain path to be better.
+  if (!clip_to && box.cells > options.max_dense_voxels) return false;
   std::unique_ptr<std::vector<std::uint8_t>> buffer = MarkBuffers::Take();
   const internal::KeyMap map = MarkScan(*tree, scan, options, clip_to, box, *buffer);
   ApplyMarks(update, box, map, *buffer);

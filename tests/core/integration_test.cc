@@ -131,10 +131,28 @@ TEST(DenseIntegration, HugeScansFallBackToInsertPointCloud) {
   PartialModel model = test::MakeModel(0.01, Box{Vec3::Constant(-0.3), Vec3::Constant(0.3)});
   IntegrationOptions options;
   options.max_dense_voxels = 1000;
+  options.region = IntegrationRegion::kEverywhere;
   const IntegrationStats stats =
       model.Integrate({Vec3(1, 0, 0), Vec3(0, 1, 0)}, Vec3(0, 0, 0.05), -1, options).value();
   EXPECT_FALSE(stats.dense);
   EXPECT_EQ(model.Classify(*model.KeyOf(Vec3(1, 0, 0))), VoxelClass::kOccupied);
+}
+
+TEST(DenseIntegration, AScanClippedToTheWorkspaceStaysDenseWhateverTheWorkspacesSize) {
+  // Clipped, the byte map is the workspace's (a byte a voxel, a sixth of a session's snapshot).
+  PartialModel model = test::MakeModel(0.01, Box{Vec3::Constant(-0.3), Vec3::Constant(0.3)});
+  PartialModel roomy = model;
+  IntegrationOptions options;
+  options.max_dense_voxels = 1000;
+  options.region = IntegrationRegion::kWorkspace;
+  const std::vector<Vec3> points = {Vec3(0.2, 0, 0), Vec3(0, 0.25, 0.1), Vec3(1, 0, 0)};
+  const IntegrationStats stats = model.Integrate(points, Vec3(0, 0, 0.05), -1, options).value();
+  EXPECT_TRUE(stats.dense);
+  EXPECT_TRUE(stats.clipped);
+  options.max_dense_voxels = 64ull << 20;
+  ASSERT_TRUE(roomy.Integrate(points, Vec3(0, 0, 0.05), -1, options).value().dense);
+  const KeyBox everything{*model.KeyOf(Vec3::Constant(-1.5)), *model.KeyOf(Vec3::Constant(1.5))};
+  EXPECT_GT(ExpectSameLeaves(model, roomy, everything), 20u);
 }
 
 // The voxels measured in `model` outside `box`.

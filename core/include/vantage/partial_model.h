@@ -156,8 +156,8 @@ struct IntegrationOptions {
   // (dense false, or a fallback) is OctoMap's own and updates everywhere.
   std::optional<IntegrationRegion> region;
   ThreadPool* pool = nullptr;  // for the parallel part; none: this thread only
-  // A scan whose byte map would hold more voxels falls back to the plain path (clipped to the
-  // workspace, the map is the workspace's).
+  // A scan whose byte map would hold more voxels falls back to the plain path; clipped to the
+  // workspace, the map is the workspace's (and its ring's) whatever its size, and never falls back.
   std::uint64_t max_dense_voxels = 64ull << 20;
 };
 
