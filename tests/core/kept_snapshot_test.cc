@@ -81,6 +81,21 @@ std::vector<Vec3> MissesOf(const Sensor& sensor, const Pose& pose, double radius
   return misses;
 }
 
+// The sphere from `eye` by a small sensor.
+test::WorldScan SphereFrom(const Vec3& eye) {
+  const Sensor sensor(SensorConfig{48, 36, 60, 45, 0.05, 2.0});
+  return test::ScanSphere(sensor, LookAt(eye, Vec3::Zero()), Vec3::Zero(), 0.15);
+}
+
+// A 2 cm model of the workspace that keeps its snapshot, after one scan of the sphere from +x.
+PartialModel KeptModelAfterAScan() {
+  PartialModel model = test::MakeModel(0.02, kWorkspace);
+  model.KeepSnapshot();
+  const test::WorldScan scan = SphereFrom(Vec3(0.9, 0, 0.2));
+  EXPECT_TRUE(model.Integrate(scan.points, scan.origin, 2.0).ok());
+  return model;
+}
+
 class KeptSnapshot : public ::testing::TestWithParam<SurfaceUpdate> {};
 
 TEST_P(KeptSnapshot, EqualsTheTreeAfterEveryKindOfScan) {
@@ -157,9 +172,7 @@ INSTANTIATE_TEST_SUITE_P(BothSurfaceRules, KeptSnapshot,
 TEST(KeptSnapshotCounts, ASnapshotFirstKeptAfterScansCountsWhatTheyMeasured) {
   // Cells made from a tree count only the blocks its leaves come near: the rest must be unknown.
   PartialModel model = test::MakeModel(0.02, kWorkspace);
-  const Sensor sensor(SensorConfig{48, 36, 60, 45, 0.05, 2.0});
-  const test::WorldScan scan =
-      test::ScanSphere(sensor, LookAt(Vec3(0.9, 0, 0.2), Vec3::Zero()), Vec3::Zero(), 0.15);
+  const test::WorldScan scan = SphereFrom(Vec3(0.9, 0, 0.2));
   ASSERT_TRUE(model.Integrate(scan.points, scan.origin, 2.0).ok());
   ASSERT_TRUE(model.SetProbability(test::KeyAt(model, Vec3(-0.29, -0.29, -0.29)), 0.2).ok());
   model.KeepSnapshot();
@@ -168,19 +181,13 @@ TEST(KeptSnapshotCounts, ASnapshotFirstKeptAfterScansCountsWhatTheyMeasured) {
 }
 
 TEST(KeptSnapshotVersions, ASnapshotTakenBeforeAScanDoesNotChange) {
-  PartialModel model = test::MakeModel(0.02, kWorkspace);
-  model.KeepSnapshot();
-  const Sensor sensor(SensorConfig{48, 36, 60, 45, 0.05, 2.0});
-  const test::WorldScan first =
-      test::ScanSphere(sensor, LookAt(Vec3(0.9, 0, 0.2), Vec3::Zero()), Vec3::Zero(), 0.15);
-  ASSERT_TRUE(model.Integrate(first.points, first.origin, 2.0).ok());
+  PartialModel model = KeptModelAfterAScan();
   const WorkspaceGrid before(model);
   const std::vector<float> values = LogOddsOf(before);
   // Taken while nothing changes, a second snapshot shares the cells.
   EXPECT_EQ(LogOddsOf(WorkspaceGrid(model)), values);
 
-  const test::WorldScan second =
-      test::ScanSphere(sensor, LookAt(Vec3(-0.9, 0, -0.2), Vec3::Zero()), Vec3::Zero(), 0.15);
+  const test::WorldScan second = SphereFrom(Vec3(-0.9, 0, -0.2));
   ASSERT_TRUE(model.Integrate(second.points, second.origin, 2.0).ok());
   EXPECT_EQ(LogOddsOf(before), values);  // the reader's version
   const WorkspaceGrid after(model);
@@ -194,18 +201,15 @@ TEST(KeptSnapshotVersions, ASnapshotTakenBeforeAScanDoesNotChange) {
   // A copy of the model shares the cells; a scan into the copy leaves the original's alone.
   PartialModel copy = model;
   const std::vector<float> original = LogOddsOf(after);
+  const test::WorldScan first = SphereFrom(Vec3(0.9, 0, 0.2));
   ASSERT_TRUE(copy.Integrate(first.points, first.origin, 2.0).ok());
   ExpectGridIsTheTree(WorkspaceGrid(copy), copy);
   EXPECT_EQ(LogOddsOf(WorkspaceGrid(model)), original);
 }
 
 TEST(KeptSnapshotVersions, AScanThatIsRefusedLeavesTheCellsAsTheyWere) {
-  PartialModel model = test::MakeModel(0.02, kWorkspace);
-  model.KeepSnapshot();
-  const Sensor sensor(SensorConfig{48, 36, 60, 45, 0.05, 2.0});
-  const test::WorldScan scan =
-      test::ScanSphere(sensor, LookAt(Vec3(0.9, 0, 0.2), Vec3::Zero()), Vec3::Zero(), 0.15);
-  ASSERT_TRUE(model.Integrate(scan.points, scan.origin, 2.0).ok());
+  PartialModel model = KeptModelAfterAScan();
+  const test::WorldScan scan = SphereFrom(Vec3(0.9, 0, 0.2));
   const std::vector<float> values = LogOddsOf(WorkspaceGrid(model));
   std::vector<Vec3> bad = scan.points;
   bad.push_back(Vec3(std::nan(""), 0, 0));
