@@ -1,0 +1,102 @@
+// One scan's update of one voxel (scan_integration.cc's dense and plain paths share it).
+#pragma once
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+
+#include "octomap_keys.h"
+#include "vantage/partial_model.h"
+#include "vantage/workspace_grid.h"
+
+namespace vantage::internal {
+
+// One scan's update of one voxel, by the model's surface rule (each voxel is updated once a scan,
+// occupied winning, before this is called). A voxel is found by one descent of the tree; a leaf at
+// full depth is updated in place, as updateNode's own descent would (OctoMap's updateNodeLogOdds:
+// add, then clamp); anything else (a voxel not in the tree, or inside a pruned node) goes through
+// updateNode. updateNode's early abort (a voxel clamped where the update pushes it) is kept, so
+// the tree comes out leaf for leaf the same, at one descent a voxel where updateNode took two and
+// the surface rule's look a third. A model's kept snapshot (`cells`, or null) gets each new value.
+class CellUpdate {
+ public:
+  CellUpdate(octomap::OcTree* tree, const PartialModelConfig& config, WorkspaceCells* cells)
+      : tree_(tree),
+        cells_(cells),
+        keep_surfaces_(config.surface_update == SurfaceUpdate::kKeep),
+        occupied_above_(float(octomap::logodds(config.band.unknown_max))),
+        hit_(tree->getProbHitLog()),
+        miss_(tree->getProbMissLog()),
+        clamp_min_(tree->getClampingThresMinLog()),
+        clamp_max_(tree->getClampingThresMaxLog()) {}
+
+  void operator()(const octomap::OcTreeKey& key, bool occupied) const {
+    const Found found = Find(key);
+    if (!keep_surfaces_) {
+      Apply(key, found, occupied ? hit_ : miss_);
+      return;
+    }
+    const float now = found.node != nullptr ? found.node->getLogOdds() : 0.0f;
+    if (occupied) {
+      // A hit is the surface: misses before it (rays that passed the voxel's corner) are dropped.
+      Apply(key, found, hit_ + std::max(0.0f, -now));
+    } else if (found.node == nullptr || now <= occupied_above_) {
+      Apply(key, found, miss_);
+    }
+  }
+
+  bool keeps_surfaces() const { return keep_surfaces_; }
+  bool keeps_cells() const { return cells_ != nullptr; }
+
+ private:
+  // What OcTree::search(key) finds (the leaf, a pruned node holding it, or none), and whether it is
+  // a leaf at full depth.
+  struct Found {
+    octomap::OcTreeNode* node = nullptr;
+    bool full_depth = false;
+  };
+
+  Found Find(const octomap::OcTreeKey& key) const {
+    octomap::OcTreeNode* node = tree_->getRoot();
+    if (node == nullptr) return {};
+    for (int level = int(tree_->getTreeDepth()) - 1; level >= 0; --level) {
+      const unsigned child = octomap::computeChildIdx(key, level);
+      if (!tree_->nodeChildExists(node, child)) {
+        if (tree_->nodeHasChildren(node)) return {};
+        return {node, false};  // pruned: the voxel is inside it
+      }
+      node = tree_->getNodeChild(node, child);
+    }
+    return {node, true};
+  }
+
+  void Apply(const octomap::OcTreeKey& key, const Found& found, float update) const {
+    if (found.node != nullptr) {
+      const float now = found.node->getLogOdds();
+      if ((update >= 0 && now >= clamp_max_) || (update <= 0 && now <= clamp_min_)) return;
+      if (found.full_depth) {
+        found.node->addValue(update);
+        const float next = found.node->getLogOdds();
+        if (next < clamp_min_) {
+          found.node->setLogOdds(clamp_min_);
+        } else if (next > clamp_max_) {
+          found.node->setLogOdds(clamp_max_);
+        }
+        if (cells_ != nullptr) cells_->Set(FromOctomap(key), found.node->getLogOdds());
+        return;
+      }
+    }
+    // Lazily: the leaf is returned, not a node pruned above it.
+    const octomap::OcTreeNode* leaf = tree_->updateNode(key, update, /*lazy_eval=*/true);
+    if (cells_ != nullptr) cells_->Set(FromOctomap(key), leaf->getLogOdds());
+  }
+
+  octomap::OcTree* tree_;
+  WorkspaceCells* cells_;
+  bool keep_surfaces_;
+  float occupied_above_;  // log-odds of the band's top: above it a voxel is occupied
+  float hit_, miss_;
+  float clamp_min_, clamp_max_;
+};
+
+}  // namespace vantage::internal
