@@ -169,6 +169,18 @@ StatusOr<std::size_t> ReserveTraces(PlanMemory& memory, const WorkspaceGrid& gri
   return std::size_t(grant);
 }
 
+// What the metric's preparation, the synthesis and a greedy set hold per workspace voxel.
+Status ReserveWorkspaceWork(const PlanRequest& request, const WorkspaceGrid& grid,
+                            const SynthesisMethod& synthesis, const Metric& metric) {
+  if (request.memory == nullptr) return Status::Ok();
+  const std::uint64_t bytes =
+      metric.WorkspaceBytes(grid) + synthesis.WorkspaceBytes(grid) +
+      (request.selection == Selection::kGreedySet ? std::uint64_t(grid.size()) : 0);
+  if (bytes == 0) return Status::Ok();
+  return request.memory->Reserve(
+      bytes, "the plan's metric, synthesis and selection over the workspace (" + Mib(bytes) + ")");
+}
+
 // The request's own fields; the strategies are checked where they are made.
 Status ValidatePlanRequest(const PlanRequest& request, const Robot& robot) {
   if (request.ray_stride < 0 || request.ray_stride > kMaxRayStride) {
@@ -281,17 +293,7 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   }
   const WorkspaceGrid grid(model);
   VANTAGE_RETURN_IF_ERROR(PollStop(stop));
-  if (request.memory != nullptr) {
-    // What the metric's preparation, the synthesis and a greedy set hold per workspace voxel.
-    const std::uint64_t bytes =
-        metric.WorkspaceBytes(grid) + synthesis.WorkspaceBytes(grid) +
-        (request.selection == Selection::kGreedySet ? std::uint64_t(grid.size()) : 0);
-    if (bytes > 0) {
-      VANTAGE_RETURN_IF_ERROR(request.memory->Reserve(
-          bytes,
-          "the plan's metric, synthesis and selection over the workspace (" + Mib(bytes) + ")"));
-    }
-  }
+  VANTAGE_RETURN_IF_ERROR(ReserveWorkspaceWork(request, grid, synthesis, metric));
   StatusOr<std::unique_ptr<VisibilityEngine>> engine = MakeEngine(request.engine, grid, sensor);
   if (!engine.ok()) return engine.status();
   (*engine)->set_chunk_rays(request.chunk_rays);
