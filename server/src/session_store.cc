@@ -121,16 +121,18 @@ Status SessionStore::CheckRoom(const Tenant& tenant, std::uint64_t bytes) const 
   return CheckMemory(nullptr, tenant, bytes);
 }
 
+Status SessionStore::CheckRoomFor(const SessionConfig& config, const Tenant& tenant) const {
+  VANTAGE_RETURN_IF_ERROR(ValidateModelConfig(config.model));
+  std::lock_guard<std::mutex> lock(mutex_);
+  return CheckRoom(tenant,
+                   Session::FixedBytes(config) + PartialModel::SnapshotBytesFor(config.model));
+}
+
 StatusOr<std::shared_ptr<Session>> SessionStore::Create(const SessionConfig& config,
                                                         const std::string& requested_id,
                                                         const Tenant& tenant) {
   VANTAGE_RETURN_IF_ERROR(ValidateSessionConfig(config));
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    // The model's snapshot is made with the session: refused before it is.
-    VANTAGE_RETURN_IF_ERROR(CheckRoom(
-        tenant, Session::FixedBytes(config) + PartialModel::SnapshotBytesFor(config.model)));
-  }
+  VANTAGE_RETURN_IF_ERROR(CheckRoomFor(config, tenant));
   StatusOr<PlanningSession> planning = PlanningSession::Create(config);
   if (!planning.ok()) return planning.status();
   return Create(std::move(*planning), requested_id, tenant);

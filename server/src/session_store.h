@@ -218,6 +218,11 @@ class SessionStore {
 
   std::int64_t now_ms() const { return clock_(); }
 
+  // resource_exhausted when `tenant` has no room for a session of `config` before its model holds
+  // anything: its fixed bytes and the snapshot of its workspace, made with it. Checked before the
+  // session is made (and again when it is entered).
+  Status CheckRoomFor(const SessionConfig& config, const Tenant& tenant) const;
+
  private:
   // resource_exhausted when there is no room for one more session of `tenant` that holds `bytes`
   // (mutex_ held).

@@ -116,7 +116,8 @@ TEST(Governance, TheMemoryBudgetRefusesASessionUpFront) {
   EXPECT_LT(server.server().sessions().MemoryInUse(), std::uint64_t(1) << 20);
 }
 
-TEST(Governance, AWorkspacePast256CubedIsASessionWhenTheBudgetHoldsItsSnapshot) {
+TEST(Governance,
+     AWorkspacePast256CubedIsASessionWhenTheBudgetHoldsItsSnapshotAndRefusedBeforeElse) {
   // 320^3 voxels at 5 mm: a snapshot of 322^3 cells at 6 bytes, about 200 MB, made with the
   // session.
   v1::SessionConfig big = SmallConfig();
@@ -129,6 +130,42 @@ TEST(Governance, AWorkspacePast256CubedIsASessionWhenTheBudgetHoldsItsSnapshot) 
     options.max_memory_mb = 64;
     Governed server(options);
     const grpc::Status refused = server.Create(big);
+    EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_THAT(refused.error_message(), HasSubstr("--max-memory-mb"));
+    EXPECT_EQ(server.server().sessions().size(), 0u);
+  }
+  {
+    // 1600^3 voxels (16 m at 1 cm): a snapshot of 24.7 GB, more than this machine holds, so a
+    // session made before the check would not come back with a status. Refused up front, whether
+    // created or imported.
+    v1::SessionConfig huge = SmallConfig();
+    huge.mutable_model()->set_resolution(0.01);
+    v1::Box* edges = huge.mutable_model()->mutable_workspace();
+    edges->mutable_min()->set_x(-8), edges->mutable_min()->set_y(-8),
+        edges->mutable_min()->set_z(-8);
+    edges->mutable_max()->set_x(8), edges->mutable_max()->set_y(8), edges->mutable_max()->set_z(8);
+    ServerOptions options = Options();
+    options.max_memory_mb = 1024;
+    Governed server(options);
+    const grpc::Status created = server.Create(huge);
+    EXPECT_EQ(created.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_THAT(created.error_message(), HasSubstr("--max-memory-mb"));
+    PartialModelConfig model_config;
+    model_config.resolution = 0.01;
+    PartialModel model = PartialModel::Create(model_config).value();
+    ASSERT_TRUE(model.SetProbability(*model.KeyOf(Vec3::Zero()), 0.9).ok());
+    std::ostringstream file;
+    ASSERT_TRUE(model.Save(file, ModelFormat::kFull).ok());
+    grpc::ClientContext context;
+    v1::Session imported;
+    auto writer = server.stub().ImportModel(&context, &imported);
+    v1::ImportModelChunk chunk;
+    *chunk.mutable_config() = huge;
+    chunk.set_format(v1::MODEL_FORMAT_OT);
+    chunk.set_data(file.str());
+    ASSERT_TRUE(writer->Write(chunk));
+    writer->WritesDone();
+    const grpc::Status refused = writer->Finish();
     EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
     EXPECT_THAT(refused.error_message(), HasSubstr("--max-memory-mb"));
     EXPECT_EQ(server.server().sessions().size(), 0u);

@@ -40,6 +40,8 @@ class ModelImport final : public MessageSink<v1::ImportModelChunk, v1::Session> 
         PartialModel::Load(std::string_view(data_), *format, config.model);
     if (!model.ok()) return model.status();
     config.model = model->config();
+    // The session's snapshot of the workspace is made with it: refused before it is.
+    VANTAGE_RETURN_IF_ERROR(call.sessions().CheckRoomFor(config, call.tenant()));
     StatusOr<PlanningSession> planning = PlanningSession::Restore(config, std::move(*model), {});
     if (!planning.ok()) return planning.status();
     StatusOr<std::shared_ptr<Session>> session =
