@@ -71,6 +71,7 @@ class CellUpdate {
   }
 
   void Apply(const octomap::OcTreeKey& key, const Found& found, float update) const {
+    const octomap::OcTreeNode* leaf = nullptr;
     if (found.node != nullptr) {
       const float now = found.node->getLogOdds();
       if ((update >= 0 && now >= clamp_max_) || (update <= 0 && now <= clamp_min_)) return;
@@ -82,12 +83,11 @@ class CellUpdate {
         } else if (next > clamp_max_) {
           found.node->setLogOdds(clamp_max_);
         }
-        if (cells_ != nullptr) cells_->Set(FromOctomap(key), found.node->getLogOdds());
-        return;
+        leaf = found.node;
       }
     }
     // Lazily: the leaf is returned, not a node pruned above it.
-    const octomap::OcTreeNode* leaf = tree_->updateNode(key, update, /*lazy_eval=*/true);
+    if (leaf == nullptr) leaf = tree_->updateNode(key, update, /*lazy_eval=*/true);
     if (cells_ != nullptr) cells_->Set(FromOctomap(key), leaf->getLogOdds());
   }
 

@@ -9,6 +9,19 @@
 #include "vantage/metric.h"
 
 namespace vantage {
+namespace {
+
+// Face-neighbour classes of an inner cell of a padded class array; the ring guarantees they exist.
+auto NeighbourClass(const VoxelClass* classes, const std::int64_t strides[3], std::int64_t index) {
+  return [classes, strides, index](int face) {
+    std::int64_t offset = 0;
+    for (int axis = 0; axis < 3; ++axis)
+      offset += internal::kFaceOffsets[face][axis] * strides[axis];
+    return classes[std::size_t(index + offset)];
+  };
+}
+
+}  // namespace
 
 WorkspaceCells::WorkspaceCells(const PartialModel& model) : band_(model.config().band) {
   const KeyBox& box = model.workspace_keys();
@@ -83,7 +96,7 @@ std::uint64_t WorkspaceCells::bytes() const {
 }
 
 std::uint32_t WorkspaceCells::PaletteEntry(float log_odds) {
-  if (log_odds == last_log_odds_ && !palette_log_odds_.empty()) return last_entry_;
+  if (log_odds == last_log_odds_) return last_entry_;
   const auto [it, added] = palette_of_.emplace(log_odds, std::uint32_t(palette_log_odds_.size()));
   if (added) {
     const double probability = octomap::probability(log_odds);
@@ -182,13 +195,7 @@ void WorkspaceCells::CountBlock(std::size_t block, ClassCounts* counts) const {
             break;
           case VoxelClass::kUnknown: {
             ++counts->unknown;
-            const auto neighbour = [&](int face) {
-              std::int64_t offset = 0;
-              for (int axis = 0; axis < 3; ++axis) {
-                offset += internal::kFaceOffsets[face][axis] * strides_[axis];
-              }
-              return class_[std::size_t(index + offset)];
-            };
+            const auto neighbour = NeighbourClass(class_.data(), strides_, index);
             if (internal::IsVisibleUnknown(VoxelClass::kUnknown, neighbour)) {
               ++counts->visible_unknown;
               if (internal::HasFaceNeighbour(neighbour, VoxelClass::kOccupied)) {
@@ -270,34 +277,19 @@ bool WorkspaceGrid::InWorkspace(std::uint32_t index) const {
   return true;
 }
 
-namespace {
-
-// Neighbour classes of an inner cell; the ring guarantees they exist.
-auto GridNeighbourClass(const WorkspaceGrid& grid, std::uint32_t index) {
-  return [&grid, index](int face) {
-    std::int64_t offset = 0;
-    for (int axis = 0; axis < 3; ++axis) {
-      offset += internal::kFaceOffsets[face][axis] * grid.Stride(axis);
-    }
-    return grid.Class(static_cast<std::uint32_t>(std::int64_t(index) + offset));
-  };
-}
-
-}  // namespace
-
 bool WorkspaceGrid::IsVisibleUnknown(std::uint32_t index) const {
   return InWorkspace(index) &&
-         internal::IsVisibleUnknown(class_[index], GridNeighbourClass(*this, index));
+         internal::IsVisibleUnknown(class_[index], NeighbourClass(class_, strides_, index));
 }
 
 bool WorkspaceGrid::IsFrontierUnknown(std::uint32_t index) const {
   return InWorkspace(index) &&
-         internal::IsFrontierUnknown(class_[index], GridNeighbourClass(*this, index));
+         internal::IsFrontierUnknown(class_[index], NeighbourClass(class_, strides_, index));
 }
 
 std::optional<Vec3> WorkspaceGrid::Normal(std::uint32_t index) const {
   if (!InWorkspace(index)) return std::nullopt;
-  return internal::FreeSpaceNormal(class_[index], GridNeighbourClass(*this, index));
+  return internal::FreeSpaceNormal(class_[index], NeighbourClass(class_, strides_, index));
 }
 
 }  // namespace vantage

@@ -122,9 +122,8 @@ TEST(Governance,
   // session.
   v1::SessionConfig big = SmallConfig();
   big.mutable_model()->set_resolution(0.005);
-  v1::Box* box = big.mutable_model()->mutable_workspace();
-  box->mutable_min()->set_x(-0.8), box->mutable_min()->set_y(-0.8), box->mutable_min()->set_z(-0.8);
-  box->mutable_max()->set_x(0.8), box->mutable_max()->set_y(0.8), box->mutable_max()->set_z(0.8);
+  wire::ToProto(Box{Vec3::Constant(-0.8), Vec3::Constant(0.8)},
+                big.mutable_model()->mutable_workspace());
   {
     ServerOptions options = Options();
     options.max_memory_mb = 64;
@@ -140,10 +139,8 @@ TEST(Governance,
     // created or imported.
     v1::SessionConfig huge = SmallConfig();
     huge.mutable_model()->set_resolution(0.01);
-    v1::Box* edges = huge.mutable_model()->mutable_workspace();
-    edges->mutable_min()->set_x(-8), edges->mutable_min()->set_y(-8),
-        edges->mutable_min()->set_z(-8);
-    edges->mutable_max()->set_x(8), edges->mutable_max()->set_y(8), edges->mutable_max()->set_z(8);
+    wire::ToProto(Box{Vec3::Constant(-8), Vec3::Constant(8)},
+                  huge.mutable_model()->mutable_workspace());
     ServerOptions options = Options();
     options.max_memory_mb = 1024;
     Governed server(options);

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -22,7 +23,8 @@
 
 namespace vantage {
 
-// The fast engine's class of a ring cell (and of the 8 bytes of tail it may read past the end).
+// The fast engine's class of a ring cell (and of the 8 bytes of tail it may read past the end):
+// walked over, recorded, then trimmed from the trace.
 inline constexpr std::uint8_t kRingWalkClass = 0xFF;
 
 class WorkspaceCells {
@@ -79,8 +81,9 @@ class WorkspaceCells {
   std::vector<double> palette_entropy_;
   std::vector<VoxelClass> palette_class_;
   std::unordered_map<float, std::uint32_t> palette_of_;
-  // The entry Set found last: a scan's updates are mostly the same few values.
-  float last_log_odds_ = 0.0f;
+  // The entry Set found last: a scan's updates are mostly the same few values (none yet: NaN
+  // equals nothing).
+  float last_log_odds_ = std::numeric_limits<float>::quiet_NaN();
   std::uint32_t last_entry_ = 0;
   // The blocks of the workspace (its voxels, x-fastest from the box's low corner), their counts
   // and whether a change since they were counted makes them stale.

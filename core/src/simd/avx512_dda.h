@@ -18,9 +18,6 @@
 
 namespace vantage::internal {
 
-// The fast engine's class for the grid's ring: walked over, recorded, then trimmed from the trace.
-constexpr std::uint8_t kNoClass = kRingWalkClass;
-
 #define VANTAGE_AVX512_TARGET __attribute__((target("avx512f,avx512dq,avx512vl"), always_inline))
 
 // A ray for the wide walker: positions are linear indices into a box of cells that holds every key

@@ -285,7 +285,7 @@ void WideViewTracer::SetUpBatch() {
       traced.begin = direct_;
       if ((inside >> lane) & 1) {
         const std::uint8_t voxel_class = grid_.classes[std::size_t(end_index[lane])];
-        if (voxel_class != kNoClass) {
+        if (voxel_class != kRingWalkClass) {
           direct[direct_++] = TracedVoxel{std::uint32_t(end_index[lane]), VoxelClass(voxel_class)};
           traced.hit_occupied = VoxelClass(voxel_class) == VoxelClass::kOccupied;
         }
@@ -451,8 +451,8 @@ void WideViewTracer::Layout() {
     // The ring's records at either end go: they are not part of the trace.
     const TracedVoxel* records = scratch_->lane_records[lane].data();
     std::uint32_t begin = std::uint32_t(spans[i] >> 32), end = std::uint32_t(spans[i]);
-    while (begin < end && std::uint8_t(records[begin].voxel_class) == kNoClass) ++begin;
-    while (end > begin && std::uint8_t(records[end - 1].voxel_class) == kNoClass) --end;
+    while (begin < end && std::uint8_t(records[begin].voxel_class) == kRingWalkClass) ++begin;
+    while (end > begin && std::uint8_t(records[end - 1].voxel_class) == kRingWalkClass) --end;
     scratch_->ray_lane[ray] = lane;
     trace->rays[ray] = TracedRay{begin, end, ((tags[i] >> 40) & 1) != 0};
   }
