@@ -2,6 +2,7 @@ include(VantageStrategies)
 vantage_strategy_sources(strategy_sources strategy_list_dir ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 add_library(vantage_core
+  src/block_update.cc
   src/evaluate.cc
   src/geometry.cc
   src/greedy_set.cc

@@ -4,6 +4,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <optional>
 
 #include "octomap_keys.h"
 #include "vantage/partial_model.h"
@@ -32,21 +33,45 @@ class CellUpdate {
 
   void operator()(const octomap::OcTreeKey& key, bool occupied) const {
     const Found found = Find(key);
-    if (!keep_surfaces_) {
-      Apply(key, found, occupied ? hit_ : miss_);
-      return;
-    }
     const float now = found.node != nullptr ? found.node->getLogOdds() : 0.0f;
-    if (occupied) {
-      // A hit is the surface: misses before it (rays that passed the voxel's corner) are dropped.
-      Apply(key, found, hit_ + std::max(0.0f, -now));
-    } else if (found.node == nullptr || now <= occupied_above_) {
-      Apply(key, found, miss_);
+    const std::optional<float> change = ChangeFor(found.node != nullptr, now, occupied);
+    if (!change) return;
+    const octomap::OcTreeNode* leaf = nullptr;
+    if (found.full_depth) {
+      found.node->setLogOdds(Updated(now, *change));
+      leaf = found.node;
+    } else {
+      // Lazily: the leaf is returned, not a node pruned above it.
+      leaf = tree_->updateNode(key, *change, /*lazy_eval=*/true);
     }
+    if (cells_ != nullptr) cells_->Set(FromOctomap(key), leaf->getLogOdds());
+  }
+
+  // The log-odds change this scan's mark (occupied, or free) makes to a voxel that holds `now`
+  // (in_tree false: the tree does not hold it, and now is 0), or none where it stays as it is: the
+  // surface rule's free update of an occupied voxel, and updateNode's early abort (a voxel clamped
+  // where the update pushes it).
+  std::optional<float> ChangeFor(bool in_tree, float now, bool occupied) const {
+    float change = occupied ? hit_ : miss_;
+    if (keep_surfaces_) {
+      // A hit is the surface: misses before it (rays that passed the voxel's corner) are dropped.
+      if (occupied) change = hit_ + std::max(0.0f, -now);
+      if (!occupied && in_tree && now > occupied_above_) return std::nullopt;
+    }
+    if (in_tree && ((change >= 0 && now >= clamp_max_) || (change <= 0 && now <= clamp_min_))) {
+      return std::nullopt;
+    }
+    return change;
+  }
+  // `now` changed by `change`, clamped: OctoMap's updateNodeLogOdds (add, then clamp).
+  float Updated(float now, float change) const {
+    const float next = now + change;
+    return next < clamp_min_ ? clamp_min_ : next > clamp_max_ ? clamp_max_ : next;
   }
 
   bool keeps_surfaces() const { return keep_surfaces_; }
   bool keeps_cells() const { return cells_ != nullptr; }
+  WorkspaceCells* cells() const { return cells_; }
 
  private:
   // What OcTree::search(key) finds (the leaf, a pruned node holding it, or none), and whether it is
@@ -68,27 +93,6 @@ class CellUpdate {
       node = tree_->getNodeChild(node, child);
     }
     return {node, true};
-  }
-
-  void Apply(const octomap::OcTreeKey& key, const Found& found, float update) const {
-    const octomap::OcTreeNode* leaf = nullptr;
-    if (found.node != nullptr) {
-      const float now = found.node->getLogOdds();
-      if ((update >= 0 && now >= clamp_max_) || (update <= 0 && now <= clamp_min_)) return;
-      if (found.full_depth) {
-        found.node->addValue(update);
-        const float next = found.node->getLogOdds();
-        if (next < clamp_min_) {
-          found.node->setLogOdds(clamp_min_);
-        } else if (next > clamp_max_) {
-          found.node->setLogOdds(clamp_max_);
-        }
-        leaf = found.node;
-      }
-    }
-    // Lazily: the leaf is returned, not a node pruned above it.
-    if (leaf == nullptr) leaf = tree_->updateNode(key, update, /*lazy_eval=*/true);
-    if (cells_ != nullptr) cells_->Set(FromOctomap(key), leaf->getLogOdds());
   }
 
   octomap::OcTree* tree_;

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "block_update.h"
 #include "cell_update.h"
 #include "model_internal.h"
 #include "octomap_keys.h"
@@ -211,26 +212,6 @@ internal::KeyMap MarkScan(const octomap::OcTree& tree, const ScanRays& scan,
   return shared_map;
 }
 
-// The third step: one update per voxel of the update box, occupied winning over free (the inner
-// nodes are left to the caller, once at the end).
-void ApplyMarks(const CellUpdate& update, const DenseBox& box, const internal::KeyMap& map,
-                const std::vector<std::uint8_t>& marks) {
-  octomap::OcTreeKey key;
-  for (int z = box.update_lo[2]; z <= box.update_hi[2]; ++z) {
-    key[2] = octomap::key_type(z);
-    for (int y = box.update_lo[1]; y <= box.update_hi[1]; ++y) {
-      key[1] = octomap::key_type(y);
-      const int row_key[3] = {box.update_lo[0], y, z};
-      std::size_t cell = map.Cell(row_key);
-      for (int x = box.update_lo[0]; x <= box.update_hi[0]; ++x, ++cell) {
-        if (marks[cell] == 0) continue;
-        key[0] = octomap::key_type(x);
-        update(key, (marks[cell] & 2) != 0);
-      }
-    }
-  }
-}
-
 // The dense path of Integrate; false when the scan's byte map would be too large. With `clip_to`,
 // only the voxels of that key box are updated: each ray is walked exactly as computeRayKeys walks
 // it from the origin, but is advanced (exactly, AdvanceTo) to two voxels before it comes near the
@@ -244,10 +225,9 @@ bool IntegrateDense(octomap::OcTree* tree, const CellUpdate& update, const ScanR
   if (!clip_to && box.cells > options.max_dense_voxels) return false;
   std::unique_ptr<std::vector<std::uint8_t>> buffer = MarkBuffers::Take();
   const internal::KeyMap map = MarkScan(*tree, scan, options, clip_to, box, *buffer);
-  ApplyMarks(update, box, map, *buffer);
+  // The third step: each marked voxel's one update, occupied winning, a block at a time.
+  internal::ApplyMarksByBlock(tree, update, map, box.update_lo, box.update_hi);
   MarkBuffers::GiveBack(std::move(buffer));
-  tree->updateInnerOccupancy();
-  tree->prune();
   return true;
 }
 

@@ -128,6 +128,39 @@ void WorkspaceCells::Set(const VoxelKey& key, float log_odds) {
   MarkChanged(cell);
 }
 
+void WorkspaceCells::SetBox(const KeyBox& box, float log_odds) {
+  int lo[3], hi[3];
+  for (int axis = 0; axis < 3; ++axis) {
+    lo[axis] = std::max(0, int(box.min[axis]) - int(origin_key_[axis]));
+    hi[axis] = std::min(dims_[axis] - 1, int(box.max[axis]) - int(origin_key_[axis]));
+    if (lo[axis] > hi[axis]) return;
+  }
+  const std::uint32_t entry = PaletteEntry(log_odds);
+  const VoxelClass voxel_class = palette_class_[entry];
+  bool changed = false;
+  for (int z = lo[2]; z <= hi[2]; ++z) {
+    for (int y = lo[1]; y <= hi[1]; ++y) {
+      const std::size_t row = std::size_t(y * strides_[1] + z * strides_[2]);
+      for (std::size_t index = row + std::size_t(lo[0]); index <= row + std::size_t(hi[0]);
+           ++index) {
+        palette_index_[index] = entry;
+        if (class_[index] == voxel_class) continue;
+        changed = true;
+        class_[index] = voxel_class;
+        if (walk_class_[index] != kRingWalkClass) walk_class_[index] = std::uint8_t(voxel_class);
+      }
+    }
+  }
+  if (!changed) return;
+  // The box's blocks and its face-neighbours' (their visible and frontier flags).
+  KeyBox extent;
+  for (int axis = 0; axis < 3; ++axis) {
+    extent.min[axis] = std::uint16_t(lo[axis] + int(origin_key_[axis]));
+    extent.max[axis] = std::uint16_t(hi[axis] + int(origin_key_[axis]));
+  }
+  MarkStale(extent);
+}
+
 std::size_t WorkspaceCells::BlockOf(int bx, int by, int bz) const {
   return std::size_t(bx) +
          std::size_t(blocks_[0]) * (std::size_t(by) + std::size_t(blocks_[1]) * std::size_t(bz));

@@ -1,8 +1,11 @@
 // The dense integration path against OctoMap's insertPointCloud: leaf for leaf the same map.
 #include <gtest/gtest.h>
 #include <octomap/octomap_types.h>
+#include <octomap/octomap_utils.h>
 
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "scenes.h"
 #include "vantage/thread_pool.h"
@@ -26,6 +29,13 @@ std::uint64_t ExpectSameLeaves(const PartialModel& a, const PartialModel& b, con
   });
   EXPECT_EQ(mismatches, 0u);
   return voxels;
+}
+
+// The model as an .ot file: every node of the tree, inner ones included, with its log-odds.
+std::string FullFile(const PartialModel& model) {
+  std::ostringstream out;
+  EXPECT_TRUE(model.Save(out, ModelFormat::kFull).ok());
+  return out.str();
 }
 
 // Four scans of a sphere, with each path. Under OctoMap's update the plain path is
@@ -73,6 +83,14 @@ void ExpectEveryPathMakesThePlainPathsMap(SurfaceUpdate update) {
   EXPECT_EQ(ExpectSameLeaves(serial, plain, everything), voxels);
   EXPECT_EQ(ExpectSameLeaves(scalar, plain, everything), voxels);
   EXPECT_GT(voxels, 30000u);
+  if (update == SurfaceUpdate::kOctomap) {
+    // insertPointCloud's tree node for node (its structure, what is pruned, the inner nodes'
+    // log-odds), not only leaf for leaf.
+    const std::string expected = FullFile(plain);
+    EXPECT_TRUE(FullFile(dense) == expected);
+    EXPECT_TRUE(FullFile(serial) == expected);
+    EXPECT_TRUE(FullFile(scalar) == expected);
+  }
   const ModelStats a = dense.Stats(), c = plain.Stats();
   EXPECT_EQ(a.occupied, c.occupied);
   EXPECT_EQ(a.free, c.free);
@@ -87,6 +105,42 @@ TEST(DenseIntegration, MakesTheMapInsertPointCloudMakes) {
 
 TEST(DenseIntegration, KeepsSurfacesAlikeOnEveryPath) {
   ExpectEveryPathMakesThePlainPathsMap(SurfaceUpdate::kKeep);
+}
+
+// Eight scans from two eyes in turn: free voxels reach the clamp (updates that change nothing),
+// pruned nodes are expanded by a later scan's surface, and a prior box of SetProbability voxels is
+// scanned through. The dense path's tree is insertPointCloud's, node for node.
+TEST(DenseIntegration, RepeatedScansMakeInsertPointCloudsTreeNodeForNode) {
+  const Box workspace{Vec3::Constant(-0.3), Vec3::Constant(0.3)};
+  PartialModel dense = test::MakeModel(0.02, workspace, SurfaceUpdate::kOctomap);
+  PartialModel plain = test::MakeModel(0.02, workspace, SurfaceUpdate::kOctomap);
+  for (PartialModel* model : {&dense, &plain}) {
+    test::FillBox(*model, Box{Vec3(0.2, -0.1, -0.1), Vec3(0.3, 0.1, 0.1)}, 0.3);
+  }
+  ThreadPool pool(2);
+  const Sensor sensor(SensorConfig{48, 36, 58, 45, 0.1, 3.0});
+  const Vec3 eyes[] = {Vec3(1, 0.05, 0.1), Vec3(0.8, -0.5, -0.2)};
+  for (int i = 0; i < 8; ++i) {
+    const double radius = i < 4 ? 0.12 : 0.15;  // a grown sphere: voxels that were free are hit
+    const test::WorldScan scan =
+        test::ScanSphere(sensor, LookAt(eyes[i % 2], Vec3::Zero()), Vec3::Zero(), radius, true);
+    IntegrationOptions options;
+    options.pool = &pool;
+    options.region = IntegrationRegion::kEverywhere;
+    EXPECT_TRUE(dense.Integrate(scan.points, scan.origin, 2.0, options).value().dense);
+    options.dense = false;
+    EXPECT_FALSE(plain.Integrate(scan.points, scan.origin, 2.0, options).value().dense);
+    SCOPED_TRACE("scan " + std::to_string(i));
+    EXPECT_TRUE(FullFile(dense) == FullFile(plain));
+  }
+  const KeyBox everything{*plain.KeyOf(Vec3::Constant(-3)), *plain.KeyOf(Vec3::Constant(3))};
+  EXPECT_GT(ExpectSameLeaves(plain, dense, everything), 10000u);
+  // Free voxels that both eyes see reached the clamp.
+  const float clamped = float(octomap::logodds(dense.config().clamp_min));
+  std::uint64_t at_clamp = 0;
+  dense.ForEachLeaf(
+      everything, [&](const KeyBox&, float log_odds) { at_clamp += log_odds == clamped ? 1 : 0; });
+  EXPECT_GT(at_clamp, 50u);
 }
 
 // Rays whose components are equal on two or three axes pass exactly through voxel edges and

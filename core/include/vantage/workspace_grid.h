@@ -38,6 +38,9 @@ class WorkspaceCells {
 
   // The voxel at `key` now holds `log_odds`; a key outside the box and its ring is ignored.
   void Set(const VoxelKey& key, float log_odds);
+  // Every voxel of `box` (keys, inclusive) now holds `log_odds`; what lies outside the box and its
+  // ring is ignored.
+  void SetBox(const KeyBox& box, float log_odds);
 
   // The workspace voxels by class, and the visible and frontier unknown ones (ModelStats' five
   // counts). Kept per block of 16^3 voxels: only the blocks a class change touched since the last
