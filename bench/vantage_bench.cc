@@ -165,6 +165,15 @@ VoxelStreamFigures MeasureVoxelStream(const sim::RangeSimulator& simulator, int 
   return figures;
 }
 
+void PrintLoops(const std::vector<LoopFigures>& loops) {
+  std::printf("\n%-46s %14s %10s %10s %9s\n", "loop per view (bunny, view sphere 64, fig)",
+              "integrate ms", "plan ms", "total ms", "coverage");
+  for (const LoopFigures& loop : loops) {
+    std::printf("%-46s %14.1f %10.1f %10.1f %8.1f%%\n", loop.name.c_str(), loop.integrate_ms,
+                loop.plan_ms, loop.loop_ms(), 100 * loop.final_coverage);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -174,6 +183,7 @@ int main(int argc, char** argv) {
   bool paths = false;
   bool ray_stride = false;
   bool server_overhead = false;
+  bool loops_only = false;
   std::string scaling_out = "bench-scaling";
   std::string scaling_only;  // --only=a,b: those scaling series
   std::string only_metrics;  // --metrics=a,b: those metrics only (for profiling one)
@@ -191,6 +201,8 @@ int main(int argc, char** argv) {
       paths = true;
     } else if (std::strcmp(argv[i], "--ray-stride") == 0) {
       ray_stride = true;
+    } else if (std::strcmp(argv[i], "--loops") == 0) {
+      loops_only = true;
     } else if (std::strcmp(argv[i], "--server-overhead") == 0) {
       server_overhead = true;
     } else if (std::strncmp(argv[i], "--out=", 6) == 0) {
@@ -215,6 +227,12 @@ int main(int argc, char** argv) {
   if (durability) return bench::RunDurability(quick);
   if (paths) return bench::RunPaths(quick);
   if (ray_stride) return bench::RunRayStride(quick);
+  if (loops_only) {  // --loops: only the loop rows, for profiling them
+    const std::optional<sim::Mesh> mesh = bench::BenchMesh(quick);
+    if (!mesh) return 1;
+    PrintLoops(MeasureLoops(*mesh, quick));
+    return 0;
+  }
   if (server_overhead) {  // --server-overhead: only the demo's plan in process and through it
     const bench::ServerOverhead overhead = bench::MeasureServerOverhead(quick ? 2 : 9);
     std::printf("plan of the demo: in process %.1f ms, through the server %.1f ms\n",
@@ -508,12 +526,7 @@ int main(int argc, char** argv) {
         set.k, set.independent, set.greedy,
         100.0 * (double(set.greedy) / double(std::max<std::size_t>(1, set.independent)) - 1.0));
   }
-  std::printf("\n%-46s %14s %10s %10s %9s\n", "loop per view (bunny, view sphere 64, fig)",
-              "integrate ms", "plan ms", "total ms", "coverage");
-  for (const LoopFigures& loop : loops) {
-    std::printf("%-46s %14.1f %10.1f %10.1f %8.1f%%\n", loop.name.c_str(), loop.integrate_ms,
-                loop.plan_ms, loop.loop_ms(), 100 * loop.final_coverage);
-  }
+  PrintLoops(loops);
   std::printf("loop speedup at the demo's settings: %.1fx\n",
               loops[0].loop_ms() / loops[1].loop_ms());
   std::printf(

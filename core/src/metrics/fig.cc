@@ -9,14 +9,13 @@ class FigMetricImpl final : public Metric {
   void Add(const ViewTrace& trace, const EvaluationContext& context, VoxelMarks& marks,
            ScoreSums& sums) const override {
     const WorkspaceGrid& grid = context.grid;
-    // Every voxel is marked, whatever its class (it has one), and adds its entropy times 0 or 1:
-    // a loop without branches.
+    // Only unknown voxels are marked and looked up (a voxel has one class in a view): the known
+    // ones, most of a later view's, add 0 and touch no memory.
     const TracedVoxel* voxels = trace.voxels.data();
     AddInFourChains(sums, trace.voxels.size(), [&](std::size_t i) {
       const TracedVoxel& voxel = voxels[i];
-      const std::uint32_t counts =
-          marks.MarkCount(voxel.index) & (voxel.voxel_class == VoxelClass::kUnknown ? 1u : 0u);
-      return grid.Entropy(voxel.index) * double(counts);
+      if (voxel.voxel_class != VoxelClass::kUnknown) return 0.0;
+      return grid.Entropy(voxel.index) * double(marks.MarkCount(voxel.index));
     });
   }
   double Total(const ScoreSums& sums) const override { return FourChainTotal(sums); }

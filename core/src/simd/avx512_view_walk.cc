@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
@@ -86,8 +87,6 @@ class WideViewTracer {
     // The rays that cannot meet the workspace trace nothing: laid out from the direct buffer,
     // empty. A large sensor's buffers take seconds to touch the first time: they grow in steps
     // between which the stop is polled.
-    trace->rays.clear();
-    scratch->ray_lane.clear();
     std::vector<TracedVoxel>& direct = scratch->lane_records[TraceScratch::kDirect];
     if (!GrowPolled(&trace->rays, ray_count_, TracedRay{}) ||
         !GrowPolled(&scratch->ray_lane, ray_count_, std::uint8_t(TraceScratch::kDirect)) ||
@@ -97,6 +96,9 @@ class WideViewTracer {
       scratch->candidate_rays.clear();
       return;
     }
+    // Every ray empty and direct until the walk says otherwise (TracedRay{} is all zero bytes).
+    std::memset(static_cast<void*>(trace->rays.data()), 0, ray_count_ * sizeof(TracedRay));
+    std::memset(scratch->ray_lane.data(), TraceScratch::kDirect, ray_count_);
     for (int lane = 0; lane < 8; ++lane) {
       std::vector<TracedVoxel>& records = scratch->lane_records[lane];
       if (records.size() < 4 * grid.max_ray_voxels) records.resize(4 * grid.max_ray_voxels);
@@ -110,7 +112,7 @@ class WideViewTracer {
   // words on, their spans in the lane's buffer (begin in the high 32 bits, end in the low).
   __attribute__((target("avx512f,avx512dq,avx512vl"))) void Run();
   // Puts the logged rays' records into the trace in sensor order, the ring's records trimmed.
-  void Layout();
+  __attribute__((target("avx512f,avx512dq,avx512vl"))) void Layout();
 
  private:
   // The directions of candidate rays [first, first + count), by the same Eigen expression as the
@@ -466,7 +468,17 @@ void WideViewTracer::Layout() {
     TracedRay& ray = trace->rays[i];
     const TracedVoxel* records = scratch_->lane_records[scratch_->ray_lane[i]].data();
     const std::uint32_t length = ray.end - ray.begin;
-    std::copy(records + ray.begin, records + ray.end, out + cursor);
+    // Eight records (64 bytes) a move: a ray's span is a few records, where a call to memmove
+    // would cost more than the copy.
+    static_assert(sizeof(TracedVoxel) == 8);
+    const TracedVoxel* from = records + ray.begin;
+    TracedVoxel* to = out + cursor;
+    std::uint32_t k = 0;
+    for (; k + 8 <= length; k += 8) _mm512_storeu_si512(to + k, _mm512_loadu_si512(from + k));
+    if (k < length) {
+      const __mmask8 rest = __mmask8((1u << (length - k)) - 1);
+      _mm512_mask_storeu_epi64(to + k, rest, _mm512_maskz_loadu_epi64(rest, from + k));
+    }
     ray.begin = cursor;
     cursor += length;
     ray.end = cursor;
