@@ -45,6 +45,9 @@ std::vector<LoopFigures> MeasureLoops(const sim::Mesh& mesh, bool quick) {
   const std::string settings = quick ? "quick (48x36, 2 cm, 3 views)" : "demo (160x120, 1 cm)";
   loops.push_back(MeasureLoop(mesh, today, settings + ", as before"));
   loops.push_back(MeasureLoop(mesh, demo, settings));
+  sim_client::SimConfig hits_only = demo;  // what clearing along the misses costs the loop
+  hits_only.clear_misses = false;
+  loops.push_back(MeasureLoop(mesh, hits_only, settings + ", hits only"));
   if (quick) return loops;
   for (const auto& [width, height, resolution] : std::vector<std::tuple<int, int, double>>{
            {640, 480, 0.01}, {160, 120, 0.005}, {640, 480, 0.005}}) {
@@ -55,6 +58,10 @@ std::vector<LoopFigures> MeasureLoops(const sim::Mesh& mesh, bool quick) {
     char name[64];
     std::snprintf(name, sizeof(name), "%dx%d, %g mm", width, height, resolution * 1000);
     loops.push_back(MeasureLoop(mesh, config, name));
+    if (width == 640 && resolution == 0.01) {
+      config.clear_misses = false;
+      loops.push_back(MeasureLoop(mesh, config, std::string(name) + ", hits only"));
+    }
   }
   return loops;
 }

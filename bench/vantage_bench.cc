@@ -172,6 +172,15 @@ void PrintLoops(const std::vector<LoopFigures>& loops) {
     std::printf("%-46s %14.1f %10.1f %10.1f %8.1f%%\n", loop.name.c_str(), loop.integrate_ms,
                 loop.plan_ms, loop.loop_ms(), 100 * loop.final_coverage);
   }
+  // Each loop that also ran without clearing along its misses: what clearing costs.
+  for (const LoopFigures& loop : loops) {
+    for (const LoopFigures& hits : loops) {
+      if (hits.name != loop.name + ", hits only") continue;
+      std::printf("integration with misses against hits only, %s: %.1f / %.1f ms, %.2fx\n",
+                  loop.name.c_str(), loop.integrate_ms, hits.integrate_ms,
+                  loop.integrate_ms / hits.integrate_ms);
+    }
+  }
 }
 
 }  // namespace
