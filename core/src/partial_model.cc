@@ -5,6 +5,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -223,12 +224,22 @@ WorkspaceCells* PartialModel::WritableSnapshot() {
   if (snapshot_ == nullptr) return nullptr;
   // Only this model holds the cells when the count is 1, and no snapshot can be taken while a
   // scan runs (Integrate is not const).
-  if (snapshot_.use_count() > 1) snapshot_ = std::make_shared<WorkspaceCells>(*snapshot_);
+  if (snapshot_.use_count() > 1) {
+    snapshot_ = std::make_shared<WorkspaceCells>(*snapshot_);
+  } else {
+    // A reader on another thread (a plan past PlanRequest::model_released) may have just let go:
+    // its reads come before the writes (use_count's load is relaxed; the release is acq_rel).
+    std::atomic_thread_fence(std::memory_order_acquire);
+  }
   return snapshot_.get();
 }
 
 std::uint64_t PartialModel::KeptSnapshotBytes() const {
   return snapshot_ == nullptr ? 0 : snapshot_->bytes();
+}
+
+std::uint64_t PartialModel::SnapshotCopyBytes() const {
+  return snapshot_ != nullptr && snapshot_.use_count() > 1 ? snapshot_->bytes() : 0;
 }
 
 std::uint64_t PartialModel::SnapshotBytesFor(const PartialModelConfig& config) {

@@ -340,6 +340,9 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
     max_voxels = *granted;
   }
 
+  // From here the plan reads its snapshots only (the fast engine's walk reads the grid's cells).
+  if (request.model_released && request.engine == EngineKind::kFast) request.model_released();
+
   phase = Clock::now();
   // The distinct counts are wanted for the views returned only; when that is every view, they are
   // counted on the first pass instead of tracing the views again.

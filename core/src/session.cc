@@ -167,10 +167,13 @@ StatusOr<PlannedViews> PlanningSession::Plan(const Planner& planner, const PlanR
     with_map.navigation = config_.navigation;
     with_map.link_body = link_body_;
   }
+  // Read before the plan: once it calls model_released, scans may change the model.
+  const std::uint64_t scans = model_.scans_integrated();
   StatusOr<PlanResult> plan = planner.Plan(model_, sensor_, *robot_, with_map, stop);
   if (!plan.ok()) return plan.status();
   PlannedViews planned;
-  planned.stop = stop_tracker_.Suggest(*plan, request.metric, model_.scans_integrated(), criteria);
+  planned.scans = scans;
+  planned.stop = stop_tracker_.Suggest(*plan, request.metric, scans, criteria);
   planned.plan = std::move(*plan);
   return planned;
 }

@@ -26,6 +26,9 @@ class Locked {
   Locked(std::shared_mutex& mutex, Value* value) : lock_(mutex), value_(value) {}
   Value* operator->() const { return value_; }
   Value& operator*() const { return *value_; }
+  // Lets go of the lock before the accessor ends (a plan done reading the model); the value must
+  // not be reached through it again.
+  void Unlock() { lock_.unlock(); }
 
  private:
   Lock lock_;

@@ -3,6 +3,7 @@
 // must not change under its reader.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -251,6 +252,58 @@ TEST(KeptSnapshotPlans, APlanOnTheKeptSnapshotIsThePlanOnAFreshOne) {
   EXPECT_GE(kept.KeptSnapshotBytes(), PartialModel::SnapshotBytesFor(kept.config()));
   EXPECT_LT(kept.KeptSnapshotBytes(), PartialModel::SnapshotBytesFor(kept.config()) + 4096);
   EXPECT_EQ(fresh.KeptSnapshotBytes(), 0u);
+}
+
+// A plan releases the model before it scores; a scan made then (here from the callback itself,
+// on the planning thread, where a server lets a waiting scan go) copies the cells the plan holds,
+// and the plan answers for the model as it was when it began.
+TEST(KeptSnapshotPlans, AScanOnceThePlanReleasedTheModelLeavesThePlanAsItWas) {
+  PartialModel model = KeptModelAfterAScan();
+  const Sensor sensor(SensorConfig{48, 36, 60, 45, 0.05, 2.0});
+  const FreeFlyer robot;
+  ThreadPool pool(2);
+  Planner planner(pool);
+  PlanRequest request;
+  request.metric = "fig";
+  request.synthesis_params = {{"count", "32"}, {"radius", "0.9"}};
+  request.top_k = 32;
+  const PlanResult before = planner.Plan(model, sensor, robot, request).value();
+  const PartialModel untouched = model;
+
+  int released = 0;
+  std::uint64_t copy_bytes = 0;
+  request.model_released = [&] {
+    ++released;
+    copy_bytes = model.SnapshotCopyBytes();  // the plan holds the cells
+    const test::WorldScan scan = SphereFrom(Vec3(-0.9, 0.1, -0.2));
+    ASSERT_TRUE(model.Integrate(scan.points, scan.origin, 2.0).ok());
+  };
+  const PlanResult during = planner.Plan(model, sensor, robot, request).value();
+  EXPECT_EQ(released, 1);
+  EXPECT_GE(copy_bytes, PartialModel::SnapshotBytesFor(model.config()));
+  EXPECT_EQ(model.SnapshotCopyBytes(), 0u);  // the plan let go of them
+  ASSERT_EQ(during.views.size(), before.views.size());
+  ASSERT_GT(during.views.size(), 10u);
+  for (std::size_t i = 0; i < during.views.size(); ++i) {
+    EXPECT_EQ(during.views[i].candidate_index, before.views[i].candidate_index) << i;
+    EXPECT_EQ(during.views[i].score, before.views[i].score) << i;
+  }
+  // The scan went in: the next plan sees it.
+  EXPECT_LT(model.Stats().unknown, untouched.Stats().unknown);
+  ExpectGridIsTheTree(WorkspaceGrid(model), model);
+  request.model_released = nullptr;
+  const PlanResult after = planner.Plan(model, sensor, robot, request).value();
+  double before_best = 0, after_best = 0;
+  for (const ScoredView& view : before.views) before_best = std::max(before_best, view.score);
+  for (const ScoredView& view : after.views) after_best = std::max(after_best, view.score);
+  EXPECT_LT(after_best, before_best);
+
+  // The reference engine reads the tree to the end: it never releases the model.
+  released = 0;
+  request.engine = EngineKind::kReference;
+  request.model_released = [&] { ++released; };
+  ASSERT_TRUE(planner.Plan(model, sensor, robot, request).ok());
+  EXPECT_EQ(released, 0);
 }
 
 }  // namespace

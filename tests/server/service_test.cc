@@ -1,5 +1,6 @@
 // Handler tests over an in-process channel: the calls, their answers and the bad input they
 // refuse (the limits, deadlines and concurrency are in service_limits_test.cc).
+#include <atomic>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -535,5 +536,44 @@ TEST_F(ServiceTest, BadEvaluateAndVoxelRequestsNameTheField) {
   ExpectStatus(status, grpc::StatusCode::INVALID_ARGUMENT, "box.min.x");
 }
 
+// A plan holds the session only while it reads the model (its candidates made and checked): a
+// scan of the session sent while the plan scores its views goes in and answers, and the plan,
+// scoring the model as it was, goes on until it is cancelled.
+TEST_F(ServiceTest, AScanOfTheSessionGoesInWhileAPlanScoresItsViews) {
+  v1::SessionConfig config = SmallConfig();
+  config.mutable_sensor()->set_width(256);
+  config.mutable_sensor()->set_height(192);
+  const std::string id = Create(config);
+  ASSERT_TRUE(Integrate(SphereScan(id, Vec3(1, 0, 0.2), 256, 192)).ok());
+  const auto handlers_started = [&] {
+    return server_->metrics().queue_wait_seconds.Read().cumulative.back();
+  };
+  const std::uint64_t started_before = handlers_started();
+
+  // 4096 candidates of 49 152 rays: many seconds of scoring, ended by cancelling it.
+  grpc::ClientContext plan_context;
+  std::atomic<bool> plan_answered{false};
+  grpc::Status plan_status;
+  std::thread plan([&] {
+    v1::PlanViewsResponse response;
+    plan_status = stub_->PlanViews(&plan_context, PlanRequest(id, 4096), &response);
+    plan_answered = true;
+  });
+  // The plan's handler has begun (it takes the session's lock first thing).
+  while (handlers_started() == started_before) std::this_thread::yield();
+
+  v1::IntegrateScanResponse integrated;
+  const grpc::Status scanned = Integrate(SphereScan(id, Vec3(-1, 0, 0.2), 256, 192), &integrated);
+  EXPECT_TRUE(scanned.ok()) << scanned.error_message();
+  EXPECT_FALSE(plan_answered.load()) << "the scan waited for the whole plan";
+  EXPECT_LT(integrated.changed().unknown(), 0);
+  plan_context.TryCancel();
+  plan.join();
+  EXPECT_TRUE(plan_status.error_code() == grpc::StatusCode::CANCELLED || plan_status.ok())
+      << plan_status.error_message();
+  EXPECT_EQ(Get(id).stats().scans(), 2u);
+}
+
 }  // namespace
+
 }  // namespace vantage::server

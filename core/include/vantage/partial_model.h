@@ -303,6 +303,9 @@ class PartialModel {
   std::shared_ptr<const WorkspaceCells> SnapshotCells() const;
   // The kept cells' bytes (0 when none are kept), and what the cells of a configuration take.
   std::uint64_t KeptSnapshotBytes() const;
+  // What the next scan allocates to copy the kept cells before it writes to them: their bytes
+  // while a snapshot (a plan's, a voxel stream's) shares them, else 0.
+  std::uint64_t SnapshotCopyBytes() const;
   static std::uint64_t SnapshotBytesFor(const PartialModelConfig& config);
 
  private:

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -108,6 +109,15 @@ struct PlanRequest {
   // An arm's links (set by the session with its navigation map): candidates are checked link by
   // link, and paths are joint-space paths.
   std::shared_ptr<const LinkBody> link_body;
+
+  // Called once, on the planning thread, when the plan has read all it needs of the model and of
+  // the navigation map: its candidates are made and checked, and it goes on with its snapshots
+  // alone (the workspace's cells, which a scan copies before it writes to cells a snapshot holds,
+  // and the navigation grid). A server releases the session's lock there, so that the session's
+  // scans go on while the views are scored; the plan answers for the model as it was before.
+  // Not called by the reference engine, which reads the tree to the end, nor by a plan that ends
+  // before it scores.
+  std::function<void()> model_released;
 };
 
 struct ScoredView {

@@ -55,6 +55,7 @@ struct Scan {
 struct PlannedViews {
   PlanResult plan;
   StopSuggestion stop;
+  std::uint64_t scans = 0;  // the scans of the model the plan was made on
 };
 
 // Where a reconstruction's scans go and its plans come from: a session in this process, or one

@@ -44,6 +44,9 @@ Status IntegrateScan(Call& call, const v1::IntegrateScanRequest& request,
     std::uint64_t growth = planning->model().GrowthBoundBytes(
         prepared->points, prepared->misses, prepared->origin, prepared->max_range, prepared->region,
         session.model_bytes());
+    // A plan scoring or a voxel stream reading the kept snapshot holds its cells: the scan copies
+    // them first.
+    growth += planning->model().SnapshotCopyBytes();
     if (const PartialModel* navigation = planning->navigation_map()) {
       growth += navigation->GrowthBoundBytes(prepared->points, prepared->misses, prepared->origin,
                                              prepared->max_range, IntegrationRegion::kWorkspace, 0);

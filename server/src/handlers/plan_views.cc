@@ -52,10 +52,17 @@ Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsR
   StatusOr<PlannedViews> planned = Status::Internal("not planned");
   std::uint64_t planned_after_scans = 0;  // the model's scans the plan saw
   {
-    const Session::ReadAccess planning = (*session)->Read();
-    planned = planning->Plan(call.services().planner, plan_request, criteria, call.stop());
-    planned_after_scans = planning->model().scans_integrated();
+    Session::ReadAccess planning = (*session)->Read();
     AddStateNames(planning->robot(), response->mutable_robot_state_names());
+    // Scans of the session go on once the plan scores from its snapshots alone.
+    bool released = false;
+    plan_request.model_released = [&planning, &released] {
+      planning.Unlock();
+      released = true;
+    };
+    planned = (*planning).Plan(call.services().planner, plan_request, criteria, call.stop());
+    if (planned.ok()) planned_after_scans = planned->scans;
+    if (!released) planning.Unlock();
   }
   if (!planned.ok()) {
     if (planned.status().code() != StatusCode::kFailedPrecondition) return planned.status();
