@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "simd/avx512_dda.h"
@@ -68,13 +69,11 @@ __attribute__((target("avx512f,avx512dq,avx512vl"))) void AdvanceToWide(DdaRay* 
 }
 
 // The dense integration's client of WalkRaysWide: rays are set up eight at a time (the scalar
-// StartDda, then AdvanceToWide), each lane's keys land in its buffer and are marked when its ray
-// ends. The lanes index keys by their coordinates (x + y 2^16 + z 2^32), which no two keys share: a
-// ray walks keys outside the map's box too (between where it was advanced to and its first
-// recorded key), where the map's own cell numbers would alias.
+// StartDda, then AdvanceToWide), each lane's keys land in its buffer as the map's cell numbers and
+// are marked when its ray ends. A ray walks keys outside the map's box too (between where it was
+// advanced to and its first recorded key), whose numbers alias or leave the map, but those are
+// walked over, not recorded: every key recorded lies in the box (checked as it is marked).
 struct KeyMarkingClient {
-  static constexpr std::int64_t kKeyStrides[3] = {1, std::int64_t(1) << 16, std::int64_t(1) << 32};
-
   const octomap::point3d& origin;
   const MarkedRay* rays;
   double resolution;
@@ -89,10 +88,13 @@ struct KeyMarkingClient {
   bool ready_marks_first[8] = {};
   int ready_next = 0, ready_count = 0;
 
-  void Mark(std::uint64_t key_index) {
-    const int key[3] = {int(key_index & 0xFFFF), int((key_index >> 16) & 0xFFFF),
-                        int(key_index >> 32)};
-    MarkCell(map, map.Cell(key), 1);
+  // The cell number of key 0 (the map's cell of key k is its index: k . stride + cell_offset).
+  std::int64_t cell_offset = 0;
+  std::uint64_t cells = 0;  // the map's
+
+  void Mark(std::uint64_t cell) {
+    if (cell >= cells) throw std::logic_error("dense integration: a ray's key left its map");
+    MarkCell(map, std::size_t(cell), 1);
   }
   // The next eight rays that walk, set up.
   void SetUpBatch() {
@@ -117,7 +119,7 @@ struct KeyMarkingClient {
     if (ready_next == ready_count) SetUpBatch();
     if (ready_next == ready_count) return false;
     const int i = ready_next++;
-    ToWideRay(ready[i], kKeyStrides, 0, wide_ray);
+    ToWideRay(ready[i], map.stride, cell_offset, wide_ray);
     wide_ray->record_from = ready_record_from[i];
     if (ready_marks_first[i]) Mark(std::uint64_t(wide_ray->index));
     wide_ray->out = buffers + std::size_t(lane) * buffer_size;
@@ -143,6 +145,10 @@ class Avx512 final : public RayWalker {
     const std::unique_ptr<std::uint64_t[]> buffers(new std::uint64_t[8 * max_ray_keys]);
     KeyMarkingClient client{origin,       rays, resolution, 1.0 / resolution, map, buffers.get(),
                             max_ray_keys, 0,    count};
+    client.cell_offset =
+        -(std::int64_t(map.lo[0]) * map.stride[0] + std::int64_t(map.lo[1]) * map.stride[1] +
+          std::int64_t(map.lo[2]) * map.stride[2]);
+    client.cells = std::uint64_t(map.dims[0] * map.dims[1] * map.dims[2]);
     WalkRaysWide(client);
   }
   void ReleaseBuffers() const override { ReleaseAvx512ViewBuffers(); }
