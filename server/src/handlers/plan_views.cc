@@ -21,6 +21,24 @@ std::string WarnedOf(const Session& session) {
   return text;
 }
 
+// The plan, holding the session only while it reads the model: once the plan scores from its
+// snapshots alone, scans of the session go on.
+StatusOr<PlannedViews> PlanOnTheSession(Call& call, const Session& session,
+                                        PlanRequest plan_request, const StopCriteria& criteria,
+                                        v1::PlanViewsResponse* response) {
+  Session::ReadAccess planning = session.Read();
+  AddStateNames(planning->robot(), response->mutable_robot_state_names());
+  bool released = false;
+  plan_request.model_released = [&planning, &released] {
+    planning.Unlock();
+    released = true;
+  };
+  StatusOr<PlannedViews> planned =
+      (*planning).Plan(call.services().planner, plan_request, criteria, call.stop());
+  if (!released) planning.Unlock();
+  return planned;
+}
+
 }  // namespace
 
 Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsResponse* response) {
@@ -49,21 +67,8 @@ Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsR
                                           view_bytes, 4096, call.limits().max_message_bytes));
   SessionPlanMemory memory(call.sessions(), **session, call.tenant());
   plan_request.memory = &memory;
-  StatusOr<PlannedViews> planned = Status::Internal("not planned");
-  std::uint64_t planned_after_scans = 0;  // the model's scans the plan saw
-  {
-    Session::ReadAccess planning = (*session)->Read();
-    AddStateNames(planning->robot(), response->mutable_robot_state_names());
-    // Scans of the session go on once the plan scores from its snapshots alone.
-    bool released = false;
-    plan_request.model_released = [&planning, &released] {
-      planning.Unlock();
-      released = true;
-    };
-    planned = (*planning).Plan(call.services().planner, plan_request, criteria, call.stop());
-    if (planned.ok()) planned_after_scans = planned->scans;
-    if (!released) planning.Unlock();
-  }
+  StatusOr<PlannedViews> planned =
+      PlanOnTheSession(call, **session, plan_request, criteria, response);
   if (!planned.ok()) {
     if (planned.status().code() != StatusCode::kFailedPrecondition) return planned.status();
     // A plan that cannot go ahead after scans that looked wrong says which they were.
@@ -74,7 +79,7 @@ Status PlanViews(Call& call, const v1::PlanViewsRequest& request, v1::PlanViewsR
   }
   wire::ToProto(*planned, robot, response);
   ViewerPlan shown;
-  shown.after_scans = planned_after_scans;
+  shown.after_scans = planned->scans;
   for (const ScoredView& view : planned->plan.views) {
     shown.views.emplace_back(view.view.sensor_pose, view.score);
   }
