@@ -6,6 +6,7 @@ add_library(vantage_sim_client
   in_process_backend.cc
   reconstruction.cc
   robot_setup.cc
+  truth_plan.cc
   visible_surface.cc
 )
 target_include_directories(vantage_sim_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,6 +1,7 @@
 #include "compare.h"
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,7 +9,9 @@
 #include <numeric>
 #include <ostream>
 #include <sstream>
+#include <tuple>
 
+#include "truth_plan.h"
 #include "vantage/registry.h"
 #include "vantage/sim/objects.h"
 
@@ -182,6 +185,63 @@ std::string MethodsTable(const std::vector<RunCurves>& runs, int max_views) {
   return table.str();
 }
 
+std::string TruthTable(const std::vector<TruthFigures>& truth, const std::vector<RunCurves>& runs) {
+  // Mean over seeds of the views to 95 % of each (object, synthesis, metric).
+  std::map<std::tuple<std::string, std::string, std::string>, std::vector<int>> to95;
+  for (const RunCurves& run : runs) {
+    if (run.visible_coverage.empty()) continue;
+    const int views = ViewsTo(run.visible_coverage, 0.95);
+    to95[{run.object, run.synthesis, run.metric}].push_back(
+        views > 0 ? views : int(run.visible_coverage.size()) + 1);
+  }
+  const auto mean = [](const std::vector<int>& values) {
+    return values.empty()
+               ? 0.0
+               : std::accumulate(values.begin(), values.end(), 0.0) / double(values.size());
+  };
+  std::ostringstream table;
+  table << "| object | synthesis | all the candidates see | fewest views to 95 % (any choice of "
+           "the candidates) | the plan with the truth (greedy) | the best metric | its views to "
+           "95 % |\n"
+        << "| --- | --- | ---: | ---: | ---: | --- | ---: |\n";
+  std::map<std::string, std::array<double, 4>> sums;
+  std::map<std::string, int> objects;
+  for (const TruthFigures& row : truth) {
+    std::vector<int> fewest;
+    bool beyond = false;
+    for (const int views : row.fewest_to_95) {
+      fewest.push_back(views > 0 ? views : row.max_views + 1);
+      beyond = beyond || views == 0;
+    }
+    const double greedy = mean(to95[{row.object, row.synthesis, kTruthMetric}]);
+    std::string best_metric = "-";
+    double best = 0;
+    for (const auto& [key, values] : to95) {
+      const auto& [object, synthesis, metric] = key;
+      if (object != row.object || synthesis != row.synthesis || metric == kTruthMetric ||
+          metric == "random_views") {
+        continue;
+      }
+      if (best_metric == "-" || mean(values) < best) best = mean(values), best_metric = metric;
+    }
+    double cover = 0;
+    for (const double c : row.candidates_cover) cover += c / double(row.candidates_cover.size());
+    table << "| " << row.object << " | " << row.synthesis << " | " << Fixed(100 * cover, 1)
+          << " % | " << (beyond ? ">= " : "") << Fixed(mean(fewest), 1) << " | " << Fixed(greedy, 1)
+          << " | " << best_metric << " | " << (best_metric == "-" ? "-" : Fixed(best, 1)) << " |\n";
+    std::array<double, 4>& sum = sums[row.synthesis];
+    sum[0] += mean(fewest), sum[1] += greedy, sum[2] += best, sum[3] += cover;
+    ++objects[row.synthesis];
+  }
+  for (const auto& [synthesis, sum] : sums) {
+    const double n = objects[synthesis];
+    table << "| **mean over " << objects[synthesis] << " objects** | " << synthesis << " | "
+          << Fixed(100 * sum[3] / n, 1) << " % | " << Fixed(sum[0] / n, 2) << " | "
+          << Fixed(sum[1] / n, 2) << " | | " << Fixed(sum[2] / n, 2) << " |\n";
+  }
+  return table.str();
+}
+
 namespace {
 
 MethodSummary Summarise(const std::vector<RunCurves>& runs, const std::vector<SimResult>& results,
@@ -237,6 +297,58 @@ MethodSummary Summarise(const std::vector<RunCurves>& runs, const std::vector<Si
   return row;
 }
 
+RunCurves CurvesOf(const SimResult& result, const std::string& object, const std::string& synthesis,
+                   const std::string& metric, std::uint64_t seed, int max_views) {
+  RunCurves curves;
+  curves.object = object, curves.synthesis = synthesis, curves.metric = metric;
+  curves.seed = seed;
+  double plan_ms = 0;
+  int plans = 0;
+  for (const StepRecord& step : result.steps) {
+    curves.coverage.push_back(step.coverage);
+    if (step.visible_coverage >= 0) curves.visible_coverage.push_back(step.visible_coverage);
+    if (step.plan_ms > 0) plan_ms += step.plan_ms, ++plans;
+  }
+  curves.views_taken = result.steps.size();
+  // A run that stopped early keeps its last coverage.
+  for (std::vector<double>* curve : {&curves.coverage, &curves.visible_coverage}) {
+    while (!curve->empty() && int(curve->size()) < max_views) curve->push_back(curve->back());
+  }
+  curves.visible_share = result.visible_share;
+  curves.ms_per_plan = plans ? plan_ms / plans : 0.0;
+  return curves;
+}
+
+// The run's line in comparison.csv and its views' lines in comparison_curves.csv.
+void WriteRun(const RunCurves& curves, int auc_views, std::ostream& csv, std::ostream& curves_csv) {
+  const std::vector<double>& visible = curves.visible_coverage;
+  const double k = double(curves.coverage.size());
+  csv << curves.object << "," << curves.synthesis << "," << curves.metric << "," << curves.seed
+      << "," << curves.coverage.back() << "," << ViewsTo(curves.coverage, 0.90) << ","
+      << ViewsTo(curves.coverage, 0.95) << ","
+      << std::accumulate(curves.coverage.begin(), curves.coverage.end(), 0.0) / k << ","
+      << curves.ms_per_plan << "," << curves.views_taken << "," << curves.visible_share << ","
+      << (visible.empty() ? -1 : visible.back()) << "," << ViewsTo(visible, 0.90) << ","
+      << ViewsTo(visible, 0.95) << "," << ViewsTo(visible, 0.99) << ","
+      << AreaUnderCurve(visible, auc_views) << "\n";
+  for (std::size_t view = 0; view < curves.coverage.size(); ++view) {
+    curves_csv << curves.object << "," << curves.synthesis << "," << curves.metric << ","
+               << curves.seed << "," << view + 1 << "," << curves.coverage[view] << ","
+               << (visible.empty() ? -1 : visible[view]) << "\n";
+  }
+}
+
+void LogCurves(const RunCurves& curves, std::ostream& log) {
+  const std::vector<double>& visible = curves.visible_coverage;
+  if (!curves.coverage.empty())
+    log << "coverage " << Fixed(100 * curves.coverage.back(), 1) << " %";
+  if (!visible.empty()) {
+    log << (curves.coverage.empty() ? "" : ", ") << "of visible " << Fixed(100 * visible.back(), 1)
+        << " % (95 % at view " << ViewsTo(visible, 0.95) << ")";
+  }
+  log << " after " << curves.views_taken << " views";
+}
+
 std::vector<std::pair<std::string, std::string>> Methods(const CompareConfig& config) {
   std::vector<std::pair<std::string, std::string>> methods = config.pairs;
   if (methods.empty()) {
@@ -273,17 +385,158 @@ Status CheckParams(const CompareConfig& config) {
 
 }  // namespace
 
+namespace {
+
+// Where a comparison writes as it goes.
+struct Outputs {
+  std::ofstream csv, curves_csv;
+  std::ostream& log;
+};
+
+struct MethodRuns {
+  std::vector<RunCurves> runs;
+  std::vector<SimResult> results;
+};
+
+// One method's runs on one object, a run per seed.
+StatusOr<MethodRuns> RunMethod(const CompareConfig& config, const SimConfig& base,
+                               const sim::Mesh& mesh, const std::string& synthesis,
+                               const std::string& metric, Backend& backend, Outputs& out) {
+  MethodRuns method;
+  for (const std::uint64_t seed : config.seeds) {
+    SimConfig run = base;
+    run.synthesis = synthesis;
+    run.metric = metric;
+    run.seed = seed;
+    VANTAGE_RETURN_IF_ERROR(RouteParams(config.params, &run, /*skip_undeclared=*/true));
+    StatusOr<SimResult> result = RunReconstruction(run, mesh, backend);
+    if (!result.ok()) return result.status();
+    backend.Close();
+    RunCurves curves = CurvesOf(*result, base.object, synthesis, metric, seed, base.max_views);
+    WriteRun(curves, config.auc_views, out.csv, out.curves_csv);
+    out.log << base.object << " " << synthesis << " " << metric << " seed " << seed << ": ";
+    LogCurves(curves, out.log);
+    out.log << ", " << Fixed(result->total_s, 1) << " s\n" << std::flush;
+    method.runs.push_back(std::move(curves));
+    method.results.push_back(std::move(*result));
+  }
+  return method;
+}
+
+// The plan with the truth from each seed's first view, for a synthesis method whose candidates do
+// not depend on the model; its greedy curves as the runs of the metric "truth".
+StatusOr<MethodRuns> RunTruth(const CompareConfig& config, const SimConfig& base,
+                              const sim::Mesh& mesh, const std::string& synthesis,
+                              TruthFigures* figures, Outputs& out) {
+  MethodRuns method;
+  figures->object = base.object, figures->synthesis = synthesis;
+  figures->max_views = std::min(config.truth_views, base.max_views);
+  for (const std::uint64_t seed : config.seeds) {
+    SimConfig run = base;
+    run.synthesis = synthesis;
+    run.metric = kTruthMetric;
+    run.seed = seed;
+    VANTAGE_RETURN_IF_ERROR(RouteParams(config.params, &run, /*skip_undeclared=*/true));
+    StatusOr<TruthPlan> plan = PlanWithTheTruth(run, mesh, figures->max_views);
+    if (!plan.ok()) return plan.status();
+    RunCurves curves;
+    curves.object = base.object, curves.synthesis = synthesis, curves.metric = kTruthMetric;
+    curves.seed = seed;
+    curves.visible_coverage = plan->visible_coverage;
+    curves.visible_share = plan->visible_share;
+    // Of all the samples: the visible ones it covers.
+    for (const double c : curves.visible_coverage)
+      curves.coverage.push_back(c * plan->visible_share);
+    curves.views_taken = curves.visible_coverage.size();
+    figures->fewest_to_95.push_back(plan->fewest_views);
+    figures->candidates_cover.push_back(plan->candidates_cover);
+    WriteRun(curves, config.auc_views, out.csv, out.curves_csv);
+    out.log << base.object << " " << synthesis << " " << kTruthMetric << " seed " << seed << ": ";
+    LogCurves(curves, out.log);
+    out.log << "; all candidates see " << Fixed(100 * plan->candidates_cover, 1)
+            << " %; the fewest views to 95 %: "
+            << (plan->fewest_views > 0 ? std::to_string(plan->fewest_views)
+                                       : "more than " + std::to_string(figures->max_views))
+            << " of " << plan->candidates << " candidates\n"
+            << std::flush;
+    method.runs.push_back(std::move(curves));
+    method.results.emplace_back();
+  }
+  return method;
+}
+
+// A method's row, its mean curve in the object's plot, and its runs.
+void AddMethod(MethodRuns method, const CompareConfig& config,
+               std::vector<std::pair<std::string, std::vector<double>>>* plot,
+               ComparisonResult* comparison) {
+  const std::vector<RunCurves>& runs = method.runs;
+  MethodSummary row = Summarise(runs, method.results, config);
+  std::vector<double> mean_curve(std::size_t(config.base.max_views), 0.0);
+  for (const RunCurves& run : runs) {
+    const std::vector<double>& curve = config.oracle ? run.visible_coverage : run.coverage;
+    for (std::size_t i = 0; i < mean_curve.size(); ++i) {
+      mean_curve[i] += curve[i] / double(runs.size());
+    }
+  }
+  plot->emplace_back(SeriesName(row.synthesis, row.metric), mean_curve);
+  comparison->rows.push_back(std::move(row));
+  for (RunCurves& run : method.runs) comparison->runs.push_back(std::move(run));
+}
+
+// Every method's curve averaged over all its runs, objects and seeds alike.
+std::vector<std::pair<std::string, std::vector<double>>> MeanCurves(
+    const std::vector<RunCurves>& all, bool oracle, int max_views) {
+  std::vector<std::pair<std::string, std::vector<double>>> mean;
+  std::vector<int> runs;
+  for (const RunCurves& run : all) {
+    const std::string name = SeriesName(run.synthesis, run.metric);
+    auto it =
+        std::find_if(mean.begin(), mean.end(), [&](const auto& m) { return m.first == name; });
+    if (it == mean.end()) {
+      mean.emplace_back(name, std::vector<double>(std::size_t(max_views), 0.0));
+      runs.push_back(0);
+      it = mean.end() - 1;
+    }
+    const std::vector<double>& curve = oracle ? run.visible_coverage : run.coverage;
+    for (std::size_t i = 0; i < it->second.size(); ++i) it->second[i] += curve[i];
+    ++runs[std::size_t(it - mean.begin())];
+  }
+  for (std::size_t m = 0; m < mean.size(); ++m) {
+    for (double& value : mean[m].second) value /= runs[m];
+  }
+  return mean;
+}
+
+// The synthesis methods of the comparison that the plan with the truth takes, in their order.
+std::vector<std::string> TruthSynthesisMethods(const CompareConfig& config) {
+  std::vector<std::string> names;
+  if (config.truth_views <= 0 || !config.oracle) return names;
+  for (const auto& [synthesis, metric] : Methods(config)) {
+    if (metric == "random_views") continue;
+    if (synthesis != "view_sphere" && synthesis != "random") continue;
+    if (std::find(names.begin(), names.end(), synthesis) == names.end()) names.push_back(synthesis);
+  }
+  return names;
+}
+
+}  // namespace
+
 StatusOr<ComparisonResult> RunComparison(const CompareConfig& config, std::ostream& log) {
   VANTAGE_RETURN_IF_ERROR(CheckParams(config));
+  if (config.truth_views > 0 && !config.oracle) {
+    return Status::InvalidArgument(
+        "--truth-views needs --oracle-views: the plan with the truth "
+        "is measured against the oracle-visible surface");
+  }
   std::error_code error;
   std::filesystem::create_directories(config.out_dir, error);
   if (error) return Status::InvalidArgument("cannot create " + config.out_dir);
-  std::ofstream csv(config.out_dir + "/comparison.csv");
-  csv << "object,synthesis,metric,seed,final_coverage,views_to_90,views_to_95,auc,ms_per_plan,"
-         "views_taken,visible_share,final_visible,visible_to_90,visible_to_95,visible_to_99,"
-         "visible_auc10\n";
-  std::ofstream curves_csv(config.out_dir + "/comparison_curves.csv");
-  curves_csv << "object,synthesis,metric,seed,view,coverage,visible_coverage\n";
+  Outputs out{std::ofstream(config.out_dir + "/comparison.csv"),
+              std::ofstream(config.out_dir + "/comparison_curves.csv"), log};
+  out.csv << "object,synthesis,metric,seed,final_coverage,views_to_90,views_to_95,auc,ms_per_plan,"
+             "views_taken,visible_share,final_visible,visible_to_90,visible_to_95,visible_to_99,"
+             "visible_auc10\n";
+  out.curves_csv << "object,synthesis,metric,seed,view,coverage,visible_coverage\n";
   std::unique_ptr<Backend> backend = MakeInProcessBackend();
   const int k = config.base.max_views;
   ComparisonResult comparison;
@@ -299,70 +552,17 @@ StatusOr<ComparisonResult> RunComparison(const CompareConfig& config, std::ostre
     }
     std::vector<std::pair<std::string, std::vector<double>>> plot;
     for (const auto& [synthesis, metric] : Methods(config)) {
-      std::vector<RunCurves> runs;
-      std::vector<SimResult> results;
-      for (const std::uint64_t seed : config.seeds) {
-        SimConfig run = base;
-        run.synthesis = synthesis;
-        run.metric = metric;
-        run.seed = seed;
-        VANTAGE_RETURN_IF_ERROR(RouteParams(config.params, &run, /*skip_undeclared=*/true));
-        StatusOr<SimResult> result = RunReconstruction(run, *mesh, *backend);
-        if (!result.ok()) return result.status();
-        backend->Close();
-        RunCurves curves;
-        curves.object = object, curves.synthesis = synthesis, curves.metric = metric;
-        curves.seed = seed;
-        double plan_ms = 0;
-        int plans = 0;
-        for (const StepRecord& step : result->steps) {
-          curves.coverage.push_back(step.coverage);
-          if (config.oracle) curves.visible_coverage.push_back(step.visible_coverage);
-          if (step.plan_ms > 0) plan_ms += step.plan_ms, ++plans;
-        }
-        curves.views_taken = result->steps.size();
-        // A run that stopped early keeps its last coverage.
-        for (std::vector<double>* curve : {&curves.coverage, &curves.visible_coverage}) {
-          while (!curve->empty() && int(curve->size()) < k) curve->push_back(curve->back());
-        }
-        curves.visible_share = result->visible_share;
-        curves.ms_per_plan = plans ? plan_ms / plans : 0.0;
-        const std::vector<double>& visible = curves.visible_coverage;
-        csv << object << "," << synthesis << "," << metric << "," << seed << ","
-            << curves.coverage.back() << "," << ViewsTo(curves.coverage, 0.90) << ","
-            << ViewsTo(curves.coverage, 0.95) << ","
-            << std::accumulate(curves.coverage.begin(), curves.coverage.end(), 0.0) / k << ","
-            << curves.ms_per_plan << "," << curves.views_taken << "," << curves.visible_share << ","
-            << (visible.empty() ? -1 : visible.back()) << "," << ViewsTo(visible, 0.90) << ","
-            << ViewsTo(visible, 0.95) << "," << ViewsTo(visible, 0.99) << ","
-            << AreaUnderCurve(visible, config.auc_views) << "\n";
-        for (std::size_t view = 0; view < curves.coverage.size(); ++view) {
-          curves_csv << object << "," << synthesis << "," << metric << "," << seed << ","
-                     << view + 1 << "," << curves.coverage[view] << ","
-                     << (visible.empty() ? -1 : visible[view]) << "\n";
-        }
-        log << object << " " << synthesis << " " << metric << " seed " << seed << ": coverage "
-            << Fixed(100 * curves.coverage.back(), 1) << " %";
-        if (!visible.empty()) {
-          log << ", of visible " << Fixed(100 * visible.back(), 1) << " % (95 % at view "
-              << ViewsTo(visible, 0.95) << ")";
-        }
-        log << " after " << curves.views_taken << " views, " << Fixed(result->total_s, 1) << " s\n"
-            << std::flush;
-        runs.push_back(std::move(curves));
-        results.push_back(std::move(*result));
-      }
-      MethodSummary row = Summarise(runs, results, config);
-      std::vector<double> mean_curve(std::size_t(k), 0.0);
-      for (const RunCurves& run : runs) {
-        const std::vector<double>& curve = config.oracle ? run.visible_coverage : run.coverage;
-        for (std::size_t i = 0; i < mean_curve.size(); ++i) {
-          mean_curve[i] += curve[i] / double(runs.size());
-        }
-      }
-      plot.emplace_back(SeriesName(synthesis, metric), mean_curve);
-      comparison.rows.push_back(std::move(row));
-      for (RunCurves& run : runs) comparison.runs.push_back(std::move(run));
+      StatusOr<MethodRuns> method =
+          RunMethod(config, base, *mesh, synthesis, metric, *backend, out);
+      if (!method.ok()) return method.status();
+      AddMethod(std::move(*method), config, &plot, &comparison);
+    }
+    for (const std::string& synthesis : TruthSynthesisMethods(config)) {
+      TruthFigures figures;
+      StatusOr<MethodRuns> method = RunTruth(config, base, *mesh, synthesis, &figures, out);
+      if (!method.ok()) return method.status();
+      AddMethod(std::move(*method), config, &plot, &comparison);
+      comparison.truth.push_back(std::move(figures));
     }
     std::ofstream(config.out_dir + "/comparison_" + object + ".svg")
         << CoverageSvg(object + (config.oracle ? ": coverage of the visible surface against views"
@@ -370,33 +570,15 @@ StatusOr<ComparisonResult> RunComparison(const CompareConfig& config, std::ostre
                        plot, k);
   }
   if (config.objects.size() > 1) {
-    // Every method's curve averaged over all its runs, objects and seeds alike.
-    std::vector<std::pair<std::string, std::vector<double>>> mean;
-    std::vector<int> runs;
-    for (const RunCurves& run : comparison.runs) {
-      const std::string name = SeriesName(run.synthesis, run.metric);
-      auto it =
-          std::find_if(mean.begin(), mean.end(), [&](const auto& m) { return m.first == name; });
-      if (it == mean.end()) {
-        mean.emplace_back(name, std::vector<double>(std::size_t(k), 0.0));
-        runs.push_back(0);
-        it = mean.end() - 1;
-      }
-      const std::vector<double>& curve = config.oracle ? run.visible_coverage : run.coverage;
-      for (std::size_t i = 0; i < it->second.size(); ++i) it->second[i] += curve[i];
-      ++runs[std::size_t(it - mean.begin())];
-    }
-    for (std::size_t m = 0; m < mean.size(); ++m) {
-      for (double& value : mean[m].second) value /= runs[m];
-    }
     std::ofstream(config.out_dir + "/comparison_all.svg")
         << CoverageSvg(std::to_string(config.objects.size()) + " objects: mean coverage" +
                            (config.oracle ? " of the visible surface" : "") + " against views",
-                       mean, k);
+                       MeanCurves(comparison.runs, bool(config.oracle), k), k);
   }
   std::ofstream md(config.out_dir + "/comparison.md");
   md << MarkdownTable(comparison.rows, k);
   if (config.oracle) md << "\n" << MethodsTable(comparison.runs, k);
+  if (!comparison.truth.empty()) md << "\n" << TruthTable(comparison.truth, comparison.runs);
   return comparison;
 }
 

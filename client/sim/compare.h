@@ -36,7 +36,14 @@ struct CompareConfig {
   std::optional<OracleConfig> oracle;
   // The area under the coverage curve over this many views (SCONE / PC-NBV's protocol).
   int auc_views = 10;
+  // With an oracle: also the plan with the truth (truth_plan.h) for each synthesis method of the
+  // pairs whose candidates do not depend on the model, its fewest views to 95 % searched up to
+  // this many views (0: not run).
+  int truth_views = 0;
 };
+
+// The metric name of the plan with the truth's runs.
+inline constexpr const char* kTruthMetric = "truth";
 
 // One run's curves (one value per view, a run that stopped early keeping its last).
 struct RunCurves {
@@ -74,9 +81,18 @@ struct MethodSummary {
   int reached_95_flown = 0, collisions = 0, straight_collisions = 0, moves_without_path = 0;
 };
 
+// The plan with the truth on one object with one synthesis method's candidates.
+struct TruthFigures {
+  std::string object, synthesis;
+  std::vector<int> fewest_to_95;         // per seed; 0: more than max_views
+  int max_views = 0;                     // how far the exhaustive search went
+  std::vector<double> candidates_cover;  // per seed: what the first view and all candidates see
+};
+
 struct ComparisonResult {
   std::vector<MethodSummary> rows;
   std::vector<RunCurves> runs;
+  std::vector<TruthFigures> truth;
 };
 
 // Runs every combination, writes DIR/comparison.md, comparison.csv, comparison_curves.csv and
@@ -90,6 +106,12 @@ std::string MarkdownTable(const std::vector<MethodSummary>& rows, int max_views)
 // of the views to 95 % of the visible surface (a run that never got there counts as max_views + 1),
 // the objects where 95 % took more than 5 views or 99 % more than 10, and the hardest objects.
 std::string MethodsTable(const std::vector<RunCurves>& runs, int max_views);
+
+// Per object and synthesis method: the fewest views to 95 % of the visible surface that any choice
+// of its candidates needs, the plan with the truth's (greedy) views, and the best metric's on the
+// same candidates; then their means over the objects. A seed that never gets there counts as the
+// search's (or the budget's) views + 1.
+std::string TruthTable(const std::vector<TruthFigures>& truth, const std::vector<RunCurves>& runs);
 
 // (c1 + ... + c(n-1) + cn / 2) / n over the first n views of `curve` (its last value carried on).
 double AreaUnderCurve(const std::vector<double>& curve, int n);

@@ -223,6 +223,13 @@ int main(int argc, char** argv) {
   compare_app
       ->add_option("--oracle-radii", oracle_radii, "the oracle's spheres (m), comma-separated")
       ->capture_default_str();
+  compare_app
+      ->add_option("--truth-views", compare.truth_views,
+                   "with --oracle-views: also plan with the truth (each next view the candidate "
+                   "that sees the most of the visible surface not yet seen) for the pairs' "
+                   "view_sphere and random candidates, and search every choice of them for the "
+                   "fewest views to 95 %, up to N views (0: not)")
+      ->capture_default_str();
   compare_app->add_flag("--random-start", compare.base.random_start,
                         "each seed's first view from a random direction on the view sphere");
   AddCommonOptions(*compare_app, compare.base, sensor, engine, region);
@@ -265,6 +272,7 @@ int main(int argc, char** argv) {
     if (!result.ok()) return Fail(result.status());
     std::cout << "\n" << MarkdownTable(result->rows, compare.base.max_views);
     if (compare.oracle) std::cout << "\n" << MethodsTable(result->runs, compare.base.max_views);
+    if (!result->truth.empty()) std::cout << "\n" << TruthTable(result->truth, result->runs);
     std::cout << "\nwritten to " << compare.out_dir
               << "/comparison.md, comparison.csv, comparison_curves.csv, comparison_<object>.svg\n";
     return 0;

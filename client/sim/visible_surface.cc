@@ -10,9 +10,7 @@
 #include "vantage/sim/range_simulator.h"
 
 namespace vantage::sim_client {
-namespace {
 
-// Every hit of the views as the centre of its voxel, as the model's occupied voxels would hold it.
 std::vector<Vec3> HitVoxelCentres(const sim::RangeSimulator& simulator, const Sensor& sensor,
                                   const std::vector<Pose>& views, double resolution) {
   std::set<std::array<std::int64_t, 3>> voxels;
@@ -33,8 +31,6 @@ std::vector<Vec3> HitVoxelCentres(const sim::RangeSimulator& simulator, const Se
   }
   return centres;
 }
-
-}  // namespace
 
 std::vector<Vec3> CoverageSamples(const SimConfig& config, const sim::Mesh& mesh,
                                   const SimScene& scene, std::size_t* dropped) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "reconstruction.h"
+#include "vantage/sim/range_simulator.h"
 
 namespace vantage::sim_client {
 
@@ -15,6 +16,11 @@ namespace vantage::sim_client {
 // them), no model holds them. `dropped` (may be null) is how many were left out.
 std::vector<Vec3> CoverageSamples(const SimConfig& config, const sim::Mesh& mesh,
                                   const SimScene& scene, std::size_t* dropped);
+
+// Every hit of the views as the centre of its voxel (at `resolution`), as the model's occupied
+// voxels would hold it.
+std::vector<Vec3> HitVoxelCentres(const sim::RangeSimulator& simulator, const Sensor& sensor,
+                                  const std::vector<Pose>& views, double resolution);
 
 // How near a model's voxel centre a sample must be to count as covered: coverage_tolerance, or
 // the resolution.

@@ -54,19 +54,26 @@ std::vector<Vec3> SampleSurface(const Mesh& mesh, std::size_t count, std::uint64
   return samples;
 }
 
-std::vector<Vec3> SamplesNear(const std::vector<Vec3>& samples, const std::vector<Vec3>& points,
-                              double tolerance) {
-  std::vector<Vec3> near;
+std::vector<std::size_t> IndicesNear(const std::vector<Vec3>& samples,
+                                     const std::vector<Vec3>& points, double tolerance) {
+  std::vector<std::size_t> near;
   if (samples.empty() || points.empty()) return near;
   const PointCloud cloud{points};
   const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   const double limit = tolerance * tolerance;
-  for (const Vec3& sample : samples) {
+  for (std::size_t i = 0; i < samples.size(); ++i) {
     std::size_t nearest = 0;
     double distance_squared = 0;
-    tree.knnSearch(sample.data(), 1, &nearest, &distance_squared);
-    if (distance_squared <= limit) near.push_back(sample);
+    tree.knnSearch(samples[i].data(), 1, &nearest, &distance_squared);
+    if (distance_squared <= limit) near.push_back(i);
   }
+  return near;
+}
+
+std::vector<Vec3> SamplesNear(const std::vector<Vec3>& samples, const std::vector<Vec3>& points,
+                              double tolerance) {
+  std::vector<Vec3> near;
+  for (const std::size_t i : IndicesNear(samples, points, tolerance)) near.push_back(samples[i]);
   return near;
 }
 

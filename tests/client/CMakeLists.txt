@@ -1,4 +1,5 @@
-add_executable(vantage_client_tests compare_test.cc reconstruction_test.cc robots_sim_test.cc)
+add_executable(vantage_client_tests compare_test.cc reconstruction_test.cc robots_sim_test.cc
+  truth_plan_test.cc)
 target_compile_definitions(vantage_client_tests PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The test starts a server to compare both backends; the client library itself never links it.
 target_link_libraries(vantage_client_tests PRIVATE vantage_sim_client vantage::server GTest::gtest GTest::gtest_main)

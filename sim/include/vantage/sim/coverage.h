@@ -17,6 +17,10 @@ std::vector<Vec3> SampleSurface(const Mesh& mesh, std::size_t count, std::uint64
 double Coverage(const std::vector<Vec3>& samples, const std::vector<Vec3>& reconstructed,
                 double tolerance);
 
+// The indices of the samples that lie within `tolerance` of some point of `points`, ascending.
+std::vector<std::size_t> IndicesNear(const std::vector<Vec3>& samples,
+                                     const std::vector<Vec3>& points, double tolerance);
+
 // The samples that lie within `tolerance` of some point of `points`, in their order.
 std::vector<Vec3> SamplesNear(const std::vector<Vec3>& samples, const std::vector<Vec3>& points,
                               double tolerance);
