@@ -51,6 +51,38 @@ TEST_F(SynthesisTest, ViewSphereViewsSitOnTheSphereAndLookAtTheCentre) {
   EXPECT_LT((mean / 50).norm(), 0.05);
 }
 
+TEST_F(SynthesisTest, AViewSphereOfRadiusZeroIsFittedToTheWorkspaceAndTheSensor) {
+  // The workspace's edge (1 m) spans the narrower field of view (45 deg) 0.5 / tan(22.5 deg) away.
+  const double fitted = 0.5 / std::tan(22.5 * M_PI / 180.0);
+  for (const Pose& pose : Generate("view_sphere", {{"radius", "0"}, {"count", "20"}})) {
+    EXPECT_NEAR((pose.translation() - centre_).norm(), fitted, 1e-9);
+    EXPECT_TRUE(LooksAt(pose, centre_));
+  }
+  // A wider lens comes nearer; the horizontal angle counts when it is the narrower.
+  SensorConfig wide;
+  wide.horizontal_fov_deg = 70;
+  wide.vertical_fov_deg = 90;
+  sensor_ = Sensor(wide);
+  for (const Pose& pose : Generate("view_sphere", {{"radius", "0"}, {"count", "5"}})) {
+    EXPECT_NEAR((pose.translation() - centre_).norm(), 0.5 / std::tan(35 * M_PI / 180.0), 1e-9);
+  }
+  // Never beyond the sensor's depth, nor nearer than its least depth past the workspace's half.
+  SensorConfig short_range;
+  short_range.max_depth = 0.8;
+  sensor_ = Sensor(short_range);
+  for (const Pose& pose : Generate("view_sphere", {{"radius", "0"}, {"count", "5"}})) {
+    EXPECT_NEAR((pose.translation() - centre_).norm(), 0.8, 1e-9);
+  }
+  SensorConfig fisheye;
+  fisheye.horizontal_fov_deg = 170;
+  fisheye.vertical_fov_deg = 170;
+  fisheye.min_depth = 0.2;
+  sensor_ = Sensor(fisheye);
+  for (const Pose& pose : Generate("view_sphere", {{"radius", "0"}, {"count", "5"}})) {
+    EXPECT_NEAR((pose.translation() - centre_).norm(), 0.7, 1e-9);
+  }
+}
+
 TEST_F(SynthesisTest, ViewSphereHonoursTheMinimumElevation) {
   const std::vector<Pose> poses =
       Generate("view_sphere", {{"count", "30"}, {"min_elevation_deg", "0"}});

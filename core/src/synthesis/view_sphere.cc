@@ -1,11 +1,26 @@
 // View sphere: views on a sphere around the object centre (a Fibonacci lattice, so any count
-// spreads evenly), each looking at the centre.
+// spreads evenly), each looking at the centre. Its radius is given, or fitted to the workspace and
+// the sensor: near enough that the workspace fills the view, so the rays fall densely on it.
+#include <algorithm>
 #include <cmath>
 
 #include "vantage/registry.h"
 
 namespace vantage {
 namespace {
+
+// The distance from the workspace centre at which the workspace's longest edge spans the sensor's
+// narrower field of view there, kept between the sensor's depths (beyond the workspace's
+// half-edge).
+double FittedRadius(const SynthesisContext& context) {
+  const SensorConfig& sensor = context.sensor.config();
+  const double half_edge = 0.5 * context.model.WorkspaceBounds().Size().maxCoeff();
+  const double half_fov =
+      0.5 * std::min(sensor.horizontal_fov_deg, sensor.vertical_fov_deg) * M_PI / 180.0;
+  const double fitted = half_edge / std::tan(half_fov);
+  return std::clamp(fitted, sensor.min_depth + half_edge,
+                    std::max(sensor.min_depth + half_edge, sensor.max_depth));
+}
 
 class ViewSphereImpl final : public SynthesisMethod {
  public:
@@ -14,11 +29,12 @@ class ViewSphereImpl final : public SynthesisMethod {
 
   StatusOr<std::vector<Pose>> Generate(const SynthesisContext& context,
                                        const StopCheck&) const override {
+    const double radius = radius_ > 0 ? radius_ : FittedRadius(context);
     // The lattice covers the cap above min_elevation: z from sin(min_elevation) to 1.
     std::vector<Pose> poses;
     for (const Vec3& direction :
          FibonacciDirections(count_, std::sin(min_elevation_deg_ * M_PI / 180.0))) {
-      poses.push_back(LookAt(context.object_center + radius_ * direction, context.object_center));
+      poses.push_back(LookAt(context.object_center + radius * direction, context.object_center));
     }
     return poses;
   }
@@ -34,7 +50,9 @@ class ViewSphereImpl final : public SynthesisMethod {
 SynthesisInfo ViewSphereSynthesis() {
   return {"view_sphere",
           "views equidistant from the object centre (Fibonacci lattice), looking at it",
-          {ParamSpec::Double("radius", 1.0, 0.01, 100.0, "sphere radius (m)"),
+          {ParamSpec::Double("radius", 1.0, 0.0, 100.0,
+                             "sphere radius (m); 0: fitted, the distance at which the workspace's "
+                             "longest edge spans the sensor's narrower field of view"),
            ParamSpec::Int("count", 64, 1, 100000, "number of views"),
            ParamSpec::Double("min_elevation_deg", -90.0, -90.0, 89.0,
                              "lowest elevation above the centre's horizontal plane (deg)")},
