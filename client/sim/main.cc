@@ -43,7 +43,16 @@ void AddCommonOptions(CLI::App& app, SimConfig& config, std::string& sensor, std
       ->capture_default_str();
   app.add_option("--min-depth", config.min_depth, "sensor min depth (m)")->capture_default_str();
   app.add_option("--max-depth", config.max_depth, "sensor max depth (m)")->capture_default_str();
-  app.add_option("--radius", config.view_radius, "view sphere radius (m)")->capture_default_str();
+  app.add_option_function<double>(
+         "--radius",
+         [&config](double radius) {
+           if (!(radius > 0)) throw CLI::ValidationError("--radius must be positive");
+           config.view_radius = radius, config.sphere_radius = radius;
+         },
+         "the first view's distance from the object's centre and the view sphere's radius (m); "
+         "without it the first view is 1 m away and the planner fits the view sphere to the "
+         "workspace and the camera")
+      ->default_str("1.0");
   app.add_option("--noise", config.noise_stddev, "range noise, standard deviation (m)")
       ->capture_default_str();
   app.add_flag("!--keep-misses", config.clear_misses,

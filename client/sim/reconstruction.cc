@@ -54,10 +54,7 @@ PlanRequest MakeRequest(const SimConfig& config, int view) {
     return query;
   }
   query.synthesis = config.synthesis;
-  query.synthesis_params = config.synthesis_params;
-  if (config.synthesis == "view_sphere" && !query.synthesis_params.count("radius")) {
-    query.synthesis_params["radius"] = std::to_string(config.view_radius);
-  }
+  query.synthesis_params = SynthesisParams(config);
   query.metric = config.metric;
   query.metric_params = config.metric_params;
   if (config.views_per_plan > 1) {
@@ -69,6 +66,14 @@ PlanRequest MakeRequest(const SimConfig& config, int view) {
 }
 
 }  // namespace
+
+ParamMap SynthesisParams(const SimConfig& config) {
+  ParamMap params = config.synthesis_params;
+  if (config.synthesis == "view_sphere" && !params.count("radius") && config.sphere_radius > 0) {
+    params["radius"] = std::to_string(config.sphere_radius);
+  }
+  return params;
+}
 
 SessionConfig MakeSessionConfig(const SimConfig& config, const sim::Mesh& mesh) {
   SessionConfig spec;
@@ -372,6 +377,7 @@ Status WriteReports(const std::string& dir, const SimConfig& config, const SimRe
       {"fov_deg", {config.horizontal_fov_deg, config.vertical_fov_deg}},
       {"depth", {config.min_depth, config.max_depth}},
       {"view_radius", config.view_radius},
+      {"sphere_radius", config.sphere_radius},
       {"noise_stddev", config.noise_stddev},
       {"clear_misses", config.clear_misses},
       {"misses_as_points", config.misses_as_points},

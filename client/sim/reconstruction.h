@@ -31,7 +31,10 @@ struct SimConfig {
   double vertical_fov_deg = 45;
   double min_depth = 0.1;
   double max_depth = 3.0;
-  double view_radius = 1.0;  // of the initial view and the default view sphere
+  double view_radius = 1.0;  // of the initial view (and of the random baseline's views)
+  // The view sphere's radius when the synthesis parameters give none; 0: the planner fits it to
+  // the workspace and the camera (view_sphere's default).
+  double sphere_radius = 0;
   double noise_stddev = 0.0;
   // Rays without a return clear free space up to max depth (sent as misses).
   bool clear_misses = true;
@@ -130,6 +133,10 @@ SessionConfig MakeSessionConfig(const SimConfig& config, const sim::Mesh& mesh);
 // turntable, looking at the object from above the arm's side for an arm.
 StatusOr<View> InitialView(const SimConfig& config, const SessionConfig& session,
                            const Robot& robot);
+
+// The synthesis parameters of the run's plans: config.synthesis_params, with the view sphere's
+// radius sphere_radius when they give none and it is set.
+ParamMap SynthesisParams(const SimConfig& config);
 
 // One progress line per view.
 using ProgressFn = std::function<void(const StepRecord&, const SimConfig&)>;

@@ -101,11 +101,8 @@ StatusOr<Views> ViewsOf(const SimConfig& config, const sim::Mesh& mesh) {
   if (!robot.ok()) return robot.status();
   StatusOr<PartialModel> model = PartialModel::Create(session.model);
   if (!model.ok()) return model.status();
-  ParamMap params = config.synthesis_params;
-  if (config.synthesis == "view_sphere" && !params.count("radius")) {
-    params["radius"] = std::to_string(config.view_radius);
-  }
-  StatusOr<std::unique_ptr<SynthesisMethod>> method = MakeSynthesisMethod(config.synthesis, params);
+  StatusOr<std::unique_ptr<SynthesisMethod>> method =
+      MakeSynthesisMethod(config.synthesis, SynthesisParams(config));
   if (!method.ok()) return method.status();
   const Sensor sensor(session.sensor);
   const WorkspaceGrid grid(*model);

@@ -44,8 +44,8 @@ struct TruthPlan {
 };
 
 // For the free flyer, with config.oracle_voxels set, and a synthesis method whose candidates do
-// not depend on the model (view_sphere, random), with config.synthesis_params (the view sphere's
-// radius config.view_radius unless given, as the reconstruction's requests have it).
+// not depend on the model (view_sphere, random), with the parameters the reconstruction's plans
+// have (SynthesisParams).
 StatusOr<TruthPlan> PlanWithTheTruth(const SimConfig& config, const sim::Mesh& mesh,
                                      int max_exhaustive_views, double level = 0.95);
 

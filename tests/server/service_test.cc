@@ -161,7 +161,7 @@ TEST_F(ServiceTest, ListMethodsDescribesEveryStrategy) {
       if (parameter.name() != "radius") continue;
       found = true;
       EXPECT_EQ(parameter.type(), v1::PARAMETER_TYPE_DOUBLE);
-      EXPECT_EQ(parameter.default_value(), "1");
+      EXPECT_EQ(parameter.default_value(), "0");
       EXPECT_GT(parameter.max(), parameter.min());
       EXPECT_FALSE(parameter.description().empty());
     }

@@ -50,9 +50,10 @@ class ViewSphereImpl final : public SynthesisMethod {
 SynthesisInfo ViewSphereSynthesis() {
   return {"view_sphere",
           "views equidistant from the object centre (Fibonacci lattice), looking at it",
-          {ParamSpec::Double("radius", 1.0, 0.0, 100.0,
-                             "sphere radius (m); 0: fitted, the distance at which the workspace's "
-                             "longest edge spans the sensor's narrower field of view"),
+          {ParamSpec::Double(
+               "radius", 0.0, 0.0, 100.0,
+               "sphere radius (m); 0 (the default): fitted, the distance at which the workspace's "
+               "longest edge spans the sensor's narrower field of view"),
            ParamSpec::Int("count", 64, 1, 100000, "number of views"),
            ParamSpec::Double("min_elevation_deg", -90.0, -90.0, 89.0,
                              "lowest elevation above the centre's horizontal plane (deg)")},
