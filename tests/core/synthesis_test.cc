@@ -52,8 +52,9 @@ TEST_F(SynthesisTest, ViewSphereViewsSitOnTheSphereAndLookAtTheCentre) {
 }
 
 TEST_F(SynthesisTest, AViewSphereOfRadiusZeroIsFittedToTheWorkspaceAndTheSensor) {
-  // The workspace's edge (1 m) spans the narrower field of view (45 deg) 0.5 / tan(22.5 deg) away.
-  const double fitted = 0.5 / std::tan(22.5 * M_PI / 180.0);
+  // The workspace's edge (1 m) and a fifth spans the narrower field of view (45 deg)
+  // 0.6 / tan(22.5 deg) away.
+  const double fitted = 0.6 / std::tan(22.5 * M_PI / 180.0);
   for (const Pose& pose : Generate("view_sphere", {{"radius", "0"}, {"count", "20"}})) {
     EXPECT_NEAR((pose.translation() - centre_).norm(), fitted, 1e-9);
     EXPECT_TRUE(LooksAt(pose, centre_));
@@ -64,7 +65,7 @@ TEST_F(SynthesisTest, AViewSphereOfRadiusZeroIsFittedToTheWorkspaceAndTheSensor)
   wide.vertical_fov_deg = 90;
   sensor_ = Sensor(wide);
   for (const Pose& pose : Generate("view_sphere", {{"radius", "0"}, {"count", "5"}})) {
-    EXPECT_NEAR((pose.translation() - centre_).norm(), 0.5 / std::tan(35 * M_PI / 180.0), 1e-9);
+    EXPECT_NEAR((pose.translation() - centre_).norm(), 0.6 / std::tan(35 * M_PI / 180.0), 1e-9);
   }
   // Never beyond the sensor's depth, nor nearer than its least depth past the workspace's half.
   SensorConfig short_range;
