@@ -31,6 +31,7 @@ LoopFigures MeasureLoop(const sim::Mesh& mesh, sim_client::SimConfig config,
 std::vector<LoopFigures> MeasureLoops(const sim::Mesh& mesh, bool quick) {
   sim_client::SimConfig demo;  // the demo's settings, with fig, as the baseline was measured
   demo.metric = "fig";
+  demo.sphere_radius = 1.0;  // the view sphere the baseline had, before it was fitted
   demo.coverage_samples = quick ? 2000 : 20000;
   if (quick) {
     demo.max_views = 3;

@@ -278,7 +278,7 @@ int main(int argc, char** argv) {
     for (const MetricInfo& metric : metrics) {
       PlanRequest request;
       request.synthesis = "view_sphere";
-      request.synthesis_params = {{"count", std::to_string(candidates)}};
+      request.synthesis_params = {{"count", std::to_string(candidates)}, {"radius", "1.0"}};
       request.metric = metric.name;
       request.top_k = candidates;
       std::vector<double> scores[2];
@@ -472,7 +472,7 @@ int main(int argc, char** argv) {
       for (const int k : {3, 5, 10}) {
         PlanRequest request;
         request.synthesis = "view_sphere";
-        request.synthesis_params = {{"count", std::to_string(candidates)}};
+        request.synthesis_params = {{"count", std::to_string(candidates)}, {"radius", "1.0"}};
         request.metric = metric;
         request.top_k = std::uint32_t(k);
         const PlanResult independent =
