@@ -67,6 +67,15 @@ TEST_F(SynthesisTest, AViewSphereOfRadiusZeroIsFittedToTheWorkspaceAndTheSensor)
   for (const Pose& pose : Generate("view_sphere", {{"radius", "0"}, {"count", "5"}})) {
     EXPECT_NEAR((pose.translation() - centre_).norm(), 0.6 / std::tan(35 * M_PI / 180.0), 1e-9);
   }
+  // A coarse camera comes nearer, to where its rays fall 3/4 of a voxel (5 cm) apart: 32x24 rays
+  // over 58x45 deg are 1.875 deg apart vertically.
+  SensorConfig coarse;
+  coarse.width = 32;
+  coarse.height = 24;
+  sensor_ = Sensor(coarse);
+  for (const Pose& pose : Generate("view_sphere", {{"radius", "0"}, {"count", "5"}})) {
+    EXPECT_NEAR((pose.translation() - centre_).norm(), 0.75 * 0.05 / (1.875 * M_PI / 180.0), 1e-9);
+  }
   // Never beyond the sensor's depth, nor nearer than its least depth past the workspace's half.
   SensorConfig short_range;
   short_range.max_depth = 0.8;

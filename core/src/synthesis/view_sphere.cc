@@ -10,18 +10,25 @@ namespace vantage {
 namespace {
 
 // The distance from the workspace centre at which the workspace's longest edge, with a fifth more
-// for margin, spans the sensor's narrower field of view there, kept between the sensor's depths
-// (beyond the workspace's half-edge). The margin keeps the box's corners in view and measured
-// best on the benchmark's objects (4.23 views to 95 % against 4.30 without it, and the Stanford
-// objects as from 1 m).
+// for margin, spans the sensor's narrower field of view there; but no farther than where
+// neighbouring rays fall 3/4 of a voxel apart, as a sparser view leaves voxels of the surface it
+// faces unhit. Kept between the sensor's depths (beyond the workspace's half-edge). On the
+// benchmark's 27 objects the margin measured best at 0.4 m (4.27 views to 95 % against 4.30
+// without it, the Stanford objects as from 1 m) and 0.2 m, the ray spacing at 0.8 m.
 constexpr double kFitMargin = 1.2;
+constexpr double kRaySpacingInVoxels = 0.75;
 
 double FittedRadius(const SynthesisContext& context) {
   const SensorConfig& sensor = context.sensor.config();
   const double half_edge = 0.5 * context.model.WorkspaceBounds().Size().maxCoeff();
+  const double degrees = M_PI / 180.0;
   const double half_fov =
-      0.5 * std::min(sensor.horizontal_fov_deg, sensor.vertical_fov_deg) * M_PI / 180.0;
-  const double fitted = kFitMargin * half_edge / std::tan(half_fov);
+      0.5 * std::min(sensor.horizontal_fov_deg, sensor.vertical_fov_deg) * degrees;
+  const double ray_angle =
+      std::max(sensor.horizontal_fov_deg / sensor.width, sensor.vertical_fov_deg / sensor.height) *
+      degrees;
+  const double dense = kRaySpacingInVoxels * context.model.resolution() / ray_angle;
+  const double fitted = std::min(kFitMargin * half_edge / std::tan(half_fov), dense);
   return std::clamp(fitted, sensor.min_depth + half_edge,
                     std::max(sensor.min_depth + half_edge, sensor.max_depth));
 }
@@ -57,7 +64,8 @@ SynthesisInfo ViewSphereSynthesis() {
           {ParamSpec::Double(
                "radius", 0.0, 0.0, 100.0,
                "sphere radius (m); 0 (the default): fitted, the distance at which the workspace's "
-               "longest edge, a fifth more for margin, spans the sensor's narrower field of view"),
+               "longest edge, a fifth more for margin, spans the sensor's narrower field of view, "
+               "but no farther than where its rays fall 3/4 of a voxel apart"),
            ParamSpec::Int("count", 64, 1, 100000, "number of views"),
            ParamSpec::Double("min_elevation_deg", -90.0, -90.0, 89.0,
                              "lowest elevation above the centre's horizontal plane (deg)")},
