@@ -1,5 +1,6 @@
 // Evaluate: client-supplied views (sensor poses or robot states) scored with a metric.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -19,37 +20,44 @@ std::vector<View> ViewsOfPoses(const std::vector<Pose>& sensor_poses) {
 
 }  // namespace
 
-StatusOr<Planner::Evaluation> Planner::Evaluate(
-    const PartialModel& model, const Sensor& sensor, const Robot& robot,
-    const std::vector<Pose>& sensor_poses, const std::string& metric_name,
-    const ParamMap& metric_params, EngineKind engine_kind, const StopCheck& stop) const {
+StatusOr<Planner::Evaluation> Planner::Evaluate(const PartialModel& model, const Sensor& sensor,
+                                                const Robot& robot,
+                                                const std::vector<Pose>& sensor_poses,
+                                                const std::string& metric_name,
+                                                const ParamMap& metric_params,
+                                                EngineKind engine_kind, const StopCheck& stop,
+                                                const std::function<void()>& model_released) const {
   return Evaluate(model, sensor, robot, ViewsOfPoses(sensor_poses), metric_name, metric_params,
-                  engine_kind, stop);
+                  engine_kind, stop, model_released);
 }
 
 StatusOr<Planner::Evaluation> Planner::Evaluate(const PartialModel& model, const Sensor& sensor,
                                                 const Robot& robot,
                                                 const std::vector<Pose>& sensor_poses,
                                                 Metric& metric, EngineKind engine_kind,
-                                                const StopCheck& stop) const {
-  return Evaluate(model, sensor, robot, ViewsOfPoses(sensor_poses), metric, engine_kind, stop);
+                                                const StopCheck& stop,
+                                                const std::function<void()>& model_released) const {
+  return Evaluate(model, sensor, robot, ViewsOfPoses(sensor_poses), metric, engine_kind, stop,
+                  model_released);
 }
 
 StatusOr<Planner::Evaluation> Planner::Evaluate(const PartialModel& model, const Sensor& sensor,
                                                 const Robot& robot, std::vector<View> views,
                                                 const std::string& metric_name,
                                                 const ParamMap& metric_params,
-                                                EngineKind engine_kind,
-                                                const StopCheck& stop) const {
+                                                EngineKind engine_kind, const StopCheck& stop,
+                                                const std::function<void()>& model_released) const {
   StatusOr<std::unique_ptr<Metric>> metric = MakeMetric(metric_name, metric_params);
   if (!metric.ok()) return metric.status();
-  return Evaluate(model, sensor, robot, std::move(views), **metric, engine_kind, stop);
+  return Evaluate(model, sensor, robot, std::move(views), **metric, engine_kind, stop,
+                  model_released);
 }
 
 StatusOr<Planner::Evaluation> Planner::Evaluate(const PartialModel& model, const Sensor& sensor,
                                                 const Robot& robot, std::vector<View> views,
                                                 Metric& metric, EngineKind engine_kind,
-                                                const StopCheck& stop) const {
+                                                const StopCheck& stop,
+                                                const std::function<void()>& model_released) const {
   for (std::size_t i = 0; i < views.size(); ++i) {
     if (views[i].state.empty()) continue;
     VANTAGE_RETURN_IF_ERROR(
@@ -80,6 +88,8 @@ StatusOr<Planner::Evaluation> Planner::Evaluate(const PartialModel& model, const
                                   IsFeasibleView(model, robot, view.view));
     evaluation.views.push_back(std::move(view));
   }
+  // From here the fast engine reads its snapshot (the grid) alone.
+  if (model_released && engine_kind == EngineKind::kFast) model_released();
   {
     const ScratchLease scratch(*this);
     VANTAGE_RETURN_IF_ERROR(internal::ScoreViews(pool_, grid, sensor, **engine, metric, 0.0,

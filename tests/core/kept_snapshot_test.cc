@@ -306,5 +306,53 @@ TEST(KeptSnapshotPlans, AScanOnceThePlanReleasedTheModelLeavesThePlanAsItWas) {
   EXPECT_EQ(released, 0);
 }
 
+TEST(KeptSnapshotPlans, AScanOnceAnEvaluationReleasedTheModelLeavesItsScoresAsTheyWere) {
+  PartialModel model = KeptModelAfterAScan();
+  const Sensor sensor(SensorConfig{48, 36, 60, 45, 0.05, 2.0});
+  const FreeFlyer robot;
+  ThreadPool pool(2);
+  Planner planner(pool);
+  std::vector<Pose> poses;
+  for (const Vec3& direction : FibonacciDirections(24)) {
+    poses.push_back(LookAt(0.9 * direction, Vec3::Zero()));
+  }
+  const Planner::Evaluation before =
+      planner.Evaluate(model, sensor, robot, poses, "vuv", {}, EngineKind::kFast).value();
+  const PartialModel untouched = model;
+  int released = 0;
+  const auto scan_on_release = [&] {
+    ++released;
+    EXPECT_GT(model.SnapshotCopyBytes(), 0u);  // the evaluation holds the cells
+    const test::WorldScan scan = SphereFrom(Vec3(-0.9, 0.1, -0.2));
+    ASSERT_TRUE(model.Integrate(scan.points, scan.origin, 2.0).ok());
+  };
+  const Planner::Evaluation during =
+      planner
+          .Evaluate(model, sensor, robot, poses, "vuv", {}, EngineKind::kFast, {}, scan_on_release)
+          .value();
+  EXPECT_EQ(released, 1);
+  ASSERT_EQ(during.views.size(), poses.size());
+  double total = 0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_EQ(during.views[i].score, before.views[i].score) << i;
+    total += before.views[i].score;
+  }
+  EXPECT_GT(total, 0);
+  // The scan went in: the next evaluation sees it.
+  EXPECT_LT(model.Stats().unknown, untouched.Stats().unknown);
+  const Planner::Evaluation after =
+      planner.Evaluate(model, sensor, robot, poses, "vuv", {}, EngineKind::kFast).value();
+  double after_total = 0;
+  for (const ScoredView& view : after.views) after_total += view.score;
+  EXPECT_LT(after_total, total);
+  // The reference engine never releases the model.
+  released = 0;
+  ASSERT_TRUE(planner
+                  .Evaluate(model, sensor, robot, poses, "vuv", {}, EngineKind::kReference, {},
+                            [&] { ++released; })
+                  .ok());
+  EXPECT_EQ(released, 0);
+}
+
 }  // namespace
 }  // namespace vantage

@@ -52,18 +52,6 @@ TEST(Metrics, TheTextFormatHasHelpTypeAndEscapedLabels) {
             "wait_seconds_count{queue=\"q\"} 1\n");
 }
 
-std::string Line(const std::string& method, const std::string& code) {
-  return "grpc_server_handled_total{grpc_code=\"" + code + "\",grpc_method=\"" + method +
-         "\",grpc_service=\"vantage.v1.ViewPlanner\",grpc_type=\"unary\"}";
-}
-
-// The value of the sample whose name and labels are `series` in the text.
-double ValueOf(const std::string& text, const std::string& series) {
-  const std::size_t at = text.find("\n" + series + " ");  // a sample's line, not # HELP's
-  if (at == std::string::npos) return -1;
-  return std::stod(text.substr(at + series.size() + 2));
-}
-
 TEST_F(ServiceTest, TheGrpcMetricsCountTheCallsMade) {
   const std::string id = Create();
   for (int i = 0; i < 3; ++i) ASSERT_TRUE(Integrate(test::SphereScan(id, Vec3(1, 0, 0.3))).ok());
@@ -74,11 +62,11 @@ TEST_F(ServiceTest, TheGrpcMetricsCountTheCallsMade) {
   ASSERT_TRUE(Plan(PlanRequest(id), &planned).ok());
   Get(id);  // the last call: its line is logged before Get returns, and so it is counted
   const std::string text = server_->metrics().Render(server_->sessions());
-  EXPECT_EQ(ValueOf(text, Line("CreateSession", "OK")), 1);
-  EXPECT_EQ(ValueOf(text, Line("IntegrateScan", "OK")), 3);
-  EXPECT_EQ(ValueOf(text, Line("IntegrateScan", "InvalidArgument")), 1);
-  EXPECT_EQ(ValueOf(text, Line("PlanViews", "OK")), 1);
-  EXPECT_EQ(ValueOf(text, Line("ListMethods", "OK")), 0);
+  EXPECT_EQ(ValueOf(text, HandledLine("CreateSession", "OK")), 1);
+  EXPECT_EQ(ValueOf(text, HandledLine("IntegrateScan", "OK")), 3);
+  EXPECT_EQ(ValueOf(text, HandledLine("IntegrateScan", "InvalidArgument")), 1);
+  EXPECT_EQ(ValueOf(text, HandledLine("PlanViews", "OK")), 1);
+  EXPECT_EQ(ValueOf(text, HandledLine("ListMethods", "OK")), 0);
   EXPECT_EQ(ValueOf(text,
                     "grpc_server_started_total{grpc_method=\"IntegrateScan\",grpc_service="
                     "\"vantage.v1.ViewPlanner\",grpc_type=\"unary\"}"),

@@ -60,6 +60,19 @@ class ServiceTest : public ::testing::Test {
   std::unique_ptr<v1::ViewPlanner::Stub> stub_;
 };
 
+// The series of a unary method's calls handled with `code` in a scrape's text.
+inline std::string HandledLine(const std::string& method, const std::string& code) {
+  return "grpc_server_handled_total{grpc_code=\"" + code + "\",grpc_method=\"" + method +
+         "\",grpc_service=\"vantage.v1.ViewPlanner\",grpc_type=\"unary\"}";
+}
+
+// The value of the sample whose name and labels are `series` in the text.
+inline double ValueOf(const std::string& text, const std::string& series) {
+  const std::size_t at = text.find("\n" + series + " ");  // a sample's line, not # HELP's
+  if (at == std::string::npos) return -1;
+  return std::stod(text.substr(at + series.size() + 2));
+}
+
 inline void ExpectStatus(const grpc::Status& status, grpc::StatusCode code,
                          const std::string& text) {
   EXPECT_EQ(status.error_code(), code) << status.error_message();

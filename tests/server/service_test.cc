@@ -539,6 +539,18 @@ TEST_F(ServiceTest, BadEvaluateAndVoxelRequestsNameTheField) {
 // A plan holds the session only while it reads the model (its candidates made and checked): a
 // scan of the session sent while the plan scores its views goes in and answers, and the plan,
 // scoring the model as it was, goes on until it is cancelled.
+// How the server handled the one call of `method` made: the code it was counted under, once it
+// is counted (the handler may still be stopping after its client saw the cancel).
+std::string HandledAs(VantageServer& server, const std::string& method) {
+  for (;;) {
+    const std::string text = server.metrics().Render(server.sessions());
+    for (const char* code : {"OK", "Canceled", "DeadlineExceeded", "ResourceExhausted"}) {
+      if (ValueOf(text, HandledLine(method, code)) > 0) return code;
+    }
+    std::this_thread::yield();
+  }
+}
+
 TEST_F(ServiceTest, AScanOfTheSessionGoesInWhileAPlanScoresItsViews) {
   v1::SessionConfig config = SmallConfig();
   config.mutable_sensor()->set_width(256);
@@ -553,10 +565,9 @@ TEST_F(ServiceTest, AScanOfTheSessionGoesInWhileAPlanScoresItsViews) {
   // 4096 candidates of 49 152 rays: many seconds of scoring, ended by cancelling it.
   grpc::ClientContext plan_context;
   std::atomic<bool> plan_answered{false};
-  grpc::Status plan_status;
   std::thread plan([&] {
     v1::PlanViewsResponse response;
-    plan_status = stub_->PlanViews(&plan_context, PlanRequest(id, 4096), &response);
+    stub_->PlanViews(&plan_context, PlanRequest(id, 4096), &response);
     plan_answered = true;
   });
   // The plan's handler has begun (it takes the session's lock first thing).
@@ -569,8 +580,47 @@ TEST_F(ServiceTest, AScanOfTheSessionGoesInWhileAPlanScoresItsViews) {
   EXPECT_LT(integrated.changed().unknown(), 0);
   plan_context.TryCancel();
   plan.join();
-  EXPECT_TRUE(plan_status.error_code() == grpc::StatusCode::CANCELLED || plan_status.ok())
-      << plan_status.error_message();
+  // Still scoring when the scan had gone in, so the cancel cut it short.
+  EXPECT_EQ(HandledAs(*server_, "PlanViews"), "Canceled") << "the scan waited for the whole plan";
+  EXPECT_EQ(Get(id).stats().scans(), 2u);
+}
+
+TEST_F(ServiceTest, AScanOfTheSessionGoesInWhileAnEvaluationScoresItsViews) {
+  v1::SessionConfig config = SmallConfig();
+  config.mutable_sensor()->set_width(256);
+  config.mutable_sensor()->set_height(192);
+  const std::string id = Create(config);
+  ASSERT_TRUE(Integrate(SphereScan(id, Vec3(1, 0, 0.2), 256, 192)).ok());
+  const auto handlers_started = [&] {
+    return server_->metrics().queue_wait_seconds.Read().cumulative.back();
+  };
+  const std::uint64_t started_before = handlers_started();
+
+  // 4096 views of 49 152 rays: many seconds of scoring, ended by cancelling it.
+  v1::EvaluateViewsRequest request;
+  request.set_session_id(id);
+  request.mutable_metric()->set_name("fig");
+  for (const Vec3& direction : FibonacciDirections(4096)) {
+    ToProto(LookAt(direction, Vec3::Zero()), request.add_sensor_poses());
+  }
+  grpc::ClientContext evaluate_context;
+  std::thread evaluation([&] {
+    v1::EvaluateViewsResponse response;
+    stub_->EvaluateViews(&evaluate_context, request, &response);
+  });
+  // The evaluation's handler has begun (it takes the session's lock first thing).
+  while (handlers_started() == started_before) std::this_thread::yield();
+
+  v1::IntegrateScanResponse integrated;
+  const grpc::Status scanned = Integrate(SphereScan(id, Vec3(-1, 0, 0.2), 256, 192), &integrated);
+  EXPECT_TRUE(scanned.ok()) << scanned.error_message();
+  EXPECT_LT(integrated.changed().unknown(), 0);
+  evaluate_context.TryCancel();
+  evaluation.join();
+  // The evaluation was still scoring when the scan had gone in, so the cancel cut it short; a scan
+  // that waited for the lock would have found it done (about 9 s here), and handled OK.
+  EXPECT_EQ(HandledAs(*server_, "EvaluateViews"), "Canceled")
+      << "the scan waited for the whole evaluation";
   EXPECT_EQ(Get(id).stats().scans(), 2u);
 }
 

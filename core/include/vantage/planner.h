@@ -202,7 +202,10 @@ class Planner {
                             Metric& metric, const StopCheck& stop = {}) const;
 
   // Scores client-supplied views (sensor poses) with a metric, in the given order. Infeasible
-  // views are scored too; `feasible` says which passed the filter.
+  // views are scored too; `feasible` says which passed the filter. `model_released`, when given,
+  // is called as PlanRequest::model_released is: once the views are checked and the metric is
+  // prepared, the fast engine goes on with its snapshot alone (the reference engine never calls
+  // it).
   struct Evaluation {
     std::vector<ScoredView> views;
     std::vector<bool> feasible;
@@ -211,20 +214,24 @@ class Planner {
   StatusOr<Evaluation> Evaluate(const PartialModel& model, const Sensor& sensor, const Robot& robot,
                                 const std::vector<Pose>& sensor_poses, const std::string& metric,
                                 const ParamMap& metric_params, EngineKind engine,
-                                const StopCheck& stop = {}) const;
+                                const StopCheck& stop = {},
+                                const std::function<void()>& model_released = {}) const;
   StatusOr<Evaluation> Evaluate(const PartialModel& model, const Sensor& sensor, const Robot& robot,
                                 const std::vector<Pose>& sensor_poses, Metric& metric,
-                                EngineKind engine, const StopCheck& stop = {}) const;
+                                EngineKind engine, const StopCheck& stop = {},
+                                const std::function<void()>& model_released = {}) const;
   // The same for views given as robot states or sensor poses: a view with a state (checked with
   // the robot's ValidateState) is scored where that state puts the sensor; one without gets a
   // state from StateForSensorPose(sensor_pose).
   StatusOr<Evaluation> Evaluate(const PartialModel& model, const Sensor& sensor, const Robot& robot,
                                 std::vector<View> views, const std::string& metric,
                                 const ParamMap& metric_params, EngineKind engine,
-                                const StopCheck& stop = {}) const;
+                                const StopCheck& stop = {},
+                                const std::function<void()>& model_released = {}) const;
   StatusOr<Evaluation> Evaluate(const PartialModel& model, const Sensor& sensor, const Robot& robot,
                                 std::vector<View> views, Metric& metric, EngineKind engine,
-                                const StopCheck& stop = {}) const;
+                                const StopCheck& stop = {},
+                                const std::function<void()>& model_released = {}) const;
 
   // Frees the buffers kept from plan to plan, the ray walks' too (a server with no sessions left).
   void ReleaseScratch() const;
