@@ -19,6 +19,12 @@ struct SynthesisContext {
   Vec3 object_center;  // the workspace box centre
 };
 
+// The radius of a view sphere fitted to the workspace and the camera (view_sphere's radius 0):
+// the distance from the workspace centre at which the workspace's longest edge, a fifth more for
+// margin, spans the sensor's narrower field of view, but no farther than where neighbouring rays
+// fall 3/4 of a voxel apart; kept between the sensor's depths (beyond the workspace's half-edge).
+double FittedViewSphereRadius(const SynthesisContext& context);
+
 class SynthesisMethod {
  public:
   virtual ~SynthesisMethod() = default;

@@ -144,9 +144,11 @@ class FrontierClustersImpl final : public SynthesisMethod {
         poses.push_back(LookAt(target + distance * direction, target));
       }
     }
+    const double sphere_radius =
+        settings_.sphere_radius > 0 ? settings_.sphere_radius : FittedViewSphereRadius(context);
     for (const Vec3& direction : FibonacciDirections(settings_.sphere_count)) {
-      poses.push_back(LookAt(context.object_center + settings_.sphere_radius * direction,
-                             context.object_center));
+      poses.push_back(
+          LookAt(context.object_center + sphere_radius * direction, context.object_center));
     }
     return poses;
   }
@@ -173,7 +175,8 @@ SynthesisInfo FrontierClustersSynthesis() {
        ParamSpec::Int("max_clusters", 24, 0, 10000, "the largest clusters aimed at"),
        ParamSpec::Int("sphere_count", 32, 0, 100000,
                       "views on the sphere about the object centre besides (0: none)"),
-       ParamSpec::Double("sphere_radius", 1.0, 0.01, 100.0, "that sphere's radius (m)")},
+       ParamSpec::Double("sphere_radius", 0.0, 0.0, 100.0,
+                         "that sphere's radius (m); 0: fitted, as view_sphere's radius 0")},
       [](const ParamValues& values) {
         const Settings settings{values.Double("min_distance"),    values.Double("max_distance"),
                                 values.Int("distances"),          values.Double("cluster_size"),

@@ -9,16 +9,14 @@
 namespace vantage {
 namespace {
 
-// The distance from the workspace centre at which the workspace's longest edge, with a fifth more
-// for margin, spans the sensor's narrower field of view there; but no farther than where
-// neighbouring rays fall 3/4 of a voxel apart, as a sparser view leaves voxels of the surface it
-// faces unhit. Kept between the sensor's depths (beyond the workspace's half-edge). On the
-// benchmark's 27 objects the margin measured best at 0.4 m (4.27 views to 95 % against 4.30
-// without it, the Stanford objects as from 1 m) and 0.2 m, the ray spacing at 0.8 m.
+// The margin measured best on the benchmark's 27 objects at 0.4 m (4.27 views to 95 % against
+// 4.30 without it, the Stanford objects as from 1 m) and 0.2 m, the ray spacing at 0.8 m.
 constexpr double kFitMargin = 1.2;
 constexpr double kRaySpacingInVoxels = 0.75;
 
-double FittedRadius(const SynthesisContext& context) {
+}  // namespace
+
+double FittedViewSphereRadius(const SynthesisContext& context) {
   const SensorConfig& sensor = context.sensor.config();
   const double half_edge = 0.5 * context.model.WorkspaceBounds().Size().maxCoeff();
   const double degrees = M_PI / 180.0;
@@ -33,6 +31,8 @@ double FittedRadius(const SynthesisContext& context) {
                     std::max(sensor.min_depth + half_edge, sensor.max_depth));
 }
 
+namespace {
+
 class ViewSphereImpl final : public SynthesisMethod {
  public:
   ViewSphereImpl(double radius, std::int64_t count, double min_elevation_deg)
@@ -40,7 +40,7 @@ class ViewSphereImpl final : public SynthesisMethod {
 
   StatusOr<std::vector<Pose>> Generate(const SynthesisContext& context,
                                        const StopCheck&) const override {
-    const double radius = radius_ > 0 ? radius_ : FittedRadius(context);
+    const double radius = radius_ > 0 ? radius_ : FittedViewSphereRadius(context);
     // The lattice covers the cap above min_elevation: z from sin(min_elevation) to 1.
     std::vector<Pose> poses;
     for (const Vec3& direction :
