@@ -10,6 +10,7 @@ add_executable(vantage_server_tests
   security_test.cc
   service_limits_test.cc
   service_test.cc
+  session_sharing_test.cc
   session_store_test.cc
   server_process_test.cc
 )
