@@ -106,6 +106,25 @@ int PlanRayStride(const SensorConfig& sensor, int ray_stride) {
   return stride;
 }
 
+int PlanCoarseStride(const SensorConfig& traced, int coarse_stride, double resolution,
+                     double distance) {
+  if (coarse_stride > 0) return coarse_stride;
+  // The pinhole's spacing of neighbouring rays at the image centre, the wider of the two axes.
+  const double spacing =
+      distance * std::max(2 * std::tan(traced.horizontal_fov_deg * M_PI / 360) / traced.width,
+                          2 * std::tan(traced.vertical_fov_deg * M_PI / 360) / traced.height);
+  int stride = 1;
+  while (stride < 4) {
+    const SensorConfig coarse = SubsampledSensor(traced, 2 * stride);
+    if (2 * stride * spacing > kCoarseRaySpacing * resolution ||
+        std::uint64_t(coarse.width) * std::uint64_t(coarse.height) < kMinCoarseRays) {
+      break;
+    }
+    stride *= 2;
+  }
+  return stride;
+}
+
 SensorConfig SubsampledSensor(const SensorConfig& sensor, int stride) {
   SensorConfig thinned = sensor;
   thinned.width = (sensor.width + stride - 1) / stride;
@@ -181,11 +200,33 @@ Status ReserveWorkspaceWork(const PlanRequest& request, const WorkspaceGrid& gri
       bytes, "the plan's metric, synthesis and selection over the workspace (" + Mib(bytes) + ")");
 }
 
+// The median distance of the candidates' sensors from the workspace's centre.
+double MedianDistance(const std::vector<ScoredView>& views, const WorkspaceGrid& grid) {
+  if (views.empty()) return 0;
+  const Vec3 centre = grid.model().config().workspace.Center();
+  std::vector<double> distances;
+  distances.reserve(views.size());
+  for (const ScoredView& view : views) {
+    distances.push_back((view.view.sensor_pose.translation() - centre).norm());
+  }
+  std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
+  return distances[distances.size() / 2];
+}
+
 // The request's own fields; the strategies are checked where they are made.
 Status ValidatePlanRequest(const PlanRequest& request, const Robot& robot) {
   if (request.ray_stride < 0 || request.ray_stride > kMaxRayStride) {
     return Status::InvalidArgument("ray_stride must be in [0, " + std::to_string(kMaxRayStride) +
                                    "] (0: automatic), got " + std::to_string(request.ray_stride));
+  }
+  if (request.coarse_stride < 0 || request.coarse_stride > kMaxRayStride) {
+    return Status::InvalidArgument("coarse_stride must be in [0, " + std::to_string(kMaxRayStride) +
+                                   "] (0: automatic), got " +
+                                   std::to_string(request.coarse_stride));
+  }
+  if (request.shortlist < 1 || request.shortlist > 10000) {
+    return Status::InvalidArgument("shortlist must be in [1, 10000], got " +
+                                   std::to_string(request.shortlist));
   }
   if (request.top_k < 1 || request.top_k > 10000) {
     return Status::InvalidArgument("top_k must be in [1, 10000], got " +
@@ -267,6 +308,9 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
     const Sensor thinned(SubsampledSensor(sensor.config(), stride));
     PlanRequest every_ray = request;
     every_ray.ray_stride = 1;
+    // A sensor thinned already gets no automatic coarse pass: the two thinnings together lost
+    // 7 % of the best gain at 640x480 and 5 mm (vantage-bench --ray-stride).
+    if (every_ray.coarse_stride == 0) every_ray.coarse_stride = 1;
     StatusOr<PlanResult> result = Plan(model, thinned, robot, every_ray, synthesis, metric, stop);
     if (result.ok()) result->ray_stride = stride;
     return result;
@@ -347,24 +391,26 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   // The distinct counts are wanted for the views returned only; when that is every view, they are
   // counted on the first pass instead of tracing the views again.
   const bool returns_all = std::size_t(request.top_k) >= scored.size();
+  if (request.selection == Selection::kIndependent || request.coarse_stride > 0) {
+    result.coarse_stride = PlanCoarseStride(sensor.config(), request.coarse_stride,
+                                            model.resolution(), MedianDistance(scored, grid));
+  }
   {
     // Given back when the block ends, on each way out.
     const ScratchLease scratch(*this);
     for (internal::PlanScratch& slot : *scratch) slot.trace.max_voxels = max_voxels;
-    VANTAGE_RETURN_IF_ERROR(
-        internal::ScoreViews(pool_, grid, sensor, **engine, metric, request.min_overlap,
-                             /*distinct_counts=*/returns_all, stop, *scratch, &scored));
-    for (ScoredView& view : scored) {
-      if (request.current_state && !*navigation) {
-        view.motion_cost = robot.MotionCost(*request.current_state, view.view.state);
-      }
-      view.utility = view.score - request.motion_cost_weight * view.motion_cost;
-      result.voxel_visits += view.stats.voxel_visits;
+    const internal::Ranking ranking{pool_, grid,    metric, request, robot, navigation->has_value(),
+                                    stop,  *scratch};
+    const std::size_t keep = std::size_t(std::max(request.shortlist, request.top_k));
+    if (result.coarse_stride > 1 && scored.size() > keep) {
+      VANTAGE_RETURN_IF_ERROR(internal::ShortlistViews(ranking, sensor, result.coarse_stride, keep,
+                                                       &scored, &result.voxel_visits));
+    } else {
+      result.coarse_stride = 1;
     }
-    std::sort(scored.begin(), scored.end(), [](const ScoredView& a, const ScoredView& b) {
-      if (a.utility != b.utility) return a.utility > b.utility;
-      return a.candidate_index < b.candidate_index;
-    });
+    result.shortlisted = std::uint32_t(scored.size());
+    VANTAGE_RETURN_IF_ERROR(
+        internal::RankViews(ranking, sensor, **engine, returns_all, &scored, &result.voxel_visits));
     if (request.selection == Selection::kGreedySet && request.top_k > 1 && scored.size() > 1) {
       VANTAGE_RETURN_IF_ERROR(internal::SelectGreedySet(grid, sensor, **engine, metric, request,
                                                         stop, (*scratch)[0], &scored));

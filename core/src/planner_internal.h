@@ -9,6 +9,7 @@
 
 #include "vantage/metric.h"
 #include "vantage/planner.h"
+#include "vantage/robot.h"
 #include "vantage/sensor.h"
 #include "vantage/status.h"
 #include "vantage/thread_pool.h"
@@ -33,6 +34,29 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
                   const VisibilityEngine& engine, const Metric& metric, double min_overlap,
                   bool distinct_counts, const StopCheck& stop, std::vector<PlanScratch>& scratch,
                   std::vector<ScoredView>* views);
+
+// What ranking a plan's views needs besides the rays it traces them with.
+struct Ranking {
+  ThreadPool& pool;
+  const WorkspaceGrid& grid;
+  const Metric& metric;
+  const PlanRequest& request;
+  const Robot& robot;
+  bool costed_by_paths;  // motion costs already set from the navigation map's paths
+  const StopCheck& stop;
+  std::vector<PlanScratch>& scratch;
+};
+
+// Scores `views` on `sensor`'s rays (ScoreViews), sets their motion costs and utilities, sorts them
+// best first (utility, then candidate index) and adds their voxel visits to `voxel_visits`.
+Status RankViews(const Ranking& ranking, const Sensor& sensor, const VisibilityEngine& engine,
+                 bool distinct_counts, std::vector<ScoredView>* views, std::uint64_t* voxel_visits);
+
+// The coarse pass of a two-pass plan: `views` ranked on every coarse_stride-th ray of `sensor`
+// and cut to their best `keep`.
+Status ShortlistViews(const Ranking& ranking, const Sensor& sensor, int coarse_stride,
+                      std::size_t keep, std::vector<ScoredView>* views,
+                      std::uint64_t* voxel_visits);
 
 // The distinct voxel counts of the views a plan returns, traced again on the pool.
 Status CountDistinctVoxels(ThreadPool& pool, const WorkspaceGrid& grid,

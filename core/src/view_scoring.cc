@@ -1,5 +1,7 @@
-// Scoring views: each view traced and scored on the pool a chunk of rays at a time, and the
-// distinct voxel counts of the views a plan returns.
+// Scoring views: each view traced and scored on the pool a chunk of rays at a time, ranked (in one
+// pass, or a coarse pass then a full one over the best), and the distinct voxel counts of the
+// views a plan returns.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -110,6 +112,43 @@ Status ScoreViews(ThreadPool& pool, const WorkspaceGrid& grid, const Sensor& sen
     }
   });
   return first.status();
+}
+
+Status RankViews(const Ranking& ranking, const Sensor& sensor, const VisibilityEngine& engine,
+                 bool distinct_counts, std::vector<ScoredView>* views,
+                 std::uint64_t* voxel_visits) {
+  const PlanRequest& request = ranking.request;
+  VANTAGE_RETURN_IF_ERROR(ScoreViews(ranking.pool, ranking.grid, sensor, engine, ranking.metric,
+                                     request.min_overlap, distinct_counts, ranking.stop,
+                                     ranking.scratch, views));
+  for (ScoredView& view : *views) {
+    if (request.current_state && !ranking.costed_by_paths) {
+      view.motion_cost = ranking.robot.MotionCost(*request.current_state, view.view.state);
+    }
+    view.utility = view.score - request.motion_cost_weight * view.motion_cost;
+    *voxel_visits += view.stats.voxel_visits;
+  }
+  std::sort(views->begin(), views->end(), [](const ScoredView& a, const ScoredView& b) {
+    if (a.utility != b.utility) return a.utility > b.utility;
+    return a.candidate_index < b.candidate_index;
+  });
+  return Status::Ok();
+}
+
+Status ShortlistViews(const Ranking& ranking, const Sensor& sensor, int coarse_stride,
+                      std::size_t keep, std::vector<ScoredView>* views,
+                      std::uint64_t* voxel_visits) {
+  const Sensor coarse(SubsampledSensor(sensor.config(), coarse_stride));
+  StatusOr<std::unique_ptr<VisibilityEngine>> engine =
+      MakeEngine(ranking.request.engine, ranking.grid, coarse);
+  if (!engine.ok()) return engine.status();
+  (*engine)->set_chunk_rays(ranking.request.chunk_rays);
+  VANTAGE_RETURN_IF_ERROR(
+      RankViews(ranking, coarse, **engine, /*distinct_counts=*/false, views, voxel_visits));
+  if (views->size() > keep) views->resize(keep);
+  // The full pass scores them afresh: nothing of the coarse one is returned.
+  for (ScoredView& view : *views) view.overlap_rejected = false;
+  return Status::Ok();
 }
 
 Status CountDistinctVoxels(ThreadPool& pool, const WorkspaceGrid& grid,

@@ -20,6 +20,7 @@ add_executable(vantage_core_tests
   strategy_contract_test.cc
   synthesis_test.cc
   thread_pool_test.cc
+  two_pass_plan_test.cc
   visibility_test.cc
 )
 target_link_libraries(vantage_core_tests PRIVATE vantage::core octomap octomath GTest::gmock GTest::gtest GTest::gtest_main)

@@ -73,6 +73,8 @@ TEST_F(ServiceTest, IntegrateThenPlanTowardTheUnseenSide) {
   EXPECT_EQ(best.stats().rays(), 32u * 24u);
   EXPECT_EQ(response.ray_stride(), 1u);  // a small sensor is traced whole
   EXPECT_EQ(response.rays_per_view(), 32u * 24u);
+  EXPECT_EQ(response.coarse_stride(), 1u);  // too few rays to thin for a coarse pass
+  EXPECT_EQ(response.shortlisted(), 16u);
   // The robot pose and the sensor pose agree through the mount.
   Pose sensor, body;
   ASSERT_TRUE(FromProto(best.sensor_pose(), "s", &sensor).ok());
@@ -82,6 +84,16 @@ TEST_F(ServiceTest, IntegrateThenPlanTowardTheUnseenSide) {
   EXPECT_EQ(response.stop().reason(), v1::STOP_REASON_NONE);
   EXPECT_GT(response.timings().total_ms(), 0);
   EXPECT_GT(response.voxel_visits(), 0u);
+  // Two passes: the 16 ranked on every second ray, the best 6 traced whole.
+  const std::uint32_t best_candidate = best.candidate_index();
+  request.set_coarse_stride(2);
+  request.set_shortlist(6);
+  ASSERT_TRUE(Plan(request, &response).ok());
+  EXPECT_EQ(response.coarse_stride(), 2u);
+  EXPECT_EQ(response.shortlisted(), 6u);
+  ASSERT_EQ(response.views_size(), 5);
+  EXPECT_EQ(response.views(0).candidate_index(), best_candidate);
+  EXPECT_EQ(response.views(0).stats().rays(), 32u * 24u);
 }
 
 TEST_F(ServiceTest, StopSuggestions) {
@@ -493,6 +505,12 @@ TEST_F(ServiceTest, BadPlanRequestsNameTheField) {
   expect(request, grpc::StatusCode::INVALID_ARGUMENT, "ray_stride must be in [0, 64]");
   request.set_ray_stride(4000000000u);
   expect(request, grpc::StatusCode::INVALID_ARGUMENT, "ray_stride");
+  request = PlanRequest(id);
+  request.set_coarse_stride(65);
+  expect(request, grpc::StatusCode::INVALID_ARGUMENT, "coarse_stride must be in [0, 64]");
+  request = PlanRequest(id);
+  request.set_shortlist(10001);
+  expect(request, grpc::StatusCode::INVALID_ARGUMENT, "shortlist must be in [1, 10000]");
   request = PlanRequest("missing");
   expect(request, grpc::StatusCode::NOT_FOUND, "session_id 'missing'");
 }

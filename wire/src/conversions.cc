@@ -281,6 +281,18 @@ Status FromProto(const v1::PlanViewsRequest& proto, EngineKind default_engine, P
                                    "] (0: automatic), got " + std::to_string(proto.ray_stride()));
   }
   request->ray_stride = int(proto.ray_stride());
+  if (proto.coarse_stride() > std::uint32_t(kMaxRayStride)) {
+    return Status::InvalidArgument("coarse_stride must be in [0, " + std::to_string(kMaxRayStride) +
+                                   "] (0: automatic), got " +
+                                   std::to_string(proto.coarse_stride()));
+  }
+  request->coarse_stride = int(proto.coarse_stride());
+  if (proto.shortlist() > 10000) {
+    return Status::InvalidArgument(
+        "shortlist must be in [1, 10000] (0: " + std::to_string(kDefaultShortlist) + "), got " +
+        std::to_string(proto.shortlist()));
+  }
+  request->shortlist = proto.shortlist() == 0 ? kDefaultShortlist : int(proto.shortlist());
   StatusOr<PathPlanner> planner = FromProto(proto.path_planner(), "path_planner");
   if (!planner.ok()) return planner.status();
   request->path_planner = *planner;
@@ -318,6 +330,8 @@ void ToProto(const PlanRequest& request, const StopCriteria& criteria,
   proto->set_include_unreachable(request.include_unreachable);
   proto->set_visiting_paths(request.visiting_paths);
   proto->set_ray_stride(std::uint32_t(request.ray_stride));
+  proto->set_coarse_stride(std::uint32_t(request.coarse_stride));
+  proto->set_shortlist(std::uint32_t(request.shortlist));
   proto->set_path_planner(ToProto(request.path_planner));
   v1::StopCriteria* stop = proto->mutable_stop_criteria();
   stop->set_max_scans(std::uint32_t(criteria.max_scans));
@@ -341,6 +355,8 @@ void ToProto(const PlannedViews& planned, RobotKind robot, v1::PlanViewsResponse
   proto->set_visiting_paths_error(plan.visiting_paths_error);
   proto->set_ray_stride(std::uint32_t(plan.ray_stride));
   proto->set_rays_per_view(plan.rays_per_view);
+  proto->set_coarse_stride(std::uint32_t(plan.coarse_stride));
+  proto->set_shortlisted(plan.shortlisted);
   ToProto(plan.timings, proto->mutable_timings());
   v1::StopSuggestion* stop = proto->mutable_stop();
   stop->set_stop(planned.stop.stop());
@@ -380,6 +396,9 @@ Status FromProto(const v1::PlanViewsResponse& proto, PlannedViews* planned) {
   plan.visiting_paths_error = proto.visiting_paths_error();
   plan.ray_stride = int(std::min<std::uint32_t>(proto.ray_stride(), std::uint32_t(kMaxRayStride)));
   plan.rays_per_view = proto.rays_per_view();
+  plan.coarse_stride =
+      int(std::min<std::uint32_t>(proto.coarse_stride(), std::uint32_t(kMaxRayStride)));
+  plan.shortlisted = proto.shortlisted();
   FromProto(proto.timings(), &plan.timings);
   planned->stop.reason = FromProto(proto.stop().reason());
   planned->stop.detail = proto.stop().detail();

@@ -64,6 +64,9 @@ class PlanMemory {
 inline constexpr char kDefaultSynthesis[] = "view_sphere";
 inline constexpr char kDefaultMetric[] = "vuv";
 
+// The candidates a two-pass plan traces with every ray (PlanRequest::shortlist).
+inline constexpr int kDefaultShortlist = 16;
+
 struct PlanRequest {
   std::string synthesis = kDefaultSynthesis;
   ParamMap synthesis_params;
@@ -89,6 +92,13 @@ struct PlanRequest {
   // of the rays traced). 1: every ray. 0: automatic, 1 up to kAutoPlanRays rays a view and past
   // them the least stride that brings a view within them. In [0, kMaxRayStride].
   int ray_stride = 0;
+  // Two passes: every candidate is ranked first on every coarse_stride-th pixel of each row and
+  // column of the rays the plan traces, then the best `shortlist` of them (at least top_k) are
+  // traced with all those rays and ranked by their scores; the others are not returned. 1: one
+  // pass, every candidate on every ray. 0: automatic (PlanCoarseStride), and one pass for a set
+  // selection, whose views need not be the best alone. In [0, kMaxRayStride].
+  int coarse_stride = 0;
+  int shortlist = kDefaultShortlist;  // in [1, 10000]
   Selection selection = Selection::kIndependent;
   // Null: no budget. Otherwise the snapshot, the per-ray buffers and the traces are reserved here
   // first, and a view whose trace would pass its share stops the plan (resource_exhausted).
@@ -159,9 +169,26 @@ int PlanRayStride(const SensorConfig& sensor, int ray_stride);
 // depths, ceil(width / stride) x ceil(height / stride) rays.
 SensorConfig SubsampledSensor(const SensorConfig& sensor, int stride);
 
+// The automatic coarse pass (PlanRequest::coarse_stride 0): the largest of 1, 2 and 4 at which
+// neighbouring coarse rays land at most kCoarseRaySpacing voxels apart at the candidates' distance
+// from the workspace's centre, with at least kMinCoarseRays rays a view. vantage-bench
+// --ray-stride measured it on the bunny: at the demo's settings (160x120, 1 cm, fitted sphere) a
+// coarse stride of 4 with the best 16 kept the full ranking's best view in 5 of 6 plans and 99.8 %
+// of its gain; vantage-sim compare over 27 objects needed 4.26 views to 95 % against 4.27.
+inline constexpr double kCoarseRaySpacing = 2.0;
+inline constexpr std::uint64_t kMinCoarseRays = 40 * 30;
+// The coarse stride of a plan whose traced sensor is `traced`: coarse_stride itself, or for 0 the
+// automatic one for candidates `distance` metres from the centre of a model of `resolution`.
+int PlanCoarseStride(const SensorConfig& traced, int coarse_stride, double resolution,
+                     double distance);
+
 struct PlanResult {
-  std::vector<ScoredView> views;    // best first: utility desc, then candidate index asc
-  int ray_stride = 1;               // of the rays traced (PlanRequest::ray_stride)
+  std::vector<ScoredView> views;  // best first: utility desc, then candidate index asc
+  int ray_stride = 1;             // of the rays traced (PlanRequest::ray_stride)
+  // The coarse pass's stride over those rays (1: none), and the candidates it kept for the full
+  // pass (all feasible ones without it).
+  int coarse_stride = 1;
+  std::uint32_t shortlisted = 0;
   std::uint64_t rays_per_view = 0;  // the rays traced per view
   std::uint32_t candidates = 0;     // synthesised
   std::uint32_t feasible = 0;       // after the feasibility filter
