@@ -49,6 +49,14 @@ std::vector<LoopFigures> MeasureLoops(const sim::Mesh& mesh, bool quick) {
   sim_client::SimConfig hits_only = demo;  // what clearing along the misses costs the loop
   hits_only.clear_misses = false;
   loops.push_back(MeasureLoop(mesh, hits_only, settings + ", hits only"));
+  // What scripts/demo runs today: vantage-sim's defaults (vuv on the fitted view sphere).
+  sim_client::SimConfig defaults;
+  defaults.coverage_samples = demo.coverage_samples;
+  if (quick)
+    defaults.max_views = 3, defaults.resolution = 0.02, defaults.width = 48, defaults.height = 36;
+  loops.push_back(MeasureLoop(mesh, defaults, settings + ", its defaults"));
+  defaults.clear_misses = false;
+  loops.push_back(MeasureLoop(mesh, defaults, settings + ", its defaults, hits only"));
   if (quick) return loops;
   for (const auto& [width, height, resolution] : std::vector<std::tuple<int, int, double>>{
            {640, 480, 0.01}, {160, 120, 0.005}, {640, 480, 0.005}}) {

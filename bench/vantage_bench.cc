@@ -166,7 +166,7 @@ VoxelStreamFigures MeasureVoxelStream(const sim::RangeSimulator& simulator, int 
 }
 
 void PrintLoops(const std::vector<LoopFigures>& loops) {
-  std::printf("\n%-46s %14s %10s %10s %9s\n", "loop per view (bunny, view sphere 64, fig)",
+  std::printf("\n%-46s %14s %10s %10s %9s\n", "loop per view (bunny, 64 views; fig unless said)",
               "integrate ms", "plan ms", "total ms", "coverage");
   for (const LoopFigures& loop : loops) {
     std::printf("%-46s %14.1f %10.1f %10.1f %8.1f%%\n", loop.name.c_str(), loop.integrate_ms,

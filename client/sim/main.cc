@@ -89,6 +89,19 @@ void AddCommonOptions(CLI::App& app, SimConfig& config, std::string& sensor, std
          "update: misses wear it away)")
       ->default_str("keep");
   app.add_option("--engine", engine, "reference or fast")->capture_default_str();
+  app.add_option("--ray-stride", config.ray_stride,
+                 "plans trace every n-th pixel of each row and column (0: the planner's choice)")
+      ->check(CLI::Range(0, kMaxRayStride))
+      ->capture_default_str();
+  app.add_option("--coarse-stride", config.coarse_stride,
+                 "plans rank every candidate on every n-th of those rays first, then the best "
+                 "--shortlist on all of them (0: the planner's choice; 1: one pass)")
+      ->check(CLI::Range(0, kMaxRayStride))
+      ->capture_default_str();
+  app.add_option("--shortlist", config.shortlist,
+                 "the candidates a two-pass plan traces with every ray")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
   app.add_option("--samples", config.coverage_samples, "ground-truth surface samples")
       ->capture_default_str();
   app.add_flag("--fly-paths", config.fly_paths,

@@ -28,6 +28,9 @@ double MillisecondsSince(Clock::time_point start) {
 PlanRequest MakeRequest(const SimConfig& config, int view) {
   PlanRequest query;
   query.engine = config.engine;
+  query.ray_stride = config.ray_stride;
+  query.coarse_stride = config.coarse_stride;
+  query.shortlist = config.shortlist;
   query.top_k = 1;
   const std::string seed = std::to_string((config.seed * 1000 + view) % 2147483647);
   if (config.metric == "random_views" && config.robot.kind != RobotKind::kFreeFlyer &&
@@ -385,6 +388,7 @@ Status WriteReports(const std::string& dir, const SimConfig& config, const SimRe
        config.region == IntegrationRegion::kWorkspace ? "workspace" : "everywhere"},
       {"surface_update", SurfaceUpdateName(config.surface_update)},
       {"engine", EngineKindName(config.engine)},
+      {"ray_stride", config.ray_stride},
       {"coverage_samples", config.coverage_samples},
       {"coverage_tolerance",
        config.coverage_tolerance > 0 ? config.coverage_tolerance : config.resolution}};

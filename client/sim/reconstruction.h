@@ -51,6 +51,12 @@ struct SimConfig {
   std::string resume_session;
   double min_relative_information = 0.0;  // stop when the NBV's score falls below this share
   EngineKind engine = EngineKind::kFast;
+  // Plans trace every ray_stride-th pixel of each row and column (0: the planner's choice).
+  int ray_stride = 0;
+  // Plans rank every candidate on every coarse_stride-th of those rays first and trace the best
+  // `shortlist` with all of them (0: the planner's choice; 1: one pass).
+  int coarse_stride = 0;
+  int shortlist = kDefaultShortlist;
   // Views taken from each plan (a set of this many, visited in its order) before the next.
   int views_per_plan = 1;
   // How that set is chosen: greedy_set (any metric) or set_cover (fig, vuv).
