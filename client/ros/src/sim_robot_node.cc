@@ -134,6 +134,10 @@ int Run(ros::NodeHandle& node, ros::NodeHandle& private_node) {
   options.samples = std::size_t(samples);
   double radius = 1.0, wait_s = 30.0, linger_s = 0.0;
   private_node.param("view_radius", radius, 1.0);
+  // The view sphere's radius: 0 lets the planner fit it to the workspace and the camera, as
+  // vantage-sim does without --radius.
+  double sphere_radius = 0.0;
+  private_node.param("sphere_radius", sphere_radius, 0.0);
   private_node.param("wait", wait_s, 30.0);
   // Stay up this long after the last view (a screenshot of RViz, say, before the launch ends).
   private_node.param("linger", linger_s, 0.0);
@@ -161,8 +165,8 @@ int Run(ros::NodeHandle& node, ros::NodeHandle& private_node) {
   ros::param::set(bridge + "/vertical_fov_deg", options.vertical_fov_deg);
   ros::param::set(bridge + "/min_depth", options.min_depth);
   ros::param::set(bridge + "/max_depth", options.max_depth);
-  // vantage-sim's view sphere: its radius is the first view's distance.
-  std::map<std::string, std::string> view_sphere = {{"radius", std::to_string(radius)}};
+  // vantage-sim's view sphere.
+  std::map<std::string, std::string> view_sphere = {{"radius", std::to_string(sphere_radius)}};
   ros::param::set(bridge + "/synthesis", std::string("view_sphere"));
   ros::param::set(bridge + "/synthesis_params", view_sphere);
   const double reach = 2.5 * radius;
