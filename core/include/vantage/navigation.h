@@ -148,6 +148,8 @@ class NavigationGrid {
   Vec3 CentreOf(std::uint32_t cell) const;
   bool CellIsFree(std::uint32_t cell) const;
   bool IsObstacle(std::uint32_t cell) const;
+  // IsObstacle of the cell at (x, y, z), index `cell`, without dividing the index back.
+  bool IsObstacleAt(std::uint32_t cell, std::int64_t x, std::int64_t y, std::int64_t z) const;
 
   NavigationQuery query_;
   double resolution_ = 0;

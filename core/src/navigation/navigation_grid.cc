@@ -98,8 +98,13 @@ NavigationGrid::NavigationGrid(const PartialModel& map, const NavigationQuery& q
   });
   // A huge finite value rather than infinity: the envelope's intersections subtract them.
   std::vector<double> squared(cells);
-  for (std::size_t cell = 0; cell < cells; ++cell) {
-    squared[cell] = IsObstacle(std::uint32_t(cell)) ? 0.0 : 1e18;
+  std::uint32_t index = 0;
+  for (int z = 0; z < dims_[2]; ++z) {
+    for (int y = 0; y < dims_[1]; ++y) {
+      for (int x = 0; x < dims_[0]; ++x, ++index) {
+        squared[index] = IsObstacleAt(index, x, y, z) ? 0.0 : 1e18;
+      }
+    }
   }
   SquaredDistances3d(squared, dims_, strides_);
   clearance_.resize(cells);
@@ -116,6 +121,11 @@ bool NavigationGrid::IsObstacle(std::uint32_t cell) const {
   const std::int64_t x = cell % strides_[1];
   const std::int64_t y = (cell / strides_[1]) % dims_[1];
   const std::int64_t z = cell / strides_[2];
+  return IsObstacleAt(cell, x, y, z);
+}
+
+bool NavigationGrid::IsObstacleAt(std::uint32_t cell, std::int64_t x, std::int64_t y,
+                                  std::int64_t z) const {
   // The ring around the box: the body stays inside.
   if (x == 0 || y == 0 || z == 0 || x == dims_[0] - 1 || y == dims_[1] - 1 || z == dims_[2] - 1) {
     return true;
@@ -129,8 +139,9 @@ bool NavigationGrid::IsObstacle(std::uint32_t cell) const {
       break;
   }
   if (query_.unknown == UnknownSpace::kFree) return false;
+  const Vec3 centre = origin_ + resolution_ * Vec3(double(x), double(y), double(z));
   return !(query_.clearing_centre &&
-           (CentreOf(cell) - *query_.clearing_centre).norm() <= query_.clearing_radius);
+           (centre - *query_.clearing_centre).norm() <= query_.clearing_radius);
 }
 
 std::optional<std::uint32_t> NavigationGrid::CellOf(const Vec3& position) const {
