@@ -213,6 +213,31 @@ double MedianDistance(const std::vector<ScoredView>& views, const WorkspaceGrid&
   return distances[distances.size() / 2];
 }
 
+// The server's cap on a plan's work (PlanRequest::max_traced_rays): every feasible candidate on
+// every ray, or with a coarse pass every candidate on its rays and the best `keep` on every ray.
+Status CheckTracedRays(const PlanRequest& request, const SensorConfig& sensor,
+                       std::size_t candidates, int coarse_stride, std::size_t keep) {
+  const std::uint64_t every_ray = std::uint64_t(sensor.width) * std::uint64_t(sensor.height);
+  std::uint64_t rays = std::uint64_t(candidates) * every_ray;
+  std::string work =
+      std::to_string(candidates) + " feasible candidates x " + std::to_string(every_ray) + " rays";
+  if (coarse_stride > 1) {
+    const SensorConfig coarse = SubsampledSensor(sensor, coarse_stride);
+    const std::uint64_t coarse_rays = std::uint64_t(coarse.width) * std::uint64_t(coarse.height);
+    rays = std::uint64_t(candidates) * coarse_rays + std::uint64_t(keep) * every_ray;
+    work = std::to_string(candidates) + " feasible candidates x " + std::to_string(coarse_rays) +
+           " rays (the coarse pass) + " + std::to_string(keep) + " x " + std::to_string(every_ray) +
+           " rays";
+  }
+  if (request.max_traced_rays == 0 || rays <= request.max_traced_rays) return Status::Ok();
+  return Status::ResourceExhausted(work + " = " + std::to_string(rays) +
+                                   " rays to trace, more than the cap of " +
+                                   std::to_string(request.max_traced_rays) +
+                                   " a plan; ask for fewer candidates (synthesis params) or use a "
+                                   "smaller sensor")
+      .WithSubject("server:max_plan_rays");
+}
+
 // The request's own fields; the strategies are checked where they are made.
 Status ValidatePlanRequest(const PlanRequest& request, const Robot& robot) {
   if (request.ray_stride < 0 || request.ray_stride > kMaxRayStride) {
@@ -366,15 +391,15 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
     result.navigation_revision = (*navigation)->grid->map_revision();
     result.timings.navigation_ms = MillisecondsSince(phase);
   }
-  const std::uint64_t rays = std::uint64_t(scored.size()) * sensor.rays().size();
-  if (request.max_traced_rays > 0 && rays > request.max_traced_rays) {
-    return Status::ResourceExhausted(
-               std::to_string(scored.size()) + " feasible candidates x " +
-               std::to_string(sensor.rays().size()) + " rays = " + std::to_string(rays) +
-               " rays to trace, more than the cap of " + std::to_string(request.max_traced_rays) +
-               " a plan; ask for fewer candidates (synthesis params) or use a smaller sensor")
-        .WithSubject("server:max_plan_rays");
+  // Two passes where they pay: the coarse pass over every candidate, the full one over `keep`.
+  const std::size_t keep = std::size_t(std::max(request.shortlist, request.top_k));
+  if ((request.selection == Selection::kIndependent || request.coarse_stride > 0) &&
+      scored.size() > keep) {
+    result.coarse_stride = PlanCoarseStride(sensor.config(), request.coarse_stride,
+                                            model.resolution(), MedianDistance(scored, grid));
   }
+  VANTAGE_RETURN_IF_ERROR(
+      CheckTracedRays(request, sensor.config(), scored.size(), result.coarse_stride, keep));
 
   std::size_t max_voxels = 0;  // a thread's trace; 0: no limit
   if (request.memory != nullptr && !scored.empty()) {
@@ -391,22 +416,15 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   // The distinct counts are wanted for the views returned only; when that is every view, they are
   // counted on the first pass instead of tracing the views again.
   const bool returns_all = std::size_t(request.top_k) >= scored.size();
-  if (request.selection == Selection::kIndependent || request.coarse_stride > 0) {
-    result.coarse_stride = PlanCoarseStride(sensor.config(), request.coarse_stride,
-                                            model.resolution(), MedianDistance(scored, grid));
-  }
   {
     // Given back when the block ends, on each way out.
     const ScratchLease scratch(*this);
     for (internal::PlanScratch& slot : *scratch) slot.trace.max_voxels = max_voxels;
     const internal::Ranking ranking{pool_, grid,    metric, request, robot, navigation->has_value(),
                                     stop,  *scratch};
-    const std::size_t keep = std::size_t(std::max(request.shortlist, request.top_k));
-    if (result.coarse_stride > 1 && scored.size() > keep) {
+    if (result.coarse_stride > 1) {
       VANTAGE_RETURN_IF_ERROR(internal::ShortlistViews(ranking, sensor, result.coarse_stride, keep,
                                                        &scored, &result.voxel_visits));
-    } else {
-      result.coarse_stride = 1;
     }
     result.shortlisted = std::uint32_t(scored.size());
     VANTAGE_RETURN_IF_ERROR(

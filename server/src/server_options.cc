@@ -180,7 +180,8 @@ std::vector<ServerOption> MakeTable() {
       &ServerOptions::max_ray_m, 0.01, 1e6, "in [0.01, 1e6] metres"));
   table.push_back(Number<std::size_t>(
       "max-plan-rays", "N",
-      "rays a PlanViews or EvaluateViews may trace (feasible candidates x the sensor's rays); "
+      "rays a PlanViews or EvaluateViews may trace (feasible candidates x the sensor's rays, both "
+      "passes of a two-pass plan); "
       "more is `RESOURCE_EXHAUSTED` before any is traced, and ListMethods reports it; 0 no cap",
       &ServerOptions::max_plan_rays, 0, std::size_t(1) << 50, ">= 0"));
   table.push_back(Number<int>("threads", "N",

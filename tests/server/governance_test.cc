@@ -393,6 +393,19 @@ TEST(Governance, APlanPastTheRayCapIsRefusedBeforeAnyTrace) {
   (*request.mutable_synthesis()->mutable_params())["count"] = "100";  // 76800 rays
   grpc::ClientContext again;
   EXPECT_TRUE(server.stub().PlanViews(&again, request, &response).ok());
+  // Two passes count the rays they trace: the 400 on 16 x 12 rays and the best 16 on 768 (89088).
+  (*request.mutable_synthesis()->mutable_params())["count"] = "400";
+  request.set_coarse_stride(2);
+  grpc::ClientContext two_passes;
+  EXPECT_TRUE(server.stub().PlanViews(&two_passes, request, &response).ok());
+  EXPECT_EQ(response.coarse_stride(), 2u);
+  EXPECT_EQ(response.shortlisted(), 16u);
+  (*request.mutable_synthesis()->mutable_params())["count"] = "1000";  // 204288 rays
+  grpc::ClientContext too_many;
+  const grpc::Status refused = server.stub().PlanViews(&too_many, request, &response);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(refused.error_message(),
+              HasSubstr("x 192 rays (the coarse pass) + 16 x 768 rays = "));
 }
 
 }  // namespace

@@ -80,8 +80,9 @@ struct PlanRequest {
   // Registration constraint: a view whose rays hit known occupied voxels less often than this
   // fraction scores 0 and is flagged. 0 disables it.
   double min_overlap = 0.0;  // in [0, 1]
-  // The work a plan may take: feasible candidates times the sensor's rays; more is
-  // resource_exhausted before any view is traced. 0: no cap.
+  // The work a plan may take: feasible candidates times the sensor's rays (with a coarse pass,
+  // every candidate on its rays and the shortlist on every ray); more is resource_exhausted
+  // before any view is traced. 0: no cap.
   std::uint64_t max_traced_rays = 0;
   // The rays a thread traces and scores at a time (whole image rows; 0: a whole view at once, as
   // before views were scored in chunks). Any value gives the same plan; only speed and memory
