@@ -389,6 +389,8 @@ Status WriteReports(const std::string& dir, const SimConfig& config, const SimRe
       {"surface_update", SurfaceUpdateName(config.surface_update)},
       {"engine", EngineKindName(config.engine)},
       {"ray_stride", config.ray_stride},
+      {"coarse_stride", config.coarse_stride},
+      {"shortlist", config.shortlist},
       {"coverage_samples", config.coverage_samples},
       {"coverage_tolerance",
        config.coverage_tolerance > 0 ? config.coverage_tolerance : config.resolution}};

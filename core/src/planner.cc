@@ -392,14 +392,29 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
     result.timings.navigation_ms = MillisecondsSince(phase);
   }
   // Two passes where they pay: the coarse pass over every candidate, the full one over `keep`.
+  // Automatic for the best views alone by their scores: a set's views need not be the best alone,
+  // and a motion cost would weigh more against a coarse pass's smaller scores.
   const std::size_t keep = std::size_t(std::max(request.shortlist, request.top_k));
-  if ((request.selection == Selection::kIndependent || request.coarse_stride > 0) &&
-      scored.size() > keep) {
+  const bool automatic = request.coarse_stride == 0 &&
+                         request.selection == Selection::kIndependent &&
+                         request.motion_cost_weight == 0;
+  if ((automatic || request.coarse_stride > 1) && scored.size() > keep) {
     result.coarse_stride = PlanCoarseStride(sensor.config(), request.coarse_stride,
                                             model.resolution(), MedianDistance(scored, grid));
   }
   VANTAGE_RETURN_IF_ERROR(
       CheckTracedRays(request, sensor.config(), scored.size(), result.coarse_stride, keep));
+  // The coarse pass's rays and engine, made while the model may still be read.
+  std::optional<Sensor> coarse_sensor;
+  std::unique_ptr<VisibilityEngine> coarse_engine;
+  if (result.coarse_stride > 1) {
+    coarse_sensor.emplace(SubsampledSensor(sensor.config(), result.coarse_stride));
+    StatusOr<std::unique_ptr<VisibilityEngine>> made =
+        MakeEngine(request.engine, grid, *coarse_sensor);
+    if (!made.ok()) return made.status();
+    coarse_engine = std::move(*made);
+    coarse_engine->set_chunk_rays(request.chunk_rays);
+  }
 
   std::size_t max_voxels = 0;  // a thread's trace; 0: no limit
   if (request.memory != nullptr && !scored.empty()) {
@@ -413,20 +428,20 @@ StatusOr<PlanResult> Planner::Plan(const PartialModel& model, const Sensor& sens
   if (request.model_released && request.engine == EngineKind::kFast) request.model_released();
 
   phase = Clock::now();
-  // The distinct counts are wanted for the views returned only; when that is every view, they are
-  // counted on the first pass instead of tracing the views again.
-  const bool returns_all = std::size_t(request.top_k) >= scored.size();
   {
     // Given back when the block ends, on each way out.
     const ScratchLease scratch(*this);
     for (internal::PlanScratch& slot : *scratch) slot.trace.max_voxels = max_voxels;
     const internal::Ranking ranking{pool_, grid,    metric, request, robot, navigation->has_value(),
                                     stop,  *scratch};
-    if (result.coarse_stride > 1) {
-      VANTAGE_RETURN_IF_ERROR(internal::ShortlistViews(ranking, sensor, result.coarse_stride, keep,
-                                                       &scored, &result.voxel_visits));
+    if (coarse_engine) {
+      VANTAGE_RETURN_IF_ERROR(internal::ShortlistViews(ranking, *coarse_sensor, *coarse_engine,
+                                                       keep, &scored, &result.voxel_visits));
     }
     result.shortlisted = std::uint32_t(scored.size());
+    // The distinct counts are wanted for the views returned only; when that is every view, they
+    // are counted on the (full) pass instead of tracing the views again.
+    const bool returns_all = std::size_t(request.top_k) >= scored.size();
     VANTAGE_RETURN_IF_ERROR(
         internal::RankViews(ranking, sensor, **engine, returns_all, &scored, &result.voxel_visits));
     if (request.selection == Selection::kGreedySet && request.top_k > 1 && scored.size() > 1) {

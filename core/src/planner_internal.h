@@ -52,11 +52,11 @@ struct Ranking {
 Status RankViews(const Ranking& ranking, const Sensor& sensor, const VisibilityEngine& engine,
                  bool distinct_counts, std::vector<ScoredView>* views, std::uint64_t* voxel_visits);
 
-// The coarse pass of a two-pass plan: `views` ranked on every coarse_stride-th ray of `sensor`
-// and cut to their best `keep`.
-Status ShortlistViews(const Ranking& ranking, const Sensor& sensor, int coarse_stride,
-                      std::size_t keep, std::vector<ScoredView>* views,
-                      std::uint64_t* voxel_visits);
+// The coarse pass of a two-pass plan: `views` ranked on the coarse sensor's rays (the plan's
+// sensor, thinned) and cut to their best `keep`.
+Status ShortlistViews(const Ranking& ranking, const Sensor& coarse,
+                      const VisibilityEngine& coarse_engine, std::size_t keep,
+                      std::vector<ScoredView>* views, std::uint64_t* voxel_visits);
 
 // The distinct voxel counts of the views a plan returns, traced again on the pool.
 Status CountDistinctVoxels(ThreadPool& pool, const WorkspaceGrid& grid,

@@ -135,16 +135,11 @@ Status RankViews(const Ranking& ranking, const Sensor& sensor, const VisibilityE
   return Status::Ok();
 }
 
-Status ShortlistViews(const Ranking& ranking, const Sensor& sensor, int coarse_stride,
-                      std::size_t keep, std::vector<ScoredView>* views,
-                      std::uint64_t* voxel_visits) {
-  const Sensor coarse(SubsampledSensor(sensor.config(), coarse_stride));
-  StatusOr<std::unique_ptr<VisibilityEngine>> engine =
-      MakeEngine(ranking.request.engine, ranking.grid, coarse);
-  if (!engine.ok()) return engine.status();
-  (*engine)->set_chunk_rays(ranking.request.chunk_rays);
+Status ShortlistViews(const Ranking& ranking, const Sensor& coarse,
+                      const VisibilityEngine& coarse_engine, std::size_t keep,
+                      std::vector<ScoredView>* views, std::uint64_t* voxel_visits) {
   VANTAGE_RETURN_IF_ERROR(
-      RankViews(ranking, coarse, **engine, /*distinct_counts=*/false, views, voxel_visits));
+      RankViews(ranking, coarse, coarse_engine, /*distinct_counts=*/false, views, voxel_visits));
   if (views->size() > keep) views->resize(keep);
   // The full pass scores them afresh: nothing of the coarse one is returned.
   for (ScoredView& view : *views) view.overlap_rejected = false;

@@ -21,7 +21,7 @@ TEST(CoarseStride, AutomaticKeepsCoarseRaysWithinTwoVoxelsAtTheCandidates) {
   EXPECT_EQ(PlanCoarseStride(Camera(160, 120), 0, 0.01, 0.87), 2);  // 4 x 6.03 mm > 2 cm
   EXPECT_EQ(PlanCoarseStride(Camera(160, 120), 0, 0.005, 0.70), 2);
   EXPECT_EQ(PlanCoarseStride(Camera(160, 120), 0, 0.01, 1.5), 1);  // 2 x 10.4 mm > 2 cm
-  EXPECT_EQ(PlanCoarseStride(Camera(320, 240), 0, 0.01, 1.0), 4);  // no more than 4
+  EXPECT_EQ(PlanCoarseStride(Camera(320, 240), 0, 0.01, 0.5), 4);  // 8 x 1.73 mm would do
   // Too few rays: a stride of 2 would leave 24 x 18.
   EXPECT_EQ(PlanCoarseStride(Camera(48, 36), 0, 0.05, 0.5), 1);
   // Asked for.
@@ -141,6 +141,20 @@ TEST_F(TwoPassPlanTest, NoCoarsePassWhereItWouldKeepEveryCandidateOrTheRaysAreTh
   EXPECT_EQ(result.coarse_stride, 1);
   request.coarse_stride = 2;  // unless asked
   EXPECT_EQ(Plan(request).coarse_stride, 2);
+}
+
+TEST_F(TwoPassPlanTest, AMotionCostRanksInOnePassUnlessAsked) {
+  PlanRequest request = request_;
+  request.current_state = Plan(request_).views.front().view.state;
+  request.motion_cost_weight = 1;
+  EXPECT_EQ(Plan(request).coarse_stride, 1);
+  request.coarse_stride = 2;
+  const PlanResult asked = Plan(request);
+  EXPECT_EQ(asked.coarse_stride, 2);
+  // The full pass's utilities, with the motion cost.
+  for (const ScoredView& view : asked.views) {
+    EXPECT_DOUBLE_EQ(view.utility, view.score - view.motion_cost);
+  }
 }
 
 TEST_F(TwoPassPlanTest, ASetSelectionRanksInOnePassUnlessAsked) {

@@ -73,7 +73,7 @@ TEST_F(ServiceTest, IntegrateThenPlanTowardTheUnseenSide) {
   EXPECT_EQ(best.stats().rays(), 32u * 24u);
   EXPECT_EQ(response.ray_stride(), 1u);  // a small sensor is traced whole
   EXPECT_EQ(response.rays_per_view(), 32u * 24u);
-  EXPECT_EQ(response.coarse_stride(), 1u);  // too few rays to thin for a coarse pass
+  EXPECT_EQ(response.coarse_stride(), 1u);  // 16 candidates: no more than a shortlist
   EXPECT_EQ(response.shortlisted(), 16u);
   // The robot pose and the sensor pose agree through the mount.
   Pose sensor, body;

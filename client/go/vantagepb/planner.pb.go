@@ -3380,7 +3380,8 @@ type PlanViewsRequest struct {
 	// and ranked by those scores; only those are returned. 1: one pass, every candidate on every
 	// ray. 0 (default): automatic, the largest of 1, 2 and 4 that keeps neighbouring coarse rays
 	// within 2 voxels of each other at the candidates' distance and at least 40x30 of them, for an
-	// independent selection of the sensor's own rays (no ray_stride); one pass otherwise. In [0, 64].
+	// independent selection without a motion cost on the sensor's own rays (no ray_stride); one
+	// pass otherwise, and when no more candidates are feasible than it would keep. In [0, 64].
 	// PlanViewsResponse.coarse_stride says which was used.
 	CoarseStride uint32 `protobuf:"varint,18,opt,name=coarse_stride,json=coarseStride,proto3" json:"coarse_stride,omitempty"`
 	// The candidates the second pass traces: in [1, 10000]; 0 (default): 16.
@@ -4299,7 +4300,7 @@ type PlanViewsResponse struct {
 	RayStride   uint32 `protobuf:"varint,14,opt,name=ray_stride,json=rayStride,proto3" json:"ray_stride,omitempty"`
 	RaysPerView uint64 `protobuf:"varint,15,opt,name=rays_per_view,json=raysPerView,proto3" json:"rays_per_view,omitempty"`
 	// The coarse pass's stride over those rays (1: one pass), and the candidates the full pass
-	// traced (every feasible one after one pass).
+	// traced (every feasible, reachable one after one pass).
 	CoarseStride uint32 `protobuf:"varint,16,opt,name=coarse_stride,json=coarseStride,proto3" json:"coarse_stride,omitempty"`
 	Shortlisted  uint32 `protobuf:"varint,17,opt,name=shortlisted,proto3" json:"shortlisted,omitempty"`
 }

@@ -96,8 +96,10 @@ struct PlanRequest {
   // Two passes: every candidate is ranked first on every coarse_stride-th pixel of each row and
   // column of the rays the plan traces, then the best `shortlist` of them (at least top_k) are
   // traced with all those rays and ranked by their scores; the others are not returned. 1: one
-  // pass, every candidate on every ray. 0: automatic (PlanCoarseStride), and one pass for a set
-  // selection, whose views need not be the best alone. In [0, kMaxRayStride].
+  // pass, every candidate on every ray. 0: automatic (PlanCoarseStride) for an independent
+  // selection without a motion cost on the sensor's own rays (no ray stride), else one pass; a
+  // plan of no more feasible candidates than it would keep takes one pass too. In
+  // [0, kMaxRayStride].
   int coarse_stride = 0;
   int shortlist = kDefaultShortlist;  // in [1, 10000]
   Selection selection = Selection::kIndependent;
@@ -174,7 +176,7 @@ SensorConfig SubsampledSensor(const SensorConfig& sensor, int stride);
 // neighbouring coarse rays land at most kCoarseRaySpacing voxels apart at the candidates' distance
 // from the workspace's centre, with at least kMinCoarseRays rays a view. vantage-bench
 // --ray-stride measured it on the bunny: at the demo's settings (160x120, 1 cm, fitted sphere) a
-// coarse stride of 4 with the best 16 kept the full ranking's best view in 5 of 6 plans and 99.8 %
+// coarse stride of 4 with the best 16 kept the full ranking's best view in 5 of 6 plans and 99.9 %
 // of its gain; vantage-sim compare over 27 objects needed 4.26 views to 95 % against 4.27.
 inline constexpr double kCoarseRaySpacing = 2.0;
 inline constexpr std::uint64_t kMinCoarseRays = 40 * 30;
@@ -187,7 +189,7 @@ struct PlanResult {
   std::vector<ScoredView> views;  // best first: utility desc, then candidate index asc
   int ray_stride = 1;             // of the rays traced (PlanRequest::ray_stride)
   // The coarse pass's stride over those rays (1: none), and the candidates it kept for the full
-  // pass (all feasible ones without it).
+  // pass (every feasible, reachable one without it).
   int coarse_stride = 1;
   std::uint32_t shortlisted = 0;
   std::uint64_t rays_per_view = 0;  // the rays traced per view
