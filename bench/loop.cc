@@ -50,10 +50,10 @@ std::vector<LoopFigures> MeasureLoops(const sim::Mesh& mesh, bool quick) {
   hits_only.clear_misses = false;
   loops.push_back(MeasureLoop(mesh, hits_only, settings + ", hits only"));
   // What scripts/demo runs today: vantage-sim's defaults (vuv on the fitted view sphere).
-  sim_client::SimConfig defaults;
-  defaults.coverage_samples = demo.coverage_samples;
-  if (quick)
-    defaults.max_views = 3, defaults.resolution = 0.02, defaults.width = 48, defaults.height = 36;
+  // The demo's settings with the two the baseline pinned back at vantage-sim's defaults.
+  sim_client::SimConfig defaults = demo;
+  defaults.metric = sim_client::SimConfig{}.metric;
+  defaults.sphere_radius = sim_client::SimConfig{}.sphere_radius;
   loops.push_back(MeasureLoop(mesh, defaults, settings + ", its defaults"));
   defaults.clear_misses = false;
   loops.push_back(MeasureLoop(mesh, defaults, settings + ", its defaults, hits only"));
