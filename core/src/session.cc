@@ -1,5 +1,6 @@
 #include "vantage/session.h"
 
+#include "buffer_pool.h"
 #include "scan_diagnostics.h"
 
 namespace vantage {
@@ -100,35 +101,41 @@ std::size_t PlanningSession::MemoryBytes() const {
 }
 
 StatusOr<PreparedScan> PlanningSession::Prepare(const Scan& scan) const {
+  PreparedScan prepared;
+  VANTAGE_RETURN_IF_ERROR(PrepareInto(scan, &prepared));
+  return prepared;
+}
+
+Status PlanningSession::PrepareInto(const Scan& scan, PreparedScan* prepared) const {
   if (!scan.sensor_pose.matrix().allFinite()) {
     return Status::InvalidArgument("sensor_pose must be finite");
   }
-  PreparedScan prepared;
-  prepared.max_range = scan.max_range.value_or(config_.sensor.max_depth);
-  prepared.region = scan.region;
-  prepared.origin = scan.sensor_pose.translation();
-  prepared.sensor_pose = scan.sensor_pose;
-  prepared.frame = scan.frame;
+  prepared->max_range = scan.max_range.value_or(config_.sensor.max_depth);
+  prepared->region = scan.region;
+  prepared->origin = scan.sensor_pose.translation();
+  prepared->sensor_pose = scan.sensor_pose;
+  prepared->frame = scan.frame;
   if (scan.frame == ScanFrame::kWorld) {
-    prepared.points = scan.points;
-    prepared.misses = scan.misses;
+    prepared->points.assign(scan.points.begin(), scan.points.end());
+    prepared->misses.assign(scan.misses.begin(), scan.misses.end());
   } else {
-    prepared.points.resize(scan.points.size());
-    prepared.misses.resize(scan.misses.size());
+    prepared->points.resize(scan.points.size());
+    prepared->misses.resize(scan.misses.size());
     for (std::size_t i = 0; i < scan.points.size(); ++i) {
-      prepared.points[i] = scan.sensor_pose * scan.points[i];
+      prepared->points[i] = scan.sensor_pose * scan.points[i];
     }
+    const Eigen::Matrix3d rotation = scan.sensor_pose.linear();
     for (std::size_t i = 0; i < scan.misses.size(); ++i) {
-      prepared.misses[i] = scan.sensor_pose.linear() * scan.misses[i];
+      prepared->misses[i] = rotation * scan.misses[i];
     }
   }
-  VANTAGE_RETURN_IF_ERROR(
-      model_.ValidateScan(prepared.points, prepared.misses, prepared.origin, prepared.max_range));
+  VANTAGE_RETURN_IF_ERROR(model_.ValidateScan(prepared->points, prepared->misses, prepared->origin,
+                                              prepared->max_range));
   if (navigation_) {
-    VANTAGE_RETURN_IF_ERROR(navigation_->ValidateScan(prepared.points, prepared.misses,
-                                                      prepared.origin, prepared.max_range));
+    VANTAGE_RETURN_IF_ERROR(navigation_->ValidateScan(prepared->points, prepared->misses,
+                                                      prepared->origin, prepared->max_range));
   }
-  return prepared;
+  return Status::Ok();
 }
 
 StatusOr<IntegrationStats> PlanningSession::Integrate(const PreparedScan& scan,
@@ -152,8 +159,13 @@ StatusOr<IntegrationStats> PlanningSession::Integrate(const PreparedScan& scan,
 
 StatusOr<IntegrationStats> PlanningSession::Integrate(const Scan& scan,
                                                       const IntegrationOptions& options) {
-  StatusOr<PreparedScan> prepared = Prepare(scan);
-  if (!prepared.ok()) return prepared.status();
+  // The world-frame copy in a kept buffer (buffer_pool.h).
+  static internal::BufferPool<PreparedScan> prepared_scans(
+      64u << 20, [](const PreparedScan& prepared) {
+        return internal::VectorBytes(prepared.points) + internal::VectorBytes(prepared.misses);
+      });
+  const internal::BufferPool<PreparedScan>::Lease prepared(prepared_scans);
+  VANTAGE_RETURN_IF_ERROR(PrepareInto(scan, &*prepared));
   return Integrate(*prepared, options);
 }
 

@@ -131,6 +131,8 @@ class PlanningSession {
                               const StopCriteria& criteria, const StopCheck& stop = {}) const;
 
  private:
+  // Prepare, into `prepared` (whose buffers it reuses).
+  Status PrepareInto(const Scan& scan, PreparedScan* prepared) const;
   PlanningSession(SessionConfig config, PartialModel model, std::optional<PartialModel> navigation,
                   std::shared_ptr<const Robot> robot);
 
