@@ -237,7 +237,13 @@ class Scaling {
 
   Series IntegrationPoints() {
     Series s{"integrate_vs_rays", "Integration time against rays per scan (1 cm, with misses)"};
-    s.columns = {"rays", "points", "misses", "integrate ms", "without snapshot ms"};
+    s.columns = {"rays",
+                 "points",
+                 "misses",
+                 "integrate ms",
+                 "without snapshot ms",
+                 "hits only ms",
+                 "misses against hits only"};
     s.x_label = "rays per scan", s.y_label = "integrate ms";
     const std::vector<std::pair<int, int>> sizes =
         quick_ ? std::vector<std::pair<int, int>>{{80, 60}, {160, 120}}
@@ -246,10 +252,14 @@ class Scaling {
       const SessionConfig config = MakeConfig(0.01, 0.6, width, height);
       const Scan scan = BunnyScan(simulator_, config, kFirstView);
       const double ms = IntegrateMs(config, scan, /*keep_snapshot=*/true);
+      Scan hits_only = scan;  // what clearing along the rays without a return costs
+      hits_only.misses.clear();
+      const double hits_ms = IntegrateMs(config, hits_only, /*keep_snapshot=*/true);
       s.rows.push_back({std::to_string(width) + "x" + std::to_string(height),
                         std::to_string(scan.points.size()), std::to_string(scan.misses.size()),
                         Format("%.2f", ms),
-                        Format("%.2f", IntegrateMs(config, scan, /*keep_snapshot=*/false))});
+                        Format("%.2f", IntegrateMs(config, scan, /*keep_snapshot=*/false)),
+                        Format("%.2f", hits_ms), Format("%.2fx", ms / hits_ms)});
       s.points.emplace_back(double(width) * height, ms);
     }
     return s;

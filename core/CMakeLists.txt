@@ -7,6 +7,7 @@ add_library(vantage_core
   src/geometry.cc
   src/greedy_set.cc
   src/metric.cc
+  src/miss_cover.cc
   src/model_config.cc
   src/model_io.cc
   src/navigation/distance_field.cc

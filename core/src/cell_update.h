@@ -4,6 +4,8 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <optional>
 
 #include "octomap_keys.h"
@@ -11,6 +13,23 @@
 #include "vantage/workspace_grid.h"
 
 namespace vantage::internal {
+
+// Voxels a free mark leaves as they are (clamped at the free end, or occupied ones the surface rule
+// keeps), by the model's kept snapshot: the dense integration need not mark them, whatever rays
+// pass (CellUpdate::ChangeFor has no change for them).
+struct SettledVoxels {
+  const WorkspaceCells* cells = nullptr;  // none: no voxel is known to be settled
+  float free_at_or_below = 0;             // the clamping threshold's log-odds
+  float kept_above = 0;                   // surfaces kept: the band's top; else +infinity
+  bool operator()(const int key[3]) const {
+    if (cells == nullptr) return false;
+    const std::optional<float> log_odds = cells->LogOdds(
+        VoxelKey{std::uint16_t(key[0]), std::uint16_t(key[1]), std::uint16_t(key[2])});
+    // 0: unmeasured (or measured at 0, which a free mark changes).
+    return log_odds && *log_odds != 0.0f &&
+           (*log_odds <= free_at_or_below || *log_odds > kept_above);
+  }
+};
 
 // One scan's update of one voxel, by the model's surface rule (each voxel is updated once a scan,
 // occupied winning, before this is called). A voxel is found by one descent of the tree; a leaf at
@@ -70,6 +89,11 @@ class CellUpdate {
   }
 
   bool keeps_surfaces() const { return keep_surfaces_; }
+  // The voxels a free mark leaves as they are, by the kept snapshot.
+  SettledVoxels settled() const {
+    return {cells_, clamp_min_,
+            keep_surfaces_ ? occupied_above_ : std::numeric_limits<float>::infinity()};
+  }
   bool keeps_cells() const { return cells_ != nullptr; }
   WorkspaceCells* cells() const { return cells_; }
 

@@ -15,7 +15,9 @@
 #include <vector>
 
 #include "block_update.h"
+#include "buffer_pool.h"
 #include "cell_update.h"
+#include "miss_cover.h"
 #include "model_internal.h"
 #include "octomap_keys.h"
 #include "simd/ray_walker.h"
@@ -32,33 +34,24 @@ using internal::ToOctomap;
 
 namespace {
 
-// The dense integration's byte maps, kept from scan to scan (of any model) so that a scan touches
-// no fresh pages: as many as scans run at once, each kept while it is at most 64 MB.
-class MarkBuffers {
- public:
-  static std::unique_ptr<std::vector<std::uint8_t>> Take() {
-    std::lock_guard<std::mutex> lock(Mutex());
-    if (Free().empty()) return std::make_unique<std::vector<std::uint8_t>>();
-    std::unique_ptr<std::vector<std::uint8_t>> buffer = std::move(Free().back());
-    Free().pop_back();
-    return buffer;
-  }
-  static void GiveBack(std::unique_ptr<std::vector<std::uint8_t>> buffer) {
-    if (buffer->capacity() > (64u << 20)) return;
-    std::lock_guard<std::mutex> lock(Mutex());
-    Free().push_back(std::move(buffer));
-  }
+// The dense integration's byte maps (buffer_pool.h).
+internal::BufferPool<std::vector<std::uint8_t>>& MarkBuffers() {
+  static internal::BufferPool<std::vector<std::uint8_t>> pool(
+      64u << 20, &internal::VectorBytes<std::vector<std::uint8_t>>);
+  return pool;
+}
 
- private:
-  static std::mutex& Mutex() {
-    static std::mutex mutex;
-    return mutex;
-  }
-  static std::vector<std::unique_ptr<std::vector<std::uint8_t>>>& Free() {
-    static std::vector<std::unique_ptr<std::vector<std::uint8_t>>> free;
-    return free;
-  }
-};
+// A scan's end points and ends of its rays without a return, in OctoMap's floats.
+internal::BufferPool<octomap::Pointcloud>& CloudBuffers() {
+  static internal::BufferPool<octomap::Pointcloud> pool(
+      64u << 20, [](const octomap::Pointcloud& cloud) { return cloud.size() * sizeof(float) * 3; });
+  return pool;
+}
+internal::BufferPool<std::vector<octomap::point3d>>& EndBuffers() {
+  static internal::BufferPool<std::vector<octomap::point3d>> pool(
+      64u << 20, &internal::VectorBytes<std::vector<octomap::point3d>>);
+  return pool;
+}
 
 // A scan's rays, as OctoMap's computeUpdate ends them in its float arithmetic: the point, or for a
 // point beyond max range the point at max range along its ray, which only clears; a ray without a
@@ -144,13 +137,31 @@ DenseBox DenseBoxOf(const octomap::OcTree& tree, const ScanRays& scan,
   return box;
 }
 
+// The misses the walk must walk (indices into scan.miss_ends), after covering the others into
+// `map` where that applies and pays; every miss when not.
+std::optional<std::vector<std::uint32_t>> CoverMisses(const ScanRays& scan, double resolution,
+                                                      const IntegrationOptions& options,
+                                                      const DenseBox& box, const CellUpdate& update,
+                                                      const internal::KeyMap& map) {
+  if (options.miss_marking == MissMarking::kWalk || scan.miss_ends.empty()) return std::nullopt;
+  internal::MissCover cover(scan.origin, scan.miss_ends, scan.octomap_range, resolution,
+                            box.update_lo, box.update_hi, options.pool);
+  const internal::SettledVoxels settled = update.settled();
+  if (!cover.Prepare(settled, /*always=*/options.miss_marking == MissMarking::kCover)) {
+    return std::nullopt;
+  }
+  return cover.Mark(map, settled);
+}
+
 // The second step: the scan's keys marked in `marks`, a byte map over the box: 1 = traversed
 // (free), 2 = end point (occupied). A map per thread slot while they fit in kPrivateMapBytes (no
 // atomics, no cache lines passed between cores), merged after the walk; one shared map otherwise.
-// Returns the (first, merged) map.
-internal::KeyMap MarkScan(const octomap::OcTree& tree, const ScanRays& scan,
-                          const IntegrationOptions& options, const std::optional<KeyBox>& clip_to,
-                          const DenseBox& box, std::vector<std::uint8_t>& marks) {
+// Clipped, the misses may be covered instead of walked (`covered`). Returns the (first, merged)
+// map.
+internal::KeyMap MarkScan(const octomap::OcTree& tree, const CellUpdate& update,
+                          const ScanRays& scan, const IntegrationOptions& options,
+                          const std::optional<KeyBox>& clip_to, const DenseBox& box,
+                          std::vector<std::uint8_t>& marks, bool* covered) {
   const double resolution = tree.getResolution();
   const std::uint64_t cells = box.cells;
   constexpr std::uint64_t kPrivateMapBytes = 48ull << 20;
@@ -163,6 +174,15 @@ internal::KeyMap MarkScan(const octomap::OcTree& tree, const ScanRays& scan,
                                     {box.lo[0], box.lo[1], box.lo[2]},
                                     {box.dims[0], box.dims[1], box.dims[2]},
                                     {1, box.dims[0], box.dims[0] * box.dims[1]}};
+  // The rays to walk: every point's, and the misses not covered.
+  const std::optional<std::vector<std::uint32_t>> misses_to_walk =
+      clip_to ? CoverMisses(scan, resolution, options, box, update, shared_map) : std::nullopt;
+  *covered = misses_to_walk.has_value();
+  const std::size_t points = scan.cloud.size();
+  const std::size_t to_walk = misses_to_walk ? points + misses_to_walk->size() : scan.size();
+  const auto ray_number = [&](std::size_t i) {
+    return misses_to_walk && i >= points ? points + (*misses_to_walk)[i - points] : i;
+  };
   const internal::RayWalker& walker = internal::WalkerFor(options.walk);
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
   constexpr std::size_t kChunk = 1024;
@@ -172,10 +192,10 @@ internal::KeyMap MarkScan(const octomap::OcTree& tree, const ScanRays& scan,
     if (private_maps) map.cells += slot * cells;
     internal::MarkedRay rays[kChunk];
     std::size_t count = 0;
-    const std::size_t end_of_chunk = std::min(scan.size(), (chunk + 1) * kChunk);
-    for (std::size_t i = chunk * kChunk; i < end_of_chunk; ++i) {
+    const std::size_t end_of_chunk = std::min(to_walk, (chunk + 1) * kChunk);
+    for (std::size_t j = chunk * kChunk; j < end_of_chunk; ++j) {
       bool hit = false;
-      const octomap::point3d end = scan.End(i, &hit);
+      const octomap::point3d end = scan.End(ray_number(j), &hit);
       if (hit) {
         octomap::OcTreeKey key;
         if (tree.coordToKeyChecked(end, key)) {
@@ -197,7 +217,7 @@ internal::KeyMap MarkScan(const octomap::OcTree& tree, const ScanRays& scan,
     }
     walker.MarkRayKeys(scan.origin, rays, count, resolution, map);
   };
-  const std::size_t chunks = (scan.size() + kChunk - 1) / kChunk;
+  const std::size_t chunks = (to_walk + kChunk - 1) / kChunk;
   if (options.pool != nullptr) {
     options.pool->ParallelFor(chunks, run_chunk);
   } else {
@@ -218,16 +238,17 @@ internal::KeyMap MarkScan(const octomap::OcTree& tree, const ScanRays& scan,
 // box, records keys from a voxel before and stops a voxel after; an end point outside the box
 // updates nothing, and a ray that does not come within a voxel and a half is not walked.
 bool IntegrateDense(octomap::OcTree* tree, const CellUpdate& update, const ScanRays& scan,
-                    const IntegrationOptions& options, const std::optional<KeyBox>& clip_to) {
+                    const IntegrationOptions& options, const std::optional<KeyBox>& clip_to,
+                    bool* covered) {
   const DenseBox box = DenseBoxOf(*tree, scan, clip_to);
   // Clipped, the map is the workspace's and its ring's (a byte a voxel, a sixth of the snapshot a
   // session keeps): never too large for the plain path to be better.
   if (!clip_to && box.cells > options.max_dense_voxels) return false;
-  std::unique_ptr<std::vector<std::uint8_t>> buffer = MarkBuffers::Take();
-  const internal::KeyMap map = MarkScan(*tree, scan, options, clip_to, box, *buffer);
+  const internal::BufferPool<std::vector<std::uint8_t>>::Lease buffer(MarkBuffers());
+  const internal::KeyMap map =
+      MarkScan(*tree, update, scan, options, clip_to, box, *buffer, covered);
   // The third step: each marked voxel's one update, occupied winning, a block at a time.
   internal::ApplyMarksByBlock(tree, update, map, box.update_lo, box.update_hi);
-  MarkBuffers::GiveBack(std::move(buffer));
   return true;
 }
 
@@ -340,13 +361,17 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
   IntegrationStats stats;
   stats.points = points_world.size();
   stats.misses = miss_directions.size();
-  octomap::Pointcloud cloud;
+  const internal::BufferPool<octomap::Pointcloud>::Lease cloud_buffer(CloudBuffers());
+  octomap::Pointcloud& cloud = *cloud_buffer;
+  cloud.clear();
   cloud.reserve(points_world.size());
   for (const Vec3& p : points_world) cloud.push_back(ToOctomap(p));
   const octomap::point3d origin = ToOctomap(sensor_origin);
   const double octomap_range = max_range > 0 ? max_range : -1.0;
   // A ray without a return ends at max range along its direction, in OctoMap's float arithmetic.
-  std::vector<octomap::point3d> miss_ends(miss_directions.size());
+  const internal::BufferPool<std::vector<octomap::point3d>>::Lease ends_buffer(EndBuffers());
+  std::vector<octomap::point3d>& miss_ends = *ends_buffer;
+  miss_ends.resize(miss_directions.size());
   for (std::size_t i = 0; i < miss_directions.size(); ++i) {
     const Vec3& d = miss_directions[i];
     const octomap::point3d direction = ToOctomap(d);
@@ -376,7 +401,8 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
     workspace_reached_ = true;
   }
   const CellUpdate update(tree_.get(), config_, WritableSnapshot());
-  stats.dense = options.dense && IntegrateDense(tree_.get(), update, rays, options, clip_to);
+  stats.dense =
+      options.dense && IntegrateDense(tree_.get(), update, rays, options, clip_to, &stats.covered);
   stats.clipped = stats.dense && clip_to.has_value();
   if (!stats.dense) IntegratePlain(tree_.get(), update, cloud, miss_ends, origin, octomap_range);
   ++scans_;

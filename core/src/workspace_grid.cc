@@ -110,6 +110,16 @@ std::uint32_t WorkspaceCells::PaletteEntry(float log_odds) {
   return it->second;
 }
 
+std::optional<float> WorkspaceCells::LogOdds(const VoxelKey& key) const {
+  std::int64_t index = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int cell = int(key[axis]) - int(origin_key_[axis]);
+    if (cell < 0 || cell >= dims_[axis]) return std::nullopt;
+    index += cell * strides_[axis];
+  }
+  return palette_log_odds_[palette_index_[std::size_t(index)]];
+}
+
 void WorkspaceCells::Set(const VoxelKey& key, float log_odds) {
   std::int64_t index = 0;
   int cell[3];

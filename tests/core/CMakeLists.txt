@@ -4,6 +4,7 @@ add_executable(vantage_core_tests
   engine_equivalence_test.cc
   greedy_set_test.cc
   integration_test.cc
+  miss_cover_test.cc
   metrics_test.cc
   navigation_test.cc
   parameters_test.cc

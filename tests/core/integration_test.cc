@@ -243,7 +243,7 @@ std::uint64_t ExpectClippedEqualsInsertPointCloud(const Box& workspace, double r
                                                   const Vec3& origin,
                                                   const std::vector<Vec3>& points,
                                                   const std::vector<Vec3>& far_points,
-                                                  double max_range) {
+                                                  double max_range, bool* covered) {
   // The misses as OctoMap finds the direction of a far point: normalised in float.
   const octomap::point3d origin_f(float(origin.x()), float(origin.y()), float(origin.z()));
   std::vector<Vec3> misses;
@@ -263,19 +263,29 @@ std::uint64_t ExpectClippedEqualsInsertPointCloud(const Box& workspace, double r
   std::uint64_t compared = 0;
   for (const RayWalk walk : {RayWalk::kScalar, RayWalk::kAvx512}) {
     SCOPED_TRACE(RayWalkName(walk));
-    for (const bool as_directions : {false, true}) {
-      PartialModel clipped = test::MakeModel(resolution, workspace, SurfaceUpdate::kOctomap);
-      IntegrationOptions options;
-      options.pool = &pool;
-      options.walk = walk;
-      const IntegrationStats stats =
-          as_directions ? clipped.Integrate(points, misses, origin, max_range, options).value()
-                        : clipped.Integrate(all, origin, max_range, options).value();
-      EXPECT_TRUE(stats.clipped);
-      EXPECT_EQ(stats.misses, as_directions ? misses.size() : 0u);
-      compared = ExpectSameLeaves(plain, clipped, ring);
-      EXPECT_EQ(ExpectSameLeaves(clipped, plain, ring), compared);
-      EXPECT_EQ(MeasuredOutside(clipped, ring), 0u);
+    for (const MissMarking marking :
+         {MissMarking::kWalk, MissMarking::kCover, MissMarking::kAuto}) {
+      SCOPED_TRACE("miss marking " + std::to_string(int(marking)));
+      for (const bool as_directions : {false, true}) {
+        if (!as_directions && marking != MissMarking::kWalk) continue;  // no misses to cover
+        PartialModel clipped = test::MakeModel(resolution, workspace, SurfaceUpdate::kOctomap);
+        IntegrationOptions options;
+        options.pool = &pool;
+        options.walk = walk;
+        options.miss_marking = marking;
+        const IntegrationStats stats =
+            as_directions ? clipped.Integrate(points, misses, origin, max_range, options).value()
+                          : clipped.Integrate(all, origin, max_range, options).value();
+        EXPECT_TRUE(stats.clipped);
+        EXPECT_EQ(stats.misses, as_directions ? misses.size() : 0u);
+        if (marking == MissMarking::kWalk) {
+          EXPECT_FALSE(stats.covered);
+        }
+        *covered = *covered || stats.covered;
+        compared = ExpectSameLeaves(plain, clipped, ring);
+        EXPECT_EQ(ExpectSameLeaves(clipped, plain, ring), compared);
+        EXPECT_EQ(MeasuredOutside(clipped, ring), 0u);
+      }
     }
   }
   return compared;
@@ -302,8 +312,12 @@ TEST(ClippedIntegration, EqualsInsertPointCloudInsideTheBoxAndWritesNothingOutsi
       }
     }
     SCOPED_TRACE("eye " + std::to_string(eye.x()));
-    EXPECT_GT(ExpectClippedEqualsInsertPointCloud(workspace, 0.01, eye, points, far_points, 2.5),
+    bool covered = false;
+    EXPECT_GT(ExpectClippedEqualsInsertPointCloud(workspace, 0.01, eye, points, far_points, 2.5,
+                                                  &covered),
               20000u);
+    // The sensor is outside the box, which lies in front of it: its misses are covered.
+    EXPECT_EQ(covered, !far_points.empty());
   }
 }
 
@@ -333,9 +347,12 @@ TEST(ClippedIntegration, HandlesRaysFromInsideAndAlongFacesEdgesAndCorners) {
       far_points.push_back(Vec3(-5, y, 0.1 + (origin.z() - 0.1) * 0.0));
     }
     SCOPED_TRACE("origin " + std::to_string(origin.x()));
-    EXPECT_GT(
-        ExpectClippedEqualsInsertPointCloud(workspace, resolution, origin, points, far_points, 1.5),
-        50u);
+    bool covered = false;
+    EXPECT_GT(ExpectClippedEqualsInsertPointCloud(workspace, resolution, origin, points, far_points,
+                                                  1.5, &covered),
+              50u);
+    // Only from outside the box and two voxels away from it.
+    EXPECT_EQ(covered, origin.x() == 0.5);
   }
 }
 
@@ -355,7 +372,9 @@ TEST(ClippedIntegration, RandomScansGiveTheSameMapInsideTheBox) {
       (i % 4 == 0 ? far_points : points).push_back(origin + (i % 4 == 0 ? 6.0 : reach) * direction);
     }
     SCOPED_TRACE("scene " + std::to_string(scene));
-    ExpectClippedEqualsInsertPointCloud(workspace, 0.015, origin, points, far_points, 1.8);
+    bool covered = false;
+    ExpectClippedEqualsInsertPointCloud(workspace, 0.015, origin, points, far_points, 1.8,
+                                        &covered);
   }
 }
 

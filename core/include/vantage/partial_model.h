@@ -140,10 +140,13 @@ struct IntegrationStats {
   std::vector<ScanWarning> warnings;
   bool dense = false;    // took the dense path (see IntegrationOptions)
   bool clipped = false;  // updated the workspace box and its ring only
+  bool covered = false;  // its misses found their voxels by the cover (IntegrationOptions)
 };
 
 class ThreadPool;
 class WorkspaceCells;
+
+enum class MissMarking { kAuto, kWalk, kCover };
 
 struct IntegrationOptions {
   // The dense path: the rays' voxel keys are computed in parallel (OctoMap's computeRayKeys'
@@ -159,6 +162,12 @@ struct IntegrationOptions {
   // A scan whose byte map would hold more voxels falls back to the plain path; clipped to the
   // workspace, the map is the workspace's (and its ring's) whatever its size, and never falls back.
   std::uint64_t max_dense_voxels = 64ull << 20;
+  // How a clipped scan's rays without a return find their voxels: each ray walked (kWalk), or each
+  // voxel of the box finding the rays that pass it (kCover; miss_cover.h), where the geometry
+  // allows (the sensor outside the box, the box in front of it). The same map either way; kAuto
+  // takes the one with less work (the rays that cross the box times the voxels each crosses,
+  // against the box's voxels).
+  MissMarking miss_marking = MissMarking::kAuto;
 };
 
 struct ModelStats {

@@ -41,6 +41,9 @@ class WorkspaceCells {
   // Every voxel of `box` (keys, inclusive) now holds `log_odds`; what lies outside the box and its
   // ring is ignored.
   void SetBox(const KeyBox& box, float log_odds);
+  // The log-odds the voxel at `key` holds (0: unmeasured); none for a key outside the box and its
+  // ring.
+  std::optional<float> LogOdds(const VoxelKey& key) const;
 
   // The workspace voxels by class, and the visible and frontier unknown ones (ModelStats' five
   // counts). Kept per block of 16^3 voxels: only the blocks a class change touched since the last
