@@ -119,6 +119,9 @@ MissCover::MissCover(const octomap::point3d& origin, const std::vector<octomap::
     q_lo = std::min(q_lo, q), q_hi = std::max(q_hi, q);
   }
   if (range * (1 - 1e-6) < farthest + 2 * resolution) return;
+  // Each ray is checked against this as it is sorted (SortRays): a caller's directions are unit
+  // vectors only within a tolerance, so a ray may end short of `range`.
+  shortest_allowed_ = (farthest + 2 * resolution) * (1 + 1e-6);
   // The margin: far above the DDA's own rounding (its borders move by a few 1e-8 of a voxel from
   // the half voxel it rounds to float, and by about 1e-16 of the distance for each of its sums),
   // far below a voxel.
@@ -142,11 +145,12 @@ bool MissCover::Prepare(const SettledVoxels& settled, bool always) {
   if (!applies_) return false;
   if (!always && !Pays(settled)) return false;
   scratch_ = ScratchBuffers().Take();
-  SortRays(*ends_);
-  return true;
+  // A ray that ends before the box's far side is the walk's: then all are.
+  applies_ = SortRays(*ends_);
+  return applies_;
 }
 
-void MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
+bool MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
   Scratch& scratch = *scratch_;
   const std::size_t count = ends.size();
   scratch.coordinates.resize(2 * count);
@@ -155,7 +159,8 @@ void MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
   // for.
   constexpr std::size_t kChunk = 8192;
   const std::size_t chunks = (count + kChunk - 1) / kChunk;
-  std::vector<std::uint64_t> near(chunks, 0);
+  std::vector<std::uint64_t> near(chunks, 0), short_rays(chunks, 0);
+  const double shortest_squared = shortest_allowed_ * shortest_allowed_;
   constexpr float kOutside = std::numeric_limits<float>::quiet_NaN();
   const auto run_chunk = [&](std::size_t chunk, std::size_t) {
     const std::size_t last = std::min(count, (chunk + 1) * kChunk);
@@ -164,6 +169,7 @@ void MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
       coordinates[0] = coordinates[1] = kOutside;
       const double d[3] = {double(ends[i](0)) - origin_[0], double(ends[i](1)) - origin_[1],
                            double(ends[i](2)) - origin_[2]};
+      short_rays[chunk] += Dot(d, d) < shortest_squared ? 1 : 0;
       const double depth = Dot(d, axis_w_);
       if (!(depth > 0)) continue;
       const float p = float(Dot(d, axis_u_) / depth), q = float(Dot(d, axis_v_) / depth);
@@ -177,6 +183,9 @@ void MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
     pool_->ParallelFor(chunks, run_chunk);
   } else {
     for (std::size_t chunk = 0; chunk < chunks; ++chunk) run_chunk(chunk, 0);
+  }
+  for (const std::uint64_t n : short_rays) {
+    if (n > 0) return false;
   }
   for (const std::uint64_t n : near) rays_near_ += n;
   // A counting sort by bucket.
@@ -201,6 +210,7 @@ void MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
     scratch.sorted_coordinates[2 * at] = scratch.coordinates[2 * i];
     scratch.sorted_coordinates[2 * at + 1] = scratch.coordinates[2 * i + 1];
   }
+  return true;
 }
 
 bool MissCover::Pays(const SettledVoxels& settled) const {

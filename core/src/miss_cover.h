@@ -29,8 +29,8 @@ namespace vantage::internal {
 
 class MissCover {
  public:
-  // The rays from `origin` to each of `ends` (rays without a return, `range` long) against the key
-  // box [lo, hi] (inclusive) at `resolution`. `ends` must outlive the cover.
+  // The rays from `origin` to each of `ends` (rays without a return, about `range` long) against
+  // the key box [lo, hi] (inclusive) at `resolution`. `ends` must outlive the cover.
   MissCover(const octomap::point3d& origin, const std::vector<octomap::point3d>& ends, double range,
             double resolution, const int lo[3], const int hi[3], ThreadPool* pool);
   ~MissCover();
@@ -41,7 +41,8 @@ class MissCover {
   // of the box not in front of it, or rays that end within two voxels of it. Walk every ray then.
   bool applies() const { return applies_; }
   // Whether covering is less work than walking (from a sample of the rays and of the voxels
-  // `settled` leaves) or `always`, and if so the rays sorted into buckets by direction, for Mark.
+  // `settled` leaves) or `always`, and if so the rays sorted into buckets by direction, for Mark;
+  // false too when a ray ends short of the box's far side (its direction not quite a unit vector).
   bool Prepare(const SettledVoxels& settled, bool always);
   // Rays whose direction comes near the box (after Prepare): about what a walk would walk.
   std::uint64_t rays_near() const { return rays_near_; }
@@ -60,7 +61,8 @@ class MissCover {
 
  private:
   bool Pays(const SettledVoxels& settled) const;
-  void SortRays(const std::vector<octomap::point3d>& ends);
+  // False (and nothing sorted) when a ray ends within two voxels of the box's far side.
+  bool SortRays(const std::vector<octomap::point3d>& ends);
   // Sorted ray r as computeRayKeys sets it up.
   Ray SetUpRay(std::uint32_t r) const;
   // The bucket column of coordinate p and row of q: one function for the rays and the voxels, so
@@ -86,7 +88,8 @@ class MissCover {
   double origin_[3];
   double axis_u_[3], axis_v_[3], axis_w_[3];  // the frame of the gnomonic coordinates
   double margin_ = 0;
-  double sphere_ = 0;  // the radius of a grown voxel's bounding sphere
+  double sphere_ = 0;            // the radius of a grown voxel's bounding sphere
+  double shortest_allowed_ = 0;  // a ray's least length: past the box's farthest corner
   // The grid of buckets over the box's outline in gnomonic coordinates.
   int buckets_p_ = 0, buckets_q_ = 0;
   double p_min_ = 0, q_min_ = 0, per_bucket_p_ = 1, per_bucket_q_ = 1;

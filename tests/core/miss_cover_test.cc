@@ -107,6 +107,28 @@ TEST(MissCover, AppliesOnlyFromOutsideTheBoxWithTheBoxInFrontAndRaysPastIt) {
   EXPECT_FALSE(internal::MissCover(beside, ends, 3.0, 0.01, lo, long_hi, nullptr).applies());
 }
 
+// Directions a little short of unit length (within the 1e-3 a scan may have) end their rays short
+// of max range: 100 m away at 1 cm, inside the box. The cover leaves such a scan to the walk.
+TEST(MissCover, RaysEndingShortOfMaxRangeAreWalked) {
+  const Box workspace{Vec3(99.8, -0.05, -0.05), Vec3(99.93, 0.05, 0.05)};
+  PartialModel covered = test::MakeModel(0.01, workspace, SurfaceUpdate::kOctomap);
+  PartialModel walked = test::MakeModel(0.01, workspace, SurfaceUpdate::kOctomap);
+  std::vector<Vec3> misses;
+  for (int i = -4; i <= 4; ++i) {
+    for (int j = -4; j <= 4; ++j) {
+      misses.push_back(0.9992 * Vec3(1, 1e-4 * i, 1e-4 * j).normalized());  // ends at 99.92 m
+    }
+  }
+  IntegrationOptions options;
+  options.miss_marking = MissMarking::kCover;
+  EXPECT_FALSE(covered.Integrate({}, misses, Vec3::Zero(), 100.0, options).value().covered);
+  options.miss_marking = MissMarking::kWalk;
+  ASSERT_TRUE(walked.Integrate({}, misses, Vec3::Zero(), 100.0, options).ok());
+  EXPECT_TRUE(FullFile(covered) == FullFile(walked));
+  EXPECT_FALSE(walked.IsMeasured(*walked.KeyOf(Vec3(99.925, 0.0, 0.0))));  // past the rays' ends
+  EXPECT_TRUE(walked.IsMeasured(*walked.KeyOf(Vec3(99.85, 0.0, 0.0))));
+}
+
 // Eight scans of a sphere from three eyes, with misses given as directions: free voxels reach
 // the clamp, where the cover looks at them no more (the kept snapshot says a mark changes
 // nothing). The covered model's tree is the walked one's, node for node, and both are
