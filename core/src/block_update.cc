@@ -12,7 +12,9 @@ namespace vantage::internal {
 namespace {
 
 constexpr int kTreeLevels = 16;  // OctoMap's depth: the root lies 16 levels above a voxel
-constexpr std::uint8_t kNone = 0, kFree = 1, kOccupied = 2, kMixed = 3;
+// What a block holds, as a set: free marks, occupied marks, voxels without a mark (kNone alone: no
+// mark at all).
+constexpr std::uint8_t kFree = 1, kOccupied = 2, kNone = 4;
 
 // What each block of the tree's grid (2^level voxels a side, aligned as the tree's nodes are)
 // holds of the marks of the box: none, all free, all occupied (every voxel of it in the box) or a
@@ -65,18 +67,12 @@ class MarkPyramid {
     for (block[2] = at.lo[2]; block[2] < at.lo[2] + at.dims[2]; ++block[2]) {
       for (block[1] = at.lo[1]; block[1] < at.lo[1] + at.dims[1]; ++block[1]) {
         for (block[0] = at.lo[0]; block[0] < at.lo[0] + at.dims[0]; ++block[0], ++cell) {
-          std::uint8_t code = kNone;
-          for (unsigned child = 0; child < 8; ++child) {
+          std::uint8_t code = 0;
+          for (unsigned child = 0; child < 8 && code != (kFree | kOccupied | kNone); ++child) {
             const int child_block[3] = {2 * block[0] + int(child & 1),
                                         2 * block[1] + int((child >> 1) & 1),
                                         2 * block[2] + int((child >> 2) & 1)};
-            const std::uint8_t child_code = Code(level - 1, child_block);
-            if (child == 0) {
-              code = child_code;
-            } else if (child_code != code) {
-              code = kMixed;
-              break;
-            }
+            code |= Code(level - 1, child_block);
           }
           at.codes[cell] = code;
         }
@@ -113,8 +109,13 @@ class BlockUpdater {
       return;
     }
     // A mix (level > 0: a voxel is never one), or finer nodes under a uniform block. A pruned node
-    // is expanded, as updateNode expands it, and pruned again below if its children allow.
-    if (!fresh && !tree_->nodeHasChildren(node)) tree_->expandNode(node);
+    // that only free marks reach, where a free mark changes nothing (clamped, or a surface kept),
+    // stays as it is: updateNode's early abort for each of them. Another pruned node is expanded,
+    // as updateNode expands it, and pruned again below if its children allow.
+    if (!fresh && !tree_->nodeHasChildren(node)) {
+      if ((code & kOccupied) == 0 && !update_.ChangeFor(true, node->getLogOdds(), false)) return;
+      tree_->expandNode(node);
+    }
     for (unsigned child = 0; child < 8; ++child) {
       const int child_block[3] = {2 * block[0] + int(child & 1),
                                   2 * block[1] + int((child >> 1) & 1),
