@@ -44,18 +44,21 @@ double LowFace(int key, double resolution) { return double(key - kTreeMaxVal) * 
 }  // namespace
 
 struct MissCover::Scratch {
-  std::vector<float> coordinates;  // each end's (p, q) (NaN: outside the grid)
+  std::vector<float> coordinates;     // each end's (p, q)
+  std::vector<std::uint32_t> bucket;  // each end's bucket, or kNoBucket outside the grid
   std::vector<std::uint32_t> index, bucket_start, next;
   std::vector<float> sorted_coordinates;
 };
 
 namespace {
 
+constexpr std::uint32_t kNoBucket = std::numeric_limits<std::uint32_t>::max();
+
 BufferPool<MissCover::Scratch>& ScratchBuffers() {
   static BufferPool<MissCover::Scratch> pool(48u << 20, [](const MissCover::Scratch& scratch) {
-    return VectorBytes(scratch.coordinates) + VectorBytes(scratch.index) +
-           VectorBytes(scratch.bucket_start) + VectorBytes(scratch.next) +
-           VectorBytes(scratch.sorted_coordinates);
+    return VectorBytes(scratch.coordinates) + VectorBytes(scratch.bucket) +
+           VectorBytes(scratch.index) + VectorBytes(scratch.bucket_start) +
+           VectorBytes(scratch.next) + VectorBytes(scratch.sorted_coordinates);
   });
   return pool;
 }
@@ -154,19 +157,18 @@ bool MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
   Scratch& scratch = *scratch_;
   const std::size_t count = ends.size();
   scratch.coordinates.resize(2 * count);
-  // Each ray's coordinates, by the direction to its end (the float end less the float origin,
-  // exact in double): within a few 1e-7 of computeRayKeys' own direction, which the outlines allow
-  // for.
+  scratch.bucket.resize(count);
+  // Each ray's coordinates and bucket, by the direction to its end (the float end less the float
+  // origin, exact in double): within a few 1e-7 of computeRayKeys' own direction, which the
+  // outlines allow for.
   constexpr std::size_t kChunk = 8192;
   const std::size_t chunks = (count + kChunk - 1) / kChunk;
   std::vector<std::uint64_t> near(chunks, 0), short_rays(chunks, 0);
   const double shortest_squared = shortest_allowed_ * shortest_allowed_;
-  constexpr float kOutside = std::numeric_limits<float>::quiet_NaN();
   const auto run_chunk = [&](std::size_t chunk, std::size_t) {
     const std::size_t last = std::min(count, (chunk + 1) * kChunk);
     for (std::size_t i = chunk * kChunk; i < last; ++i) {
-      float* coordinates = &scratch.coordinates[2 * i];
-      coordinates[0] = coordinates[1] = kOutside;
+      scratch.bucket[i] = kNoBucket;
       const double d[3] = {double(ends[i](0)) - origin_[0], double(ends[i](1)) - origin_[1],
                            double(ends[i](2)) - origin_[2]};
       short_rays[chunk] += Dot(d, d) < shortest_squared ? 1 : 0;
@@ -175,7 +177,8 @@ bool MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
       const float p = float(Dot(d, axis_u_) / depth), q = float(Dot(d, axis_v_) / depth);
       const int bp = BucketP(double(p)), bq = BucketQ(double(q));
       if (bp < 0 || bp >= buckets_p_ || bq < 0 || bq >= buckets_q_) continue;
-      coordinates[0] = p, coordinates[1] = q;
+      scratch.coordinates[2 * i] = p, scratch.coordinates[2 * i + 1] = q;
+      scratch.bucket[i] = std::uint32_t(bq) * std::uint32_t(buckets_p_) + std::uint32_t(bp);
       ++near[chunk];
     }
   };
@@ -189,23 +192,19 @@ bool MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
   }
   for (const std::uint64_t n : near) rays_near_ += n;
   // A counting sort by bucket.
-  const auto bucket_of = [&](std::size_t i) {
-    return std::size_t(BucketQ(double(scratch.coordinates[2 * i + 1]))) * std::size_t(buckets_p_) +
-           std::size_t(BucketP(double(scratch.coordinates[2 * i])));
-  };
   std::vector<std::uint32_t>& start = scratch.bucket_start;
   const std::size_t buckets = std::size_t(buckets_p_) * std::size_t(buckets_q_);
   start.assign(buckets + 1, 0);
   for (std::size_t i = 0; i < count; ++i) {
-    if (scratch.coordinates[2 * i] == scratch.coordinates[2 * i]) ++start[bucket_of(i) + 1];
+    if (scratch.bucket[i] != kNoBucket) ++start[scratch.bucket[i] + 1];
   }
   for (std::size_t b = 1; b <= buckets; ++b) start[b] += start[b - 1];
   scratch.next.assign(start.begin(), start.end() - 1);
   scratch.index.resize(rays_near_);
   scratch.sorted_coordinates.resize(2 * rays_near_);
   for (std::size_t i = 0; i < count; ++i) {
-    if (!(scratch.coordinates[2 * i] == scratch.coordinates[2 * i])) continue;
-    const std::uint32_t at = scratch.next[bucket_of(i)]++;
+    if (scratch.bucket[i] == kNoBucket) continue;
+    const std::uint32_t at = scratch.next[scratch.bucket[i]]++;
     scratch.index[at] = std::uint32_t(i);
     scratch.sorted_coordinates[2 * at] = scratch.coordinates[2 * i];
     scratch.sorted_coordinates[2 * at + 1] = scratch.coordinates[2 * i + 1];
