@@ -327,33 +327,16 @@ Status PartialModel::ValidateScan(const std::vector<Vec3>& points_world,
 
 namespace {
 
-// The points inside `workspace` and the rays (origin to end, as integrated) that cross it, in
-// chunks on the pool's threads (a 640x480 scan has 307 200 rays).
-void CountWorkspaceReach(const ScanRays& rays, const Box& workspace, ThreadPool* pool,
-                         IntegrationStats* stats) {
+// The points inside `workspace` and the rays (origin to end, as integrated) that cross it.
+void CountWorkspaceReach(const ScanRays& rays, const Box& workspace, IntegrationStats* stats) {
   const Vec3 origin(rays.origin.x(), rays.origin.y(), rays.origin.z());
-  constexpr std::size_t kChunk = 16384;
-  const std::size_t chunks = (rays.size() + kChunk - 1) / kChunk;
-  std::vector<std::size_t> points(chunks, 0), crossing(chunks, 0);
-  const auto run_chunk = [&](std::size_t chunk, std::size_t) {
-    const std::size_t last = std::min(rays.size(), (chunk + 1) * kChunk);
-    for (std::size_t i = chunk * kChunk; i < last; ++i) {
-      bool hit = false;
-      const octomap::point3d end = rays.End(i, &hit);
-      const Vec3 to(end.x(), end.y(), end.z());
-      if (hit && workspace.Contains(to)) ++points[chunk];
-      double t_min = 0, t_max = 1;
-      if (workspace.ClipRay(origin, to - origin, &t_min, &t_max)) ++crossing[chunk];
-    }
-  };
-  if (pool != nullptr) {
-    pool->ParallelFor(chunks, run_chunk);
-  } else {
-    for (std::size_t chunk = 0; chunk < chunks; ++chunk) run_chunk(chunk, 0);
-  }
-  for (std::size_t chunk = 0; chunk < chunks; ++chunk) {
-    stats->points_in_workspace += points[chunk];
-    stats->rays_in_workspace += crossing[chunk];
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    bool hit = false;
+    const octomap::point3d end = rays.End(i, &hit);
+    const Vec3 to(end.x(), end.y(), end.z());
+    if (hit && workspace.Contains(to)) ++stats->points_in_workspace;
+    double t_min = 0, t_max = 1;
+    if (workspace.ClipRay(origin, to - origin, &t_min, &t_max)) ++stats->rays_in_workspace;
   }
 }
 
@@ -410,7 +393,7 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
     clip_to = ring;
   }
   const ScanRays rays{cloud, miss_ends, origin, octomap_range};
-  CountWorkspaceReach(rays, WorkspaceBounds(), options.pool, &stats);
+  CountWorkspaceReach(rays, WorkspaceBounds(), &stats);
   if (stats.rays_in_workspace == 0) {
     stats.warnings.push_back({ScanWarningCode::kNoWorkspaceVoxel,
                               "no point or ray of the scan " + NoWorkspaceVoxelSentence()});
