@@ -1,7 +1,7 @@
 // Buffers kept from one scan to the next (of any model or session). A fresh buffer pays a page
 // fault for the first touch of each of its pages, and on a virtual machine that is several
-// microseconds a page: filling 6.7 MB (a 640x480 scan's rays without a return) took 14 ms fresh
-// and 0.3 ms reused on this project's machine. A pool keeps as many buffers as are in use at once,
+// microseconds a page: filling 6.7 MB (a 640x480 scan's rays without a return) took 13-17 ms
+// fresh and 0.3 ms reused on this project's machine. A pool keeps as many buffers as are in use at once,
 // each while it holds at most its cap.
 #pragma once
 
