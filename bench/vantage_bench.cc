@@ -336,25 +336,30 @@ int main(int argc, char** argv) {
   // default): the loop's integration.
   std::vector<Vec3> misses;
   for (const Vec3& d : simulator.Scan(camera, pose).no_returns) misses.push_back(pose.linear() * d);
-  // A session's default surface update (keep), and OctoMap's beside it: what keeping costs.
-  for (const SurfaceUpdate update : {SurfaceUpdate::kKeep, SurfaceUpdate::kOctomap}) {
+  // A session's default surface update (keep), and OctoMap's beside it: what keeping costs; and
+  // the misses walked instead of covered (IntegrationOptions::miss_marking).
+  for (const auto& [update, marking] : std::vector<std::pair<SurfaceUpdate, MissMarking>>{
+           {SurfaceUpdate::kKeep, MissMarking::kAuto},
+           {SurfaceUpdate::kOctomap, MissMarking::kAuto},
+           {SurfaceUpdate::kKeep, MissMarking::kWalk}}) {
     PartialModelConfig session_model = config;
     session_model.workspace = Box{Vec3::Constant(-0.25), Vec3::Constant(0.25)};
     session_model.surface_update = update;
-    const auto integrate_with_misses = [&, session_model] {
+    const auto integrate_with_misses = [&, session_model, marking = marking] {
       PartialModel model = PartialModel::Create(session_model).value();
       IntegrationOptions options;
       options.pool = &pool;
+      options.miss_marking = marking;
       (void)model.Integrate(cloud, misses, pose.translation(), 3.0, options).value();
       return model;
     };
-    benchmark::RegisterBenchmark(update == SurfaceUpdate::kKeep
-                                     ? "integrate/clipped_with_misses"
-                                     : "integrate/clipped_with_misses_octomap_update",
-                                 [integrate_with_misses](benchmark::State& state) {
-                                   for (auto _ : state)
-                                     benchmark::DoNotOptimize(integrate_with_misses());
-                                 })
+    benchmark::RegisterBenchmark(
+        marking == MissMarking::kWalk    ? "integrate/clipped_with_misses_walked"
+        : update == SurfaceUpdate::kKeep ? "integrate/clipped_with_misses"
+                                         : "integrate/clipped_with_misses_octomap_update",
+        [integrate_with_misses](benchmark::State& state) {
+          for (auto _ : state) benchmark::DoNotOptimize(integrate_with_misses());
+        })
         ->Unit(benchmark::kMillisecond)
         ->Iterations(quick ? 1 : 3)
         ->UseRealTime();
@@ -525,8 +530,9 @@ int main(int argc, char** argv) {
   const double misses_ms = recorder.ms["integrate/clipped_with_misses"];
   std::printf(
       "integrate the same scan with its %zu misses, clipped to the workspace: %.1f ms, %.2fx the "
-      "hits-only dense path\n",
-      misses.size(), misses_ms, misses_ms / dense_ms);
+      "hits-only dense path (every miss walked: %.1f ms)\n",
+      misses.size(), misses_ms, misses_ms / dense_ms,
+      recorder.ms["integrate/clipped_with_misses_walked"]);
   std::printf("\n%s, %d view-sphere candidates: distinct unknown voxels the k views see\n",
               stage_scene.name.c_str(), candidates);
   for (const SetFigures& set : sets) {
