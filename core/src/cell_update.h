@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <limits>
 #include <optional>
 
 #include "octomap_keys.h"
@@ -14,21 +13,15 @@
 
 namespace vantage::internal {
 
-// Voxels a free mark leaves as they are (clamped at the free end, or occupied ones the surface rule
-// keeps), by the model's kept snapshot: the dense integration need not mark them, whatever rays
-// pass (CellUpdate::ChangeFor has no change for them).
+class CellUpdate;
+
+// Voxels a free mark leaves as they are (CellUpdate::ChangeFor has no change for them: clamped
+// free, or occupied ones the surface rule keeps), by the model's kept snapshot: the dense
+// integration need not mark them, whatever rays pass.
 struct SettledVoxels {
   const WorkspaceCells* cells = nullptr;  // none: no voxel is known to be settled
-  float free_at_or_below = 0;             // the clamping threshold's log-odds
-  float kept_above = 0;                   // surfaces kept: the band's top; else +infinity
-  bool operator()(const int key[3]) const {
-    if (cells == nullptr) return false;
-    const std::optional<float> log_odds = cells->LogOdds(
-        VoxelKey{std::uint16_t(key[0]), std::uint16_t(key[1]), std::uint16_t(key[2])});
-    // 0: unmeasured (or measured at 0, which a free mark changes).
-    return log_odds && *log_odds != 0.0f &&
-           (*log_odds <= free_at_or_below || *log_odds > kept_above);
-  }
+  const CellUpdate* update = nullptr;
+  bool operator()(const int key[3]) const;
 };
 
 // One scan's update of one voxel, by the model's surface rule (each voxel is updated once a scan,
@@ -90,10 +83,7 @@ class CellUpdate {
 
   bool keeps_surfaces() const { return keep_surfaces_; }
   // The voxels a free mark leaves as they are, by the kept snapshot.
-  SettledVoxels settled() const {
-    return {cells_, clamp_min_,
-            keep_surfaces_ ? occupied_above_ : std::numeric_limits<float>::infinity()};
-  }
+  SettledVoxels settled() const { return {cells_, this}; }
   bool keeps_cells() const { return cells_ != nullptr; }
   WorkspaceCells* cells() const { return cells_; }
 
@@ -126,5 +116,13 @@ class CellUpdate {
   float hit_, miss_;
   float clamp_min_, clamp_max_;
 };
+
+inline bool SettledVoxels::operator()(const int key[3]) const {
+  if (cells == nullptr || update == nullptr) return false;
+  const std::optional<float> log_odds =
+      cells->LogOdds(VoxelKey{std::uint16_t(key[0]), std::uint16_t(key[1]), std::uint16_t(key[2])});
+  // 0: unmeasured (or measured at 0, which a free mark changes).
+  return log_odds && *log_odds != 0.0f && !update->ChangeFor(true, *log_odds, false);
+}
 
 }  // namespace vantage::internal

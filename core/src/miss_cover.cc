@@ -144,6 +144,17 @@ MissCover::MissCover(const octomap::point3d& origin, const std::vector<octomap::
   applies_ = true;
 }
 
+std::uint32_t MissCover::BucketOf(const octomap::point3d& end, double offset[3], float* p,
+                                  float* q) const {
+  for (int axis = 0; axis < 3; ++axis) offset[axis] = double(end(axis)) - origin_[axis];
+  const double depth = Dot(offset, axis_w_);
+  if (!(depth > 0)) return kNoBucket;
+  *p = float(Dot(offset, axis_u_) / depth), *q = float(Dot(offset, axis_v_) / depth);
+  const int bp = BucketP(double(*p)), bq = BucketQ(double(*q));
+  if (bp < 0 || bp >= buckets_p_ || bq < 0 || bq >= buckets_q_) return kNoBucket;
+  return std::uint32_t(bq) * std::uint32_t(buckets_p_) + std::uint32_t(bp);
+}
+
 bool MissCover::Prepare(const SettledVoxels& settled, bool always) {
   if (!applies_) return false;
   if (!always && !Pays(settled)) return false;
@@ -168,17 +179,13 @@ bool MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
   const auto run_chunk = [&](std::size_t chunk, std::size_t) {
     const std::size_t last = std::min(count, (chunk + 1) * kChunk);
     for (std::size_t i = chunk * kChunk; i < last; ++i) {
-      scratch.bucket[i] = kNoBucket;
-      const double d[3] = {double(ends[i](0)) - origin_[0], double(ends[i](1)) - origin_[1],
-                           double(ends[i](2)) - origin_[2]};
+      double d[3];
+      float p = 0, q = 0;
+      const std::uint32_t bucket = BucketOf(ends[i], d, &p, &q);
       short_rays[chunk] += Dot(d, d) < shortest_squared ? 1 : 0;
-      const double depth = Dot(d, axis_w_);
-      if (!(depth > 0)) continue;
-      const float p = float(Dot(d, axis_u_) / depth), q = float(Dot(d, axis_v_) / depth);
-      const int bp = BucketP(double(p)), bq = BucketQ(double(q));
-      if (bp < 0 || bp >= buckets_p_ || bq < 0 || bq >= buckets_q_) continue;
+      scratch.bucket[i] = bucket;
+      if (bucket == kNoBucket) continue;
       scratch.coordinates[2 * i] = p, scratch.coordinates[2 * i + 1] = q;
-      scratch.bucket[i] = std::uint32_t(bq) * std::uint32_t(buckets_p_) + std::uint32_t(bp);
       ++near[chunk];
     }
   };
@@ -231,12 +238,9 @@ bool MissCover::Pays(const SettledVoxels& settled) const {
   const std::vector<octomap::point3d>& ends = *ends_;
   std::uint64_t rays_sampled = 0, rays_near = 0;
   for (std::size_t i = 0; i < ends.size(); i += 16, ++rays_sampled) {
-    const double d[3] = {double(ends[i](0)) - origin_[0], double(ends[i](1)) - origin_[1],
-                         double(ends[i](2)) - origin_[2]};
-    const double depth = Dot(d, axis_w_);
-    if (!(depth > 0)) continue;
-    const int bp = BucketP(Dot(d, axis_u_) / depth), bq = BucketQ(Dot(d, axis_v_) / depth);
-    rays_near += bp >= 0 && bp < buckets_p_ && bq >= 0 && bq < buckets_q_ ? 1 : 0;
+    double d[3];
+    float p = 0, q = 0;
+    rays_near += BucketOf(ends[i], d, &p, &q) != kNoBucket ? 1 : 0;
   }
   const double near =
       double(ends.size()) * double(rays_near) / double(std::max<std::uint64_t>(rays_sampled, 1));

@@ -61,6 +61,9 @@ class MissCover {
 
  private:
   bool Pays(const SettledVoxels& settled) const;
+  // The bucket of the ray to `end` (kNoBucket outside the grid or behind the origin), its offset
+  // from the origin (the float end less the float origin, exact in double) and its coordinates.
+  std::uint32_t BucketOf(const octomap::point3d& end, double offset[3], float* p, float* q) const;
   // False (and nothing sorted) when a ray ends within two voxels of the box's far side.
   bool SortRays(const std::vector<octomap::point3d>& ends);
   // Sorted ray r as computeRayKeys sets it up.
