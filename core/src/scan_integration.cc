@@ -330,14 +330,19 @@ namespace {
 // The points inside `workspace` and the rays (origin to end, as integrated) that cross it.
 void CountWorkspaceReach(const ScanRays& rays, const Box& workspace, IntegrationStats* stats) {
   const Vec3 origin(rays.origin.x(), rays.origin.y(), rays.origin.z());
-  for (std::size_t i = 0; i < rays.size(); ++i) {
+  for (std::size_t i = 0; i < rays.cloud.size(); ++i) {
     bool hit = false;
     const octomap::point3d end = rays.End(i, &hit);
     const Vec3 to(end.x(), end.y(), end.z());
     if (hit && workspace.Contains(to)) ++stats->points_in_workspace;
-    double t_min = 0, t_max = 1;
-    if (workspace.ClipRay(origin, to - origin, &t_min, &t_max)) ++stats->rays_in_workspace;
+    stats->rays_in_workspace += workspace.MeetsSegment(origin, to) ? 1 : 0;
   }
+  // The misses by themselves: a loop without branches.
+  std::size_t misses_in = 0;
+  for (const octomap::point3d& end : rays.miss_ends) {
+    misses_in += workspace.MeetsSegment(origin, Vec3(end.x(), end.y(), end.z())) ? 1 : 0;
+  }
+  stats->rays_in_workspace += misses_in;
 }
 
 }  // namespace

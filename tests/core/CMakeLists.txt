@@ -2,6 +2,7 @@ add_executable(vantage_core_tests
   arm_navigation_test.cc
   dda_test.cc
   engine_equivalence_test.cc
+  geometry_test.cc
   greedy_set_test.cc
   integration_test.cc
   miss_cover_test.cc

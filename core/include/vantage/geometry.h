@@ -2,7 +2,9 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,25 @@ struct Box {
   }
   // Clips the ray origin + t * direction to the box; false when it misses. t_min/t_max in/out.
   bool ClipRay(const Vec3& origin, const Vec3& direction, double* t_min, double* t_max) const;
+  // Whether the segment from `from` to `to` meets the box: ClipRay(from, to - from) on [0, 1],
+  // without its branches, for loops over many rays. An axis the segment does not move along
+  // bounds nothing where `from` lies in the box's slab and rules the segment out elsewhere.
+  bool MeetsSegment(const Vec3& from, const Vec3& to) const {
+    constexpr double kInfinity = std::numeric_limits<double>::infinity();
+    double lo = 0, hi = 1;
+    bool outside = false;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double d = to[axis] - from[axis];
+      const double inverse = 1.0 / d;  // infinite where d is 0, and then not used
+      const double t0 = (min[axis] - from[axis]) * inverse;
+      const double t1 = (max[axis] - from[axis]) * inverse;
+      const bool moves = d != 0.0;
+      lo = std::max(lo, moves ? std::min(t0, t1) : -kInfinity);
+      hi = std::min(hi, moves ? std::max(t0, t1) : kInfinity);
+      outside |= (!moves) & ((from[axis] < min[axis]) | (from[axis] > max[axis]));
+    }
+    return (!outside) & (lo <= hi);
+  }
 };
 
 // OK when every coordinate is finite and min <= max on each axis; the message names `field`.
