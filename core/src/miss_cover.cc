@@ -220,21 +220,11 @@ bool MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
 }
 
 bool MissCover::Pays(const SettledVoxels& settled) const {
-  // Every 8th voxel along x, in every row: the share a free mark would still change; every 16th
-  // ray: the share that comes near the box.
-  std::uint64_t sampled = 0, open = 0;
-  int key[3];
-  for (key[2] = lo_[2]; key[2] <= hi_[2]; ++key[2]) {
-    for (key[1] = lo_[1]; key[1] <= hi_[1]; ++key[1]) {
-      for (key[0] = lo_[0] + (key[1] + key[2]) % 8; key[0] <= hi_[0]; key[0] += 8) {
-        ++sampled;
-        open += settled(key) ? 0 : 1;
-      }
-    }
-  }
-  std::uint64_t cells = 1;
-  for (int axis = 0; axis < 3; ++axis) cells *= std::uint64_t(hi_[axis] - lo_[axis] + 1);
-  const double open_cells = sampled > 0 ? double(cells) * double(open) / double(sampled) : 0.0;
+  // Wall-clock nanoseconds on two threads, roughly, from vantage-bench's loops: a walk's step; a
+  // ray's coordinates, and its sort once near; a voxel's look at the snapshot, and the cover of
+  // one a mark would change.
+  constexpr double kStep = 1.7, kRay = 3.0, kSort = 4.0, kLook = 1.5, kCover = 35.0;
+  // Every 16th ray: the share that comes near the box.
   const std::vector<octomap::point3d>& ends = *ends_;
   std::uint64_t rays_sampled = 0, rays_near = 0;
   for (std::size_t i = 0; i < ends.size(); i += 16, ++rays_sampled) {
@@ -244,14 +234,26 @@ bool MissCover::Pays(const SettledVoxels& settled) const {
   }
   const double near =
       double(ends.size()) * double(rays_near) / double(std::max<std::uint64_t>(rays_sampled, 1));
-  // Wall-clock nanoseconds on two threads, roughly, from vantage-bench's loops: a walk's step; a
-  // ray's coordinates, and its sort once near; a voxel's look at the snapshot, and the cover of
-  // one a mark would change.
-  constexpr double kStep = 1.7, kRay = 3.0, kSort = 4.0, kLook = 1.5, kCover = 35.0;
+  std::uint64_t cells = 1;
+  for (int axis = 0; axis < 3; ++axis) cells *= std::uint64_t(hi_[axis] - lo_[axis] + 1);
   const double walk = near * std::cbrt(double(cells)) * 1.2 * kStep;
-  const double cover =
-      double(ends.size()) * kRay + near * kSort + double(cells) * kLook + open_cells * kCover;
-  return cover < walk;
+  const double fixed = double(ends.size()) * kRay + near * kSort + double(cells) * kLook;
+  if (fixed >= walk) return false;  // whatever the snapshot holds
+  // Every 8th voxel along x, in every other row of every other layer: the share a free mark would
+  // still change.
+  std::uint64_t sampled = 0, open = 0;
+  int key[3];
+  for (key[2] = lo_[2]; key[2] <= hi_[2]; key[2] += 2) {
+    for (key[1] = lo_[1]; key[1] <= hi_[1]; key[1] += 2) {
+      const int start = ((key[1] - lo_[1]) / 2 + 3 * ((key[2] - lo_[2]) / 2)) % 8;
+      for (key[0] = lo_[0] + start; key[0] <= hi_[0]; key[0] += 8) {
+        ++sampled;
+        open += settled(key) ? 0 : 1;
+      }
+    }
+  }
+  const double open_cells = sampled > 0 ? double(cells) * double(open) / double(sampled) : 0.0;
+  return fixed + open_cells * kCover < walk;
 }
 
 MissCover::Ray MissCover::SetUpRay(std::uint32_t r) const {
