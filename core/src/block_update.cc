@@ -39,43 +39,73 @@ class MarkPyramid {
     return at.codes[cell];
   }
 
+  // A voxel's code, from the map.
+  std::uint8_t VoxelCode(const int key[3]) const {
+    for (int axis = 0; axis < 3; ++axis) {
+      if (key[axis] < lo_[axis] || key[axis] > hi_[axis]) return kNone;
+    }
+    return kCodeOfMark[map_.cells[map_.Cell(key)] & 3];
+  }
+
  private:
   struct Level {
     int lo[3] = {}, dims[3] = {};
     std::vector<std::uint8_t> codes;  // x fastest
   };
+  static constexpr std::uint8_t kCodeOfMark[4] = {kNone, kFree, kOccupied, kOccupied};
 
-  std::uint8_t VoxelCode(const int key[3]) const {
-    for (int axis = 0; axis < 3; ++axis) {
-      if (key[axis] < lo_[axis] || key[axis] > hi_[axis]) return kNone;
-    }
-    const std::uint8_t mark = map_.cells[map_.Cell(key)];
-    return mark == 0 ? kNone : (mark & 2) != 0 ? kOccupied : kFree;
-  }
-
+  // A level from the one below, in one pass over it: each block holds its children's codes, and a
+  // block whose children reach past the grid below (the box's edge) voxels without a mark too.
   void Build(int level) {
     Level& at = levels_[level];
+    int below_lo[3], below_hi[3];
     std::size_t cells = 1;
     for (int axis = 0; axis < 3; ++axis) {
-      at.lo[axis] = lo_[axis] >> level;
-      at.dims[axis] = (hi_[axis] >> level) - at.lo[axis] + 1;
+      below_lo[axis] = lo_[axis] >> (level - 1);
+      below_hi[axis] = hi_[axis] >> (level - 1);
+      at.lo[axis] = below_lo[axis] >> 1;
+      at.dims[axis] = (below_hi[axis] >> 1) - at.lo[axis] + 1;
       cells *= std::size_t(at.dims[axis]);
     }
-    at.codes.resize(cells);
-    std::size_t cell = 0;
-    int block[3];
-    for (block[2] = at.lo[2]; block[2] < at.lo[2] + at.dims[2]; ++block[2]) {
-      for (block[1] = at.lo[1]; block[1] < at.lo[1] + at.dims[1]; ++block[1]) {
-        for (block[0] = at.lo[0]; block[0] < at.lo[0] + at.dims[0]; ++block[0], ++cell) {
-          std::uint8_t code = 0;
-          for (unsigned child = 0; child < 8 && code != (kFree | kOccupied | kNone); ++child) {
-            const int child_block[3] = {2 * block[0] + int(child & 1),
-                                        2 * block[1] + int((child >> 1) & 1),
-                                        2 * block[2] + int((child >> 2) & 1)};
-            code |= Code(level - 1, child_block);
-          }
-          at.codes[cell] = code;
+    at.codes.assign(cells, 0);
+    const std::size_t plane = std::size_t(at.dims[0]) * std::size_t(at.dims[1]);
+    const int width = below_hi[0] - below_lo[0] + 1;
+    const int shift = below_lo[0] & 1;  // the first child's place in its block along x
+    for (int z = below_lo[2]; z <= below_hi[2]; ++z) {
+      for (int y = below_lo[1]; y <= below_hi[1]; ++y) {
+        std::uint8_t* out = &at.codes[std::size_t((z >> 1) - at.lo[2]) * plane +
+                                      std::size_t((y >> 1) - at.lo[1]) * std::size_t(at.dims[0])];
+        if (level == 1) {
+          const int first[3] = {below_lo[0], y, z};
+          const std::uint8_t* marks = &map_.cells[map_.Cell(first)];
+          for (int x = 0; x < width; ++x) out[(x + shift) >> 1] |= kCodeOfMark[marks[x] & 3];
+        } else {
+          const Level& below = levels_[level - 1];
+          const std::uint8_t* codes =
+              &below.codes[std::size_t(z - below.lo[2]) * std::size_t(below.dims[0]) *
+                               std::size_t(below.dims[1]) +
+                           std::size_t(y - below.lo[1]) * std::size_t(below.dims[0])];
+          for (int x = 0; x < width; ++x) out[(x + shift) >> 1] |= codes[x];
         }
+      }
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      if ((below_lo[axis] & 1) != 0) AddNoneToSlab(&at, axis, 0);
+      if ((below_hi[axis] & 1) == 0) AddNoneToSlab(&at, axis, at.dims[axis] - 1);
+    }
+  }
+
+  // Every block of `at` whose index along `axis` is `index` holds voxels without a mark.
+  static void AddNoneToSlab(Level* at, int axis, int index) {
+    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    int cell[3];
+    cell[axis] = index;
+    for (cell[b] = 0; cell[b] < at->dims[b]; ++cell[b]) {
+      for (cell[a] = 0; cell[a] < at->dims[a]; ++cell[a]) {
+        at->codes[std::size_t(cell[0]) +
+                  std::size_t(at->dims[0]) *
+                      (std::size_t(cell[1]) + std::size_t(at->dims[1]) * std::size_t(cell[2]))] |=
+            kNone;
       }
     }
   }
@@ -120,17 +150,39 @@ class BlockUpdater {
       const int child_block[3] = {2 * block[0] + int(child & 1),
                                   2 * block[1] + int((child >> 1) & 1),
                                   2 * block[2] + int((child >> 2) & 1)};
-      const std::uint8_t child_code = pyramid_.Code(level - 1, child_block);
+      const std::uint8_t child_code =
+          level == 1 ? pyramid_.VoxelCode(child_block) : pyramid_.Code(level - 1, child_block);
       if (child_code == kNone) continue;
       const bool exists = tree_->nodeChildExists(node, child);
       octomap::OcTreeNode* next =
           exists ? tree_->getNodeChild(node, child) : tree_->createNodeChild(node, child);
-      Visit(next, !exists, level - 1, child_block, child_code);
+      if (level == 1) {
+        UpdateVoxel(next, !exists, child_block, child_code == kOccupied);
+      } else {
+        Visit(next, !exists, level - 1, child_block, child_code);
+      }
     }
     if (!tree_->pruneNode(node)) node->updateOccupancyChildren();
   }
 
  private:
+  // A voxel's update (a leaf at full depth, which has no children): Visit's first case, the voxel
+  // written to the kept snapshot by itself.
+  void UpdateVoxel(octomap::OcTreeNode* node, bool fresh, const int key[3], bool occupied) const {
+    const float now = fresh ? 0.0f : node->getLogOdds();
+    const std::optional<float> change = update_.ChangeFor(!fresh, now, occupied);
+    if (!change) {
+      if (fresh) throw std::logic_error("a voxel not in the tree kept its value");
+      return;
+    }
+    const float next = update_.Updated(now, *change);
+    node->setLogOdds(next);
+    if (WorkspaceCells* cells = update_.cells()) {
+      cells->Set(VoxelKey(std::uint16_t(key[0]), std::uint16_t(key[1]), std::uint16_t(key[2])),
+                 next);
+    }
+  }
+
   // The kept snapshot's voxels of a block all hold `log_odds` now.
   void SetCells(int level, const int block[3], float log_odds) const {
     WorkspaceCells* cells = update_.cells();
