@@ -97,7 +97,9 @@ std::uint64_t WorkspaceCells::bytes() const {
 
 std::uint32_t WorkspaceCells::PaletteEntry(float log_odds) {
   if (log_odds == last_log_odds_) return last_entry_;
-  const auto [it, added] = palette_of_.emplace(log_odds, std::uint32_t(palette_log_odds_.size()));
+  // try_emplace: emplace would make (and free) a node for a value already there.
+  const auto [it, added] =
+      palette_of_.try_emplace(log_odds, std::uint32_t(palette_log_odds_.size()));
   if (added) {
     const double probability = octomap::probability(log_odds);
     palette_log_odds_.push_back(log_odds);
