@@ -178,16 +178,19 @@ bool MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
   const double shortest_squared = shortest_allowed_ * shortest_allowed_;
   const auto run_chunk = [&](std::size_t chunk, std::size_t) {
     const std::size_t last = std::min(count, (chunk + 1) * kChunk);
+    // Counted here and stored once: the chunks' counters share cache lines between the threads.
+    std::uint64_t chunk_near = 0, chunk_short = 0;
     for (std::size_t i = chunk * kChunk; i < last; ++i) {
       double d[3];
       float p = 0, q = 0;
       const std::uint32_t bucket = BucketOf(ends[i], d, &p, &q);
-      short_rays[chunk] += Dot(d, d) < shortest_squared ? 1 : 0;
+      chunk_short += Dot(d, d) < shortest_squared ? 1 : 0;
       scratch.bucket[i] = bucket;
       if (bucket == kNoBucket) continue;
       scratch.coordinates[2 * i] = p, scratch.coordinates[2 * i + 1] = q;
-      ++near[chunk];
+      ++chunk_near;
     }
+    near[chunk] = chunk_near, short_rays[chunk] = chunk_short;
   };
   if (pool_ != nullptr) {
     pool_->ParallelFor(chunks, run_chunk);
@@ -343,7 +346,11 @@ bool MissCover::CoverVoxel(const int key[3], std::vector<std::uint32_t>* candida
 
 std::vector<std::uint32_t> MissCover::Mark(const KeyMap& map, const SettledVoxels& settled) const {
   const std::size_t slots = pool_ != nullptr ? pool_->slots() : 1;
-  std::vector<std::vector<std::uint32_t>> slot_walk(slots), slot_candidates(slots);
+  // A cache line for each slot's lists: each voxel's look writes its list's end.
+  struct alignas(64) SlotLists {
+    std::vector<std::uint32_t> walk, candidates;
+  };
+  std::vector<SlotLists> lists(slots);
   const int slices = hi_[2] - lo_[2] + 1;
   const auto run_slice = [&](std::size_t slice, std::size_t slot) {
     int key[3];
@@ -351,7 +358,7 @@ std::vector<std::uint32_t> MissCover::Mark(const KeyMap& map, const SettledVoxel
     for (key[1] = lo_[1]; key[1] <= hi_[1]; ++key[1]) {
       for (key[0] = lo_[0]; key[0] <= hi_[0]; ++key[0]) {
         if (settled(key)) continue;
-        if (CoverVoxel(key, &slot_candidates[slot], &slot_walk[slot])) {
+        if (CoverVoxel(key, &lists[slot].candidates, &lists[slot].walk)) {
           MarkCell(map, map.Cell(key), 1);
         }
       }
@@ -365,9 +372,7 @@ std::vector<std::uint32_t> MissCover::Mark(const KeyMap& map, const SettledVoxel
     }
   }
   std::vector<std::uint32_t> walk;
-  for (const std::vector<std::uint32_t>& more : slot_walk) {
-    walk.insert(walk.end(), more.begin(), more.end());
-  }
+  for (const SlotLists& more : lists) walk.insert(walk.end(), more.walk.begin(), more.walk.end());
   std::sort(walk.begin(), walk.end());
   walk.erase(std::unique(walk.begin(), walk.end()), walk.end());
   return walk;
