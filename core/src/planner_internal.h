@@ -19,7 +19,8 @@
 namespace vantage {
 namespace internal {
 
-struct PlanScratch {
+// A cache line (or more) to itself: the threads write their own scratch's vectors as they go.
+struct alignas(64) PlanScratch {
   ViewTrace trace;
   VoxelMarks metric_marks;
   VoxelMarks stats_marks;
