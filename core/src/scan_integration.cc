@@ -327,22 +327,42 @@ Status PartialModel::ValidateScan(const std::vector<Vec3>& points_world,
 
 namespace {
 
-// The points inside `workspace` and the rays (origin to end, as integrated) that cross it.
-void CountWorkspaceReach(const ScanRays& rays, const Box& workspace, IntegrationStats* stats) {
+// The points inside `workspace` and the rays (origin to end, as integrated) that cross it, in
+// chunks on the pool's threads (a 640x480 scan has 307 200 rays).
+void CountWorkspaceReach(const ScanRays& rays, const Box& workspace, ThreadPool* pool,
+                         IntegrationStats* stats) {
   const Vec3 origin(rays.origin.x(), rays.origin.y(), rays.origin.z());
-  for (std::size_t i = 0; i < rays.cloud.size(); ++i) {
-    bool hit = false;
-    const octomap::point3d end = rays.End(i, &hit);
-    const Vec3 to(end.x(), end.y(), end.z());
-    if (hit && workspace.Contains(to)) ++stats->points_in_workspace;
-    stats->rays_in_workspace += workspace.MeetsSegment(origin, to) ? 1 : 0;
+  constexpr std::size_t kChunk = 16384;
+  const std::size_t chunks = (rays.size() + kChunk - 1) / kChunk;
+  struct alignas(64) Counts {  // a cache line each: the threads write them
+    std::size_t points = 0, crossing = 0;
+  };
+  std::vector<Counts> counts(chunks);
+  const auto run_chunk = [&](std::size_t chunk, std::size_t) {
+    const std::size_t first = chunk * kChunk, last = std::min(rays.size(), first + kChunk);
+    Counts mine;
+    for (std::size_t i = first; i < std::min(last, rays.cloud.size()); ++i) {
+      bool hit = false;
+      const octomap::point3d end = rays.End(i, &hit);
+      const Vec3 to(end.x(), end.y(), end.z());
+      if (hit && workspace.Contains(to)) ++mine.points;
+      mine.crossing += workspace.MeetsSegment(origin, to) ? 1 : 0;
+    }
+    for (std::size_t i = std::max(first, rays.cloud.size()); i < last; ++i) {
+      const octomap::point3d& end = rays.miss_ends[i - rays.cloud.size()];
+      mine.crossing += workspace.MeetsSegment(origin, Vec3(end.x(), end.y(), end.z())) ? 1 : 0;
+    }
+    counts[chunk] = mine;
+  };
+  if (pool != nullptr) {
+    pool->ParallelFor(chunks, run_chunk);
+  } else {
+    for (std::size_t chunk = 0; chunk < chunks; ++chunk) run_chunk(chunk, 0);
   }
-  // The misses by themselves: a loop without branches.
-  std::size_t misses_in = 0;
-  for (const octomap::point3d& end : rays.miss_ends) {
-    misses_in += workspace.MeetsSegment(origin, Vec3(end.x(), end.y(), end.z())) ? 1 : 0;
+  for (const Counts& chunk : counts) {
+    stats->points_in_workspace += chunk.points;
+    stats->rays_in_workspace += chunk.crossing;
   }
-  stats->rays_in_workspace += misses_in;
 }
 
 }  // namespace
@@ -398,7 +418,7 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
     clip_to = ring;
   }
   const ScanRays rays{cloud, miss_ends, origin, octomap_range};
-  CountWorkspaceReach(rays, WorkspaceBounds(), &stats);
+  CountWorkspaceReach(rays, WorkspaceBounds(), options.pool, &stats);
   if (stats.rays_in_workspace == 0) {
     stats.warnings.push_back({ScanWarningCode::kNoWorkspaceVoxel,
                               "no point or ray of the scan " + NoWorkspaceVoxelSentence()});
