@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -51,6 +52,18 @@ internal::BufferPool<std::vector<octomap::point3d>>& EndBuffers() {
   static internal::BufferPool<std::vector<octomap::point3d>> pool(
       64u << 20, &internal::VectorBytes<std::vector<octomap::point3d>>);
   return pool;
+}
+
+// Passes over a scan's rays go in chunks of this many, on the pool's threads when there is one.
+constexpr std::size_t kRayChunk = 16384;
+void ForEachChunk(std::size_t rays, ThreadPool* pool,
+                  const std::function<void(std::size_t, std::size_t)>& run_chunk) {
+  const std::size_t chunks = (rays + kRayChunk - 1) / kRayChunk;
+  if (pool != nullptr && chunks > 1) {
+    pool->ParallelFor(chunks, run_chunk);
+  } else {
+    for (std::size_t chunk = 0; chunk < chunks; ++chunk) run_chunk(chunk, 0);
+  }
 }
 
 // A scan's rays, as OctoMap's computeUpdate ends them in its float arithmetic: the point, or for a
@@ -285,6 +298,34 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
   return Integrate(points_world, {}, sensor_origin, max_range, options);
 }
 
+namespace {
+
+// Whether every point lies within +-limit on each axis (so is finite): one pass without branches,
+// for the scans that are fine.
+bool AllWithinRange(const std::vector<Vec3>& points, double limit) {
+  bool within = true;
+  for (const Vec3& p : points) {
+    within &= (std::abs(p.x()) < limit) & (std::abs(p.y()) < limit) & (std::abs(p.z()) < limit);
+  }
+  return within;
+}
+
+// Whether every direction is finite with a norm within 1e-3 of 1, as ValidateScan asks. The square
+// of the norm decides where it is clearly inside (no root taken); at the band's edges, or for NaN
+// and infinities, the norm itself.
+bool AllUnitVectors(const std::vector<Vec3>& directions) {
+  constexpr double kLowest = 0.999 * 0.999 * (1 + 1e-12), kHighest = 1.001 * 1.001 * (1 - 1e-12);
+  bool unit = true;
+  for (const Vec3& d : directions) {
+    const double squared = d.squaredNorm();
+    if (squared >= kLowest && squared <= kHighest) continue;
+    unit &= std::abs(d.norm() - 1.0) <= 1e-3;
+  }
+  return unit;
+}
+
+}  // namespace
+
 Status PartialModel::ValidateScan(const std::vector<Vec3>& points_world,
                                   const std::vector<Vec3>& miss_directions,
                                   const Vec3& sensor_origin, double max_range) const {
@@ -304,6 +345,8 @@ Status PartialModel::ValidateScan(const std::vector<Vec3>& points_world,
     return Status::InvalidArgument("max_range reaches beyond the map's range of +-" +
                                    Describe(limit) + " m");
   }
+  if (AllWithinRange(points_world, limit) && AllUnitVectors(miss_directions)) return Status::Ok();
+  // Something is wrong: the first bad point or direction, named.
   for (std::size_t i = 0; i < points_world.size(); ++i) {
     const Vec3& p = points_world[i];
     if (!p.allFinite()) {
@@ -332,7 +375,7 @@ namespace {
 void CountWorkspaceReach(const ScanRays& rays, const Box& workspace, ThreadPool* pool,
                          IntegrationStats* stats) {
   const Vec3 origin(rays.origin.x(), rays.origin.y(), rays.origin.z());
-  constexpr std::size_t kChunk = 16384;
+  constexpr std::size_t kChunk = kRayChunk;
   const std::size_t chunks = (rays.size() + kChunk - 1) / kChunk;
   struct alignas(64) Counts {  // a cache line each: the threads write them
     std::size_t points = 0, crossing = 0;
@@ -354,11 +397,7 @@ void CountWorkspaceReach(const ScanRays& rays, const Box& workspace, ThreadPool*
     }
     counts[chunk] = mine;
   };
-  if (pool != nullptr) {
-    pool->ParallelFor(chunks, run_chunk);
-  } else {
-    for (std::size_t chunk = 0; chunk < chunks; ++chunk) run_chunk(chunk, 0);
-  }
+  ForEachChunk(rays.size(), pool, run_chunk);
   for (const Counts& chunk : counts) {
     stats->points_in_workspace += chunk.points;
     stats->rays_in_workspace += chunk.crossing;
@@ -397,11 +436,14 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
   const internal::BufferPool<std::vector<octomap::point3d>>::Lease ends_buffer(EndBuffers());
   std::vector<octomap::point3d>& miss_ends = *ends_buffer;
   miss_ends.resize(miss_directions.size());
-  for (std::size_t i = 0; i < miss_directions.size(); ++i) {
-    const Vec3& d = miss_directions[i];
-    const octomap::point3d direction = ToOctomap(d);
-    miss_ends[i] = origin + direction * float(octomap_range);
-  }
+  const auto end_chunk = [&](std::size_t chunk, std::size_t) {
+    const std::size_t first = chunk * kRayChunk;
+    const std::size_t last = std::min(miss_directions.size(), first + kRayChunk);
+    for (std::size_t i = first; i < last; ++i) {
+      miss_ends[i] = origin + ToOctomap(miss_directions[i]) * float(octomap_range);
+    }
+  };
+  ForEachChunk(miss_directions.size(), options.pool, end_chunk);
   if (octomap_range > 0) {
     for (const octomap::point3d& p : cloud) {
       stats.points_beyond_range += (p - origin).norm() <= octomap_range ? 0 : 1;

@@ -3,6 +3,7 @@
 #include <octomap/octomap_types.h>
 #include <octomap/octomap_utils.h>
 
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -376,6 +377,43 @@ TEST(ClippedIntegration, RandomScansGiveTheSameMapInsideTheBox) {
     ExpectClippedEqualsInsertPointCloud(workspace, 0.015, origin, points, far_points, 1.8,
                                         &covered);
   }
+}
+
+TEST(ScanValidation, DirectionsAreUnitWithinOneThousandthAndTheFirstBadOneIsNamed) {
+  const PartialModel model = test::MakeModel(0.02, Box{Vec3::Constant(-0.3), Vec3::Constant(0.3)});
+  const Vec3 origin(1, 0, 0);
+  const auto check = [&](const Vec3& direction) {
+    std::vector<Vec3> misses(1000, Vec3(-1, 0, 0));
+    misses[617] = direction;
+    return model.ValidateScan({}, misses, origin, 3);
+  };
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  // Inside the tolerance, up to its edges (by the norm itself, as the check is stated).
+  for (const double norm : {1.0, 0.9995, 1.0005, 0.999 + 1e-9, 1.001 - 1e-9}) {
+    EXPECT_TRUE(check(Vec3(0, -norm, 0)).ok()) << norm;
+    EXPECT_TRUE(check(Vec3(-norm, norm, norm).normalized() * norm).ok()) << norm;
+  }
+  for (const Vec3& bad : {Vec3(0, -(0.999 - 1e-9), 0), Vec3(0, 0, 1.001 + 1e-9), Vec3(0, 0, 0),
+                          Vec3(0, 2, 0), Vec3(nan, 0, 1), Vec3(0, inf, 0), Vec3(-inf, 0, 0)}) {
+    const Status status = check(bad);
+    EXPECT_EQ(status.code(), StatusCode::kInvalidArgument) << bad.transpose();
+    EXPECT_NE(status.message().find("miss_directions[617]"), std::string::npos) << status.message();
+  }
+}
+
+TEST(ScanValidation, PointsMustBeFiniteAndWithinTheMapsRange) {
+  const PartialModel model = test::MakeModel(0.02, Box{Vec3::Constant(-0.3), Vec3::Constant(0.3)});
+  const auto check = [&](const Vec3& point) {
+    std::vector<Vec3> points(1000, Vec3(0.1, 0.1, 0.1));
+    points[401] = point;
+    return model.ValidateScan(points, {}, Vec3(1, 0, 0), 3);
+  };
+  EXPECT_TRUE(check(Vec3(-0.2, 0.25, 100)).ok());
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  EXPECT_NE(check(Vec3(nan, 0, 0)).message().find("points[401] is not finite"), std::string::npos);
+  EXPECT_NE(check(Vec3(0, -inf, 0)).message().find("points[401] is not finite"), std::string::npos);
+  EXPECT_NE(check(Vec3(0, 0, 1e9)).message().find("points[401] lies outside the map's range"),
+            std::string::npos);
 }
 
 TEST(ClippedIntegration, MissesNeedAFiniteRangeAndUnitDirections) {
