@@ -201,25 +201,67 @@ bool MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
     if (n > 0) return false;
   }
   for (const std::uint64_t n : near) rays_near_ += n;
-  // A counting sort by bucket.
-  std::vector<std::uint32_t>& start = scratch.bucket_start;
+  CountingSort();
+  return true;
+}
+
+void MissCover::CountingSort() {
+  // A counting sort by bucket, stable, in parts of the rays on the pool's threads: each part
+  // counts its own rays per bucket, and then writes them after the earlier parts' rays of the
+  // same bucket, so the order is the one a single pass gives.
+  Scratch& scratch = *scratch_;
+  const std::size_t count = scratch.bucket.size();
   const std::size_t buckets = std::size_t(buckets_p_) * std::size_t(buckets_q_);
+  constexpr std::size_t kMostBucketsInParts = 1u << 20;  // each part keeps a count per bucket
+  const std::size_t parts =
+      pool_ != nullptr && buckets <= kMostBucketsInParts && count >= 65536 ? pool_->slots() : 1;
+  std::vector<std::uint32_t>& next = scratch.next;  // part p's counts at [p * buckets, ...)
+  next.assign(parts * buckets, 0);
+  const auto part_rays = [&](std::size_t part) {
+    return std::make_pair(count * part / parts, count * (part + 1) / parts);
+  };
+  const auto count_part = [&](std::size_t part, std::size_t) {
+    std::uint32_t* counts = next.data() + part * buckets;
+    const auto [first, last] = part_rays(part);
+    for (std::size_t i = first; i < last; ++i) {
+      if (scratch.bucket[i] != kNoBucket) ++counts[scratch.bucket[i]];
+    }
+  };
+  const auto fill_part = [&](std::size_t part, std::size_t) {
+    std::uint32_t* at = next.data() + part * buckets;
+    const auto [first, last] = part_rays(part);
+    for (std::size_t i = first; i < last; ++i) {
+      if (scratch.bucket[i] == kNoBucket) continue;
+      const std::uint32_t to = at[scratch.bucket[i]]++;
+      scratch.index[to] = std::uint32_t(i);
+      scratch.sorted_coordinates[2 * to] = scratch.coordinates[2 * i];
+      scratch.sorted_coordinates[2 * to + 1] = scratch.coordinates[2 * i + 1];
+    }
+  };
+  const auto run = [&](const auto& body) {
+    if (parts > 1) {
+      pool_->ParallelFor(parts, body);
+    } else {
+      body(0, 0);
+    }
+  };
+  run(count_part);
+  // Each bucket's start, and each part's first place in it.
+  std::vector<std::uint32_t>& start = scratch.bucket_start;
   start.assign(buckets + 1, 0);
-  for (std::size_t i = 0; i < count; ++i) {
-    if (scratch.bucket[i] != kNoBucket) ++start[scratch.bucket[i] + 1];
+  std::uint32_t placed = 0;
+  for (std::size_t b = 0; b < buckets; ++b) {
+    start[b] = placed;
+    for (std::size_t part = 0; part < parts; ++part) {
+      const std::uint32_t in_part = next[part * buckets + b];
+      next[part * buckets + b] = placed;
+      placed += in_part;
+    }
   }
-  for (std::size_t b = 1; b <= buckets; ++b) start[b] += start[b - 1];
-  scratch.next.assign(start.begin(), start.end() - 1);
+  start[buckets] = placed;
   scratch.index.resize(rays_near_);
   scratch.sorted_coordinates.resize(2 * rays_near_);
-  for (std::size_t i = 0; i < count; ++i) {
-    if (scratch.bucket[i] == kNoBucket) continue;
-    const std::uint32_t at = scratch.next[scratch.bucket[i]]++;
-    scratch.index[at] = std::uint32_t(i);
-    scratch.sorted_coordinates[2 * at] = scratch.coordinates[2 * i];
-    scratch.sorted_coordinates[2 * at + 1] = scratch.coordinates[2 * i + 1];
-  }
-  return true;
+  run(fill_part);
 }
 
 bool MissCover::Pays(const SettledVoxels& settled) const {

@@ -66,6 +66,8 @@ class MissCover {
   std::uint32_t BucketOf(const octomap::point3d& end, double offset[3], float* p, float* q) const;
   // False (and nothing sorted) when a ray ends within two voxels of the box's far side.
   bool SortRays(const std::vector<octomap::point3d>& ends);
+  // SortRays' last step: the rays near, by bucket (bucket_start, index, sorted_coordinates).
+  void CountingSort();
   // Sorted ray r as computeRayKeys sets it up.
   Ray SetUpRay(std::uint32_t r) const;
   // The bucket column of coordinate p and row of q: one function for the rays and the voxels, so

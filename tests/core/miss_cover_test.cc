@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <octomap/octomap_utils.h>
 
+#include <algorithm>
 #include <random>
 #include <sstream>
 #include <string>
@@ -178,6 +179,39 @@ TEST(MissCover, RepeatedScansMakeTheWalkedTreeNodeForNode) {
 
 TEST(MissCover, RepeatedScansMakeTheWalkedTreeUnderTheSurfaceRule) {
   ExpectCoveredScansMakeTheWalkedTree(SurfaceUpdate::kKeep);
+}
+
+// A scan with more misses than one thread sorts (over 65 536): the pool's threads sort them in
+// parts (a ray put in a wrong bucket would leave voxels unmarked), and the tree is the walk's.
+TEST(MissCover, AScanOfManyMissesSortedInPartsMakesTheWalkedTree) {
+  std::mt19937_64 random(20261225);
+  const Box workspace{Vec3::Constant(-0.25), Vec3::Constant(0.25)};
+  PartialModel covered = test::MakeModel(0.01, workspace);
+  PartialModel walked = test::MakeModel(0.01, workspace);
+  ThreadPool pool(2);
+  const Sensor sensor(SensorConfig{400, 300, 58, 45, 0.1, 3.0});
+  for (const Vec3& eye : {Vec3(0.8, 0.3, -0.2), Vec3(-0.3, -0.9, 0.4)}) {
+    const Pose pose = LookAt(eye, Vec3::Zero());
+    std::vector<Vec3> points, misses;
+    for (const Vec3& ray : sensor.rays()) {
+      const Vec3 direction = pose.linear() * ray.normalized();
+      if (const auto t = test::RaySphere(eye, direction, Vec3(0, 0.02, 0), 0.1)) {
+        points.push_back(eye + *t * direction);
+      } else {
+        misses.push_back(direction);
+      }
+    }
+    ASSERT_GT(misses.size(), 65536u);
+    // In no order: each bucket gets rays from every part.
+    std::shuffle(misses.begin(), misses.end(), random);
+    IntegrationOptions options;
+    options.pool = &pool;
+    options.miss_marking = MissMarking::kCover;
+    EXPECT_TRUE(covered.Integrate(points, misses, eye, 2.5, options).value().covered);
+    options.miss_marking = MissMarking::kWalk;
+    EXPECT_FALSE(walked.Integrate(points, misses, eye, 2.5, options).value().covered);
+    ASSERT_TRUE(FullFile(covered) == FullFile(walked));
+  }
 }
 
 // Random eyes around the box and random directions, some of them along voxel faces and edges
