@@ -3,11 +3,13 @@
 #include <octomap/octomap_types.h>
 #include <octomap/octomap_utils.h>
 
+#include <cmath>
 #include <limits>
 #include <random>
 #include <sstream>
 #include <string>
 
+#include "model_internal.h"
 #include "scenes.h"
 #include "vantage/thread_pool.h"
 
@@ -393,8 +395,14 @@ TEST(ScanValidation, DirectionsAreUnitWithinOneThousandthAndTheFirstBadOneIsName
     EXPECT_TRUE(check(Vec3(0, -norm, 0)).ok()) << norm;
     EXPECT_TRUE(check(Vec3(-norm, norm, norm).normalized() * norm).ok()) << norm;
   }
-  for (const Vec3& bad : {Vec3(0, -(0.999 - 1e-9), 0), Vec3(0, 0, 1.001 + 1e-9), Vec3(0, 0, 0),
-                          Vec3(0, 2, 0), Vec3(nan, 0, 1), Vec3(0, inf, 0), Vec3(-inf, 0, 0)}) {
+  // At the last doubles either side of each edge (norms exact for an axis vector), past the
+  // squared norms' band, where the norm itself decides.
+  EXPECT_TRUE(check(Vec3(0, 0, 1.001)).ok());
+  EXPECT_TRUE(check(Vec3(0, 0, -0.9990000000000001)).ok());
+  for (const Vec3& bad :
+       {Vec3(0, -(0.999 - 1e-9), 0), Vec3(0, 0, 1.001 + 1e-9), Vec3(0, 0, 1.0010000000000001),
+        Vec3(0, 0, 0.999), Vec3(0, 0, 0), Vec3(0, 2, 0), Vec3(1e200, 0, 0), Vec3(0, 1e-200, 0),
+        Vec3(nan, 0, 1), Vec3(0, inf, 0), Vec3(-inf, 0, 0)}) {
     const Status status = check(bad);
     EXPECT_EQ(status.code(), StatusCode::kInvalidArgument) << bad.transpose();
     EXPECT_NE(status.message().find("miss_directions[617]"), std::string::npos) << status.message();
@@ -414,6 +422,11 @@ TEST(ScanValidation, PointsMustBeFiniteAndWithinTheMapsRange) {
   EXPECT_NE(check(Vec3(0, -inf, 0)).message().find("points[401] is not finite"), std::string::npos);
   EXPECT_NE(check(Vec3(0, 0, 1e9)).message().find("points[401] lies outside the map's range"),
             std::string::npos);
+  // The range's edge itself is outside; the last double before it inside.
+  const double limit = internal::AddressableHalfRange(0.02);
+  EXPECT_FALSE(check(Vec3(0, -limit, 0)).ok());
+  EXPECT_FALSE(check(Vec3(limit, 0, 0)).ok());
+  EXPECT_TRUE(check(Vec3(0, 0, std::nextafter(limit, 0.0))).ok());
 }
 
 TEST(ClippedIntegration, MissesNeedAFiniteRangeAndUnitDirections) {

@@ -29,7 +29,9 @@ struct Box {
   bool ClipRay(const Vec3& origin, const Vec3& direction, double* t_min, double* t_max) const;
   // Whether the segment from `from` to `to` meets the box: ClipRay(from, to - from) on [0, 1],
   // without its branches, for loops over many rays. An axis the segment does not move along
-  // bounds nothing where `from` lies in the box's slab and rules the segment out elsewhere.
+  // bounds nothing where `from` lies in the box's slab and rules the segment out elsewhere. The
+  // same answer as ClipRay wherever 1 / (to - from) is finite on the axes it moves along (any
+  // segment between points of float coordinates); a move below 1e-308, from a face, may differ.
   bool MeetsSegment(const Vec3& from, const Vec3& to) const {
     constexpr double kInfinity = std::numeric_limits<double>::infinity();
     double lo = 0, hi = 1;
