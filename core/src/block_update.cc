@@ -39,6 +39,7 @@ class MarkPyramid {
     return at.codes[cell];
   }
 
+ private:
   // A voxel's code, from the map.
   std::uint8_t VoxelCode(const int key[3]) const {
     for (int axis = 0; axis < 3; ++axis) {
@@ -47,7 +48,6 @@ class MarkPyramid {
     return kCodeOfMark[map_.cells[map_.Cell(key)] & 3];
   }
 
- private:
   struct Level {
     int lo[3] = {}, dims[3] = {};
     std::vector<std::uint8_t> codes;  // x fastest
@@ -150,43 +150,28 @@ class BlockUpdater {
       const int child_block[3] = {2 * block[0] + int(child & 1),
                                   2 * block[1] + int((child >> 1) & 1),
                                   2 * block[2] + int((child >> 2) & 1)};
-      const std::uint8_t child_code =
-          level == 1 ? pyramid_.VoxelCode(child_block) : pyramid_.Code(level - 1, child_block);
+      const std::uint8_t child_code = pyramid_.Code(level - 1, child_block);
       if (child_code == kNone) continue;
       const bool exists = tree_->nodeChildExists(node, child);
       octomap::OcTreeNode* next =
           exists ? tree_->getNodeChild(node, child) : tree_->createNodeChild(node, child);
-      if (level == 1) {
-        UpdateVoxel(next, !exists, child_block, child_code == kOccupied);
-      } else {
-        Visit(next, !exists, level - 1, child_block, child_code);
-      }
+      Visit(next, !exists, level - 1, child_block, child_code);
     }
     if (!tree_->pruneNode(node)) node->updateOccupancyChildren();
   }
 
  private:
-  // A voxel's update (a leaf at full depth, which has no children): Visit's first case, the voxel
-  // written to the kept snapshot by itself.
-  void UpdateVoxel(octomap::OcTreeNode* node, bool fresh, const int key[3], bool occupied) const {
-    const float now = fresh ? 0.0f : node->getLogOdds();
-    const std::optional<float> change = update_.ChangeFor(!fresh, now, occupied);
-    if (!change) {
-      if (fresh) throw std::logic_error("a voxel not in the tree kept its value");
-      return;
-    }
-    const float next = update_.Updated(now, *change);
-    node->setLogOdds(next);
-    if (WorkspaceCells* cells = update_.cells()) {
-      cells->Set(VoxelKey(std::uint16_t(key[0]), std::uint16_t(key[1]), std::uint16_t(key[2])),
-                 next);
-    }
-  }
-
-  // The kept snapshot's voxels of a block all hold `log_odds` now.
+  // The kept snapshot's voxels of a block all hold `log_odds` now (a voxel by itself: Set marks
+  // less stale than a one-voxel box).
   void SetCells(int level, const int block[3], float log_odds) const {
     WorkspaceCells* cells = update_.cells();
     if (cells == nullptr) return;
+    if (level == 0) {
+      cells->Set(
+          VoxelKey(std::uint16_t(block[0]), std::uint16_t(block[1]), std::uint16_t(block[2])),
+          log_odds);
+      return;
+    }
     KeyBox box;
     for (int axis = 0; axis < 3; ++axis) {
       box.min[axis] = std::uint16_t(block[axis] << level);

@@ -192,11 +192,7 @@ bool MissCover::SortRays(const std::vector<octomap::point3d>& ends) {
     }
     near[chunk] = chunk_near, short_rays[chunk] = chunk_short;
   };
-  if (pool_ != nullptr) {
-    pool_->ParallelFor(chunks, run_chunk);
-  } else {
-    for (std::size_t chunk = 0; chunk < chunks; ++chunk) run_chunk(chunk, 0);
-  }
+  ParallelForOn(pool_, chunks, run_chunk);
   for (const std::uint64_t n : short_rays) {
     if (n > 0) return false;
   }
@@ -238,14 +234,7 @@ void MissCover::CountingSort() {
       scratch.sorted_coordinates[2 * to + 1] = scratch.coordinates[2 * i + 1];
     }
   };
-  const auto run = [&](const auto& body) {
-    if (parts > 1) {
-      pool_->ParallelFor(parts, body);
-    } else {
-      body(0, 0);
-    }
-  };
-  run(count_part);
+  ParallelForOn(pool_, parts, count_part);
   // Each bucket's start, and each part's first place in it.
   std::vector<std::uint32_t>& start = scratch.bucket_start;
   start.assign(buckets + 1, 0);
@@ -261,7 +250,7 @@ void MissCover::CountingSort() {
   start[buckets] = placed;
   scratch.index.resize(rays_near_);
   scratch.sorted_coordinates.resize(2 * rays_near_);
-  run(fill_part);
+  ParallelForOn(pool_, parts, fill_part);
 }
 
 bool MissCover::Pays(const SettledVoxels& settled) const {
@@ -406,13 +395,7 @@ std::vector<std::uint32_t> MissCover::Mark(const KeyMap& map, const SettledVoxel
       }
     }
   };
-  if (rays_near_ > 0) {
-    if (pool_ != nullptr) {
-      pool_->ParallelFor(std::size_t(slices), run_slice);
-    } else {
-      for (int slice = 0; slice < slices; ++slice) run_slice(std::size_t(slice), 0);
-    }
-  }
+  if (rays_near_ > 0) ParallelForOn(pool_, std::size_t(slices), run_slice);
   std::vector<std::uint32_t> walk;
   for (const SlotLists& more : lists) walk.insert(walk.end(), more.walk.begin(), more.walk.end());
   std::sort(walk.begin(), walk.end());

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -56,15 +55,7 @@ internal::BufferPool<std::vector<octomap::point3d>>& EndBuffers() {
 
 // Passes over a scan's rays go in chunks of this many, on the pool's threads when there is one.
 constexpr std::size_t kRayChunk = 16384;
-void ForEachChunk(std::size_t rays, ThreadPool* pool,
-                  const std::function<void(std::size_t, std::size_t)>& run_chunk) {
-  const std::size_t chunks = (rays + kRayChunk - 1) / kRayChunk;
-  if (pool != nullptr && chunks > 1) {
-    pool->ParallelFor(chunks, run_chunk);
-  } else {
-    for (std::size_t chunk = 0; chunk < chunks; ++chunk) run_chunk(chunk, 0);
-  }
-}
+std::size_t RayChunks(std::size_t rays) { return (rays + kRayChunk - 1) / kRayChunk; }
 
 // A scan's rays, as OctoMap's computeUpdate ends them in its float arithmetic: the point, or for a
 // point beyond max range the point at max range along its ray, which only clears; a ray without a
@@ -231,11 +222,7 @@ internal::KeyMap MarkScan(const octomap::OcTree& tree, const CellUpdate& update,
     walker.MarkRayKeys(scan.origin, rays, count, resolution, map);
   };
   const std::size_t chunks = (to_walk + kChunk - 1) / kChunk;
-  if (options.pool != nullptr) {
-    options.pool->ParallelFor(chunks, run_chunk);
-  } else {
-    for (std::size_t chunk = 0; chunk < chunks; ++chunk) run_chunk(chunk, 0);
-  }
+  ParallelForOn(options.pool, chunks, run_chunk);
   // The slots' maps into the first.
   for (std::size_t map = 1; map < maps; ++map) {
     const std::uint8_t* other = marks.data() + map * cells;
@@ -375,14 +362,12 @@ namespace {
 void CountWorkspaceReach(const ScanRays& rays, const Box& workspace, ThreadPool* pool,
                          IntegrationStats* stats) {
   const Vec3 origin(rays.origin.x(), rays.origin.y(), rays.origin.z());
-  constexpr std::size_t kChunk = kRayChunk;
-  const std::size_t chunks = (rays.size() + kChunk - 1) / kChunk;
   struct alignas(64) Counts {  // a cache line each: the threads write them
     std::size_t points = 0, crossing = 0;
   };
-  std::vector<Counts> counts(chunks);
+  std::vector<Counts> counts(RayChunks(rays.size()));
   const auto run_chunk = [&](std::size_t chunk, std::size_t) {
-    const std::size_t first = chunk * kChunk, last = std::min(rays.size(), first + kChunk);
+    const std::size_t first = chunk * kRayChunk, last = std::min(rays.size(), first + kRayChunk);
     Counts mine;
     for (std::size_t i = first; i < std::min(last, rays.cloud.size()); ++i) {
       bool hit = false;
@@ -397,7 +382,7 @@ void CountWorkspaceReach(const ScanRays& rays, const Box& workspace, ThreadPool*
     }
     counts[chunk] = mine;
   };
-  ForEachChunk(rays.size(), pool, run_chunk);
+  ParallelForOn(pool, counts.size(), run_chunk);
   for (const Counts& chunk : counts) {
     stats->points_in_workspace += chunk.points;
     stats->rays_in_workspace += chunk.crossing;
@@ -443,7 +428,7 @@ StatusOr<IntegrationStats> PartialModel::Integrate(const std::vector<Vec3>& poin
       miss_ends[i] = origin + ToOctomap(miss_directions[i]) * float(octomap_range);
     }
   };
-  ForEachChunk(miss_directions.size(), options.pool, end_chunk);
+  ParallelForOn(options.pool, RayChunks(miss_directions.size()), end_chunk);
   if (octomap_range > 0) {
     for (const octomap::point3d& p : cloud) {
       stats.points_beyond_range += (p - origin).norm() <= octomap_range ? 0 : 1;

@@ -95,4 +95,13 @@ void ThreadPool::ParallelFor(std::size_t count,
   if (loop->error) std::rethrow_exception(loop->error);
 }
 
+void ParallelForOn(ThreadPool* pool, std::size_t count,
+                   const std::function<void(std::size_t, std::size_t)>& body) {
+  if (pool != nullptr && count > 1) {
+    pool->ParallelFor(count, body);
+    return;
+  }
+  for (std::size_t i = 0; i < count; ++i) body(i, 0);
+}
+
 }  // namespace vantage

@@ -43,4 +43,8 @@ class ThreadPool {
   bool stopping_ = false;
 };
 
+// `pool`'s ParallelFor, or without a pool (or for a single item) body(i, 0) in the calling thread.
+void ParallelForOn(ThreadPool* pool, std::size_t count,
+                   const std::function<void(std::size_t, std::size_t)>& body);
+
 }  // namespace vantage
