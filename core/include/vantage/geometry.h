@@ -44,7 +44,8 @@ struct Box {
       const bool moves = d != 0.0;
       lo = std::max(lo, moves ? std::min(t0, t1) : -kInfinity);
       hi = std::min(hi, moves ? std::max(t0, t1) : kInfinity);
-      outside |= (!moves) & ((from[axis] < min[axis]) | (from[axis] > max[axis]));
+      // As ints: a branch-free or, which clang's -Wbitwise-instead-of-logical asks to see spelled.
+      outside |= (!moves) & (int(from[axis] < min[axis]) | int(from[axis] > max[axis]));
     }
     return (!outside) & (lo <= hi);
   }
