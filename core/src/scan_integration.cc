@@ -292,7 +292,9 @@ namespace {
 bool AllWithinRange(const std::vector<Vec3>& points, double limit) {
   bool within = true;
   for (const Vec3& p : points) {
-    within &= (std::abs(p.x()) < limit) & (std::abs(p.y()) < limit) & (std::abs(p.z()) < limit);
+    // As ints: clang's -Wbitwise-instead-of-logical asks a branch-free and to be spelled so.
+    within &=
+        int(std::abs(p.x()) < limit) & int(std::abs(p.y()) < limit) & int(std::abs(p.z()) < limit);
   }
   return within;
 }

@@ -3,8 +3,10 @@
 // (RayWalkAvailable).
 //
 // GCC 12 flags the intrinsics' own _mm512_undefined_* operands as maybe-uninitialized wherever they
-// are inlined; the operands are don't-cares by definition.
+// are inlined; the operands are don't-cares by definition. (Clang has no -Wmaybe-uninitialized.)
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #pragma GCC diagnostic ignored "-Wuninitialized"
 
 #include "simd/avx512_view_walk.h"
